@@ -1,0 +1,2 @@
+//! Estimation of 2D transforms from point correspondences, minimal and least squares, in
+//! fixed-size arithmetic.

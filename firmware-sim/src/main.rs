@@ -1,0 +1,2 @@
+//! Firmware placeholder.
+fn main() {}

@@ -1,0 +1,2 @@
+//! The `obscura` command-line tool.
+fn main() {}
