@@ -56,6 +56,7 @@
 #![warn(missing_docs)]
 
 pub mod aliases;
+pub mod camera;
 #[cfg(feature = "checks")]
 pub mod checks;
 pub mod error;
@@ -64,6 +65,7 @@ pub mod homog;
 pub mod linalg;
 pub mod math;
 pub mod rotation;
+pub mod shading;
 pub mod transform2;
 pub mod transform3;
 pub mod transform_class;

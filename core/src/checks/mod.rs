@@ -11,8 +11,13 @@
 //! chips, so the host computes the same digests and compares them with the firmware's, bit for
 //! bit.
 
+pub mod dist;
+pub mod f32_cases;
+pub mod fish;
 pub mod homo;
 pub mod homog_fit;
+pub mod phong;
+pub mod proj;
 pub mod rot;
 pub mod xform2;
 pub mod xform3;
@@ -28,6 +33,11 @@ macro_rules! groups {
             ("XFORM2", xform2::run::<$s>),
             ("XFORM3", xform3::run::<$s>),
             ("HOMOG", homog_fit::run::<$s>),
+            ("PROJ", proj::run::<$s>),
+            ("DIST", dist::run::<$s>),
+            ("FISH", fish::run::<$s>),
+            ("F32", f32_cases::run::<$s>),
+            ("PHONG", phong::run::<$s>),
         ]
     };
 }

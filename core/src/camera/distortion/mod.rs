@@ -1,0 +1,2 @@
+//! Lens distortion models compatible with OpenCV: radial-tangential (4, 5, 8, 12
+//! coefficients), Kannala-Brandt fisheye, and none.

@@ -1,0 +1,3 @@
+//! Shading: Phong's reflection model.
+
+pub mod phong;
