@@ -1,2 +1,0 @@
-//! Firmware placeholder.
-fn main() {}
