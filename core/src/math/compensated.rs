@@ -35,7 +35,7 @@ fn split<S: Real>(a: S) -> (S, S) {
 pub fn two_product<S: Real>(a: S, b: S) -> (S, S) {
     let p = a * b;
     let limit = S::MAX / S::SPLITTER;
-    if !(a.abs() < limit && b.abs() < limit) || !p.is_finite() {
+    if !(a.abs() < limit && b.abs() < limit && p.is_finite()) {
         return (p, S::ZERO);
     }
     let (ah, al) = split(a);
