@@ -1,12 +1,247 @@
 //! [`Homography2`]: a projective map of the plane, defined up to scale.
+//!
+//! ## Representation
+//!
+//! H and λH (λ ≠ 0) are the same map, so the matrix is stored in one canonical form: unit
+//! Frobenius norm and det H > 0 (the sign of λ fixed by the determinant, which for a 3×3
+//! matrix changes sign with λ). It is never normalised by dividing by h₂₂: h₂₂ = 0 is an
+//! ordinary homography that sends the origin to infinity (HARD-CASES HOMOG-3, opencv #4834).
+//!
+//! ## Singularity test
+//!
+//! A homography is singular when det H = 0. The raw determinant scales with λ³ (1e-14·I has
+//! det 1e-42, a subnormal in f32) and, worse, with the units of both planes: a board in mm
+//! imaged in pixels near (3900, 2950) has det(H/max|hᵢⱼ|) ≈ 1e-12 although the map is perfectly
+//! regular. The test here is `normalized_det(D_r·H·D_c) ≤ RCOND_FACTOR·ε`, where D_r and D_c
+//! scale every row and then every column to a largest entry of 1 (equilibration). It is
+//! invariant to λ and to a change of units in either plane (diag(k, k, 1) on either side),
+//! and it is 0 exactly when det H = 0.
+//!
+//! ## Inverse and lines
+//!
+//! H⁻¹ ∝ adj(H) and H⁻ᵀ ∝ cof(H) = adj(H)ᵀ: no division, so no scale can underflow or
+//! overflow a determinant (HARD-CASES XFORM-3). Minors are products of two entries of the
+//! unit-norm matrix, so they stay normal numbers while every non-zero entry is above
+//! ≈ √MIN_POSITIVE (1e-19 in f32, 1e-154 in f64) relative to the largest.
 
-#[allow(unused_imports)]
-use crate::linalg::*;
-use crate::math::Real;
+use crate::error::{Error, Result};
+use crate::homog::{Homog2, Line2};
+use crate::linalg::{
+    Matrix3, Point2, RCOND_FACTOR, adjugate3, det3, max_abs, norm, normalized_det,
+};
+use crate::math::compensated::dot3;
+use crate::math::{Real, c};
+use crate::transform_class::TransformClass;
+use crate::transform2::{Transform2, cofactor3, dehomogenize};
 
 /// A homography (projective transform) of the plane: an invertible 3×3 matrix defined up to
 /// scale (8 DOF), stored normalised.
+///
+/// Invariant (checked by [`Homography2::try_from_matrix`]): finite entries, unit Frobenius
+/// norm, det > 0, not singular by the equilibrated test of the module docs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Homography2<S: Real> {
     matrix: Matrix3<S>,
+}
+
+#[cfg(feature = "defmt")]
+impl<S: Real> defmt::Format for Homography2<S> {
+    fn format(&self, f: defmt::Formatter<'_>) {
+        defmt::write!(
+            f,
+            "Homography2 {{ matrix (column-major): {} }}",
+            self.matrix.as_slice()
+        );
+    }
+}
+
+impl<S: Real> Default for Homography2<S> {
+    #[inline]
+    fn default() -> Self {
+        <Self as Transform2<S>>::identity()
+    }
+}
+
+/// The determinant of `m` after scaling each row, then each column, to a largest absolute
+/// entry of 1 (see the module docs). 0 for a zero row or column, NaN for non-finite input.
+#[must_use]
+pub(crate) fn equilibrated_det<S: Real>(m: &Matrix3<S>) -> S {
+    if !max_abs(m).is_finite() {
+        return S::NAN;
+    }
+    let mut e = *m;
+    for i in 0..3 {
+        let a = e[(i, 0)].abs().max(e[(i, 1)].abs()).max(e[(i, 2)].abs());
+        if a == S::ZERO {
+            return S::ZERO;
+        }
+        for j in 0..3 {
+            e[(i, j)] /= a;
+        }
+    }
+    for j in 0..3 {
+        let a = e[(0, j)].abs().max(e[(1, j)].abs()).max(e[(2, j)].abs());
+        if a == S::ZERO {
+            return S::ZERO;
+        }
+        for i in 0..3 {
+            e[(i, j)] /= a;
+        }
+    }
+    normalized_det(&e)
+}
+
+/// `true` if `m` is singular by the equilibrated test (or not finite).
+#[inline]
+fn is_singular<S: Real>(m: &Matrix3<S>) -> bool {
+    !(equilibrated_det(m).abs() > c::<S>(RCOND_FACTOR) * S::EPSILON)
+}
+
+/// `m/‖m‖_F` with the sign making det ≥ 0; `None` for a zero or non-finite matrix.
+#[inline]
+fn canonical<S: Real>(m: &Matrix3<S>) -> Option<Matrix3<S>> {
+    let n = norm(m);
+    if !(n > S::ZERO) || !n.is_finite() {
+        return None;
+    }
+    let u = m.map(|x| x / n);
+    Some(if det3(&u) < S::ZERO { -u } else { u })
+}
+
+impl<S: Real> Homography2<S> {
+    /// The homography x̃ ↦ Mx̃ for any non-singular `m`, at any scale (stored normalised).
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`] for a non-finite entry; [`Error::Singular`] if m is singular by the
+    /// scale- and units-invariant test of the module docs (the zero matrix included).
+    ///
+    /// ```
+    /// use obscura_core::{Error, Homography2, Transform2};
+    /// use obscura_core::linalg::{Matrix3, Point2};
+    /// // h22 = 0: the origin maps to infinity, every other point is fine (HARD-CASES HOMOG-3).
+    /// let h = Homography2::try_from_matrix(&Matrix3::new(
+    ///     1.0_f64, 0.0, 0.0,
+    ///     0.0, 1.0, 1.0,
+    ///     1.0, 1.0, 0.0,
+    /// )).unwrap();
+    /// assert_eq!(h.try_apply_point(&Point2::new(0.0, 0.0)), Err(Error::AtInfinity));
+    /// let p = h.try_apply_point(&Point2::new(1.0, 0.0)).unwrap();
+    /// assert!((p.x - 1.0).abs() < 1e-15 && (p.y - 1.0).abs() < 1e-15);
+    /// let singular = Matrix3::new(1.0_f32, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 1.0);
+    /// assert_eq!(Homography2::try_from_matrix(&singular), Err(Error::Singular));
+    /// ```
+    pub fn try_from_matrix(m: &Matrix3<S>) -> Result<Self> {
+        if !max_abs(m).is_finite() {
+            return Err(Error::NotFinite);
+        }
+        if is_singular(m) {
+            return Err(Error::Singular);
+        }
+        // Max-abs scaling first so that the Frobenius norm of tiny or huge matrices (1e-120·I)
+        // is computed without under- or overflow; `norm` does the same internally.
+        canonical(m)
+            .map(|matrix| Self { matrix })
+            .ok_or(Error::Singular)
+    }
+
+    /// Normalises a matrix the caller knows to be non-singular and finite (a widening from an
+    /// affine class). Falls back to the raw matrix only if it is zero, which no caller passes.
+    #[inline]
+    pub(crate) fn from_matrix_unchecked(m: &Matrix3<S>) -> Self {
+        Self {
+            matrix: canonical(m).unwrap_or(*m),
+        }
+    }
+
+    /// h₂₀ = h₂₁ = 0: the map is affine (parallel lines stay parallel), exactly.
+    #[inline]
+    #[must_use]
+    pub fn is_affine(&self) -> bool {
+        self.matrix[(2, 0)] == S::ZERO && self.matrix[(2, 1)] == S::ZERO
+    }
+
+    /// `self ∘ rhs`: H₁H₂, renormalised. The product of two unit-norm matrices cannot overflow;
+    /// if it vanishes entirely in floating point (factors numerically singular against each
+    /// other), the zero matrix is kept and [`Transform2::try_compose`] reports
+    /// [`Error::Singular`].
+    #[inline]
+    #[must_use]
+    pub fn compose(&self, rhs: &Self) -> Self {
+        Self::from_matrix_unchecked(&(self.matrix * rhs.matrix))
+    }
+}
+
+impl<S: Real> Transform2<S> for Homography2<S> {
+    const CLASS: TransformClass = TransformClass::Projective;
+
+    /// I/√3.
+    fn identity() -> Self {
+        Self::from_matrix_unchecked(&Matrix3::identity())
+    }
+
+    /// The stored matrix: unit Frobenius norm, det > 0.
+    #[inline]
+    fn matrix(&self) -> Matrix3<S> {
+        self.matrix
+    }
+
+    #[inline]
+    fn compose(&self, rhs: &Self) -> Self {
+        self.compose(rhs)
+    }
+
+    /// adj(H), renormalised: no division (HARD-CASES XFORM-3).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] if the stored matrix is singular by the equilibrated test (only for
+    /// an unchecked product of near-singular factors).
+    ///
+    /// ```
+    /// use obscura_core::{Homography2, Transform2};
+    /// use obscura_core::linalg::Matrix3;
+    /// // det(1e-14·I) = 1e-42 is subnormal in f32; the inverse is still ∝ I.
+    /// let h = Homography2::try_from_matrix(&(Matrix3::<f32>::identity() * 1e-14)).unwrap();
+    /// let inv = h.try_inverse().unwrap().matrix();
+    /// let inv = inv / inv[(0, 0)];
+    /// assert!((inv - Matrix3::identity()).abs().max() <= 4.0 * f32::EPSILON);
+    /// ```
+    fn try_inverse(&self) -> Result<Self> {
+        if is_singular(&self.matrix) {
+            return Err(Error::Singular);
+        }
+        canonical(&adjugate3(&self.matrix))
+            .map(|matrix| Self { matrix })
+            .ok_or(Error::Singular)
+    }
+
+    /// Hx̃ (plain products; the result is defined up to scale).
+    fn apply_homog(&self, p: &Homog2<S>) -> Homog2<S> {
+        let v = self.matrix * p.coords;
+        Homog2::new(v.x, v.y, v.z)
+    }
+
+    /// (x̃/w̃, ỹ/w̃) of H·(x, y, 1), each row evaluated with a compensated dot product (as if in
+    /// twice the precision), so w̃ is accurate even when it nearly cancels.
+    ///
+    /// # Errors
+    /// [`Error::AtInfinity`] if w̃ = 0: the point lies on the line that H sends to infinity
+    /// (never ±∞ or NaN, HARD-CASES HOMOG-3); [`Error::NotFinite`] if a quotient overflows or
+    /// the point is not finite.
+    fn try_apply_point(&self, p: &Point2<S>) -> Result<Point2<S>> {
+        let x = [p.x, p.y, S::ONE];
+        let m = &self.matrix;
+        let row = |i: usize| [m[(i, 0)], m[(i, 1)], m[(i, 2)]];
+        dehomogenize(dot3(row(0), x), dot3(row(1), x), dot3(row(2), x))
+    }
+
+    /// cof(H)·l ∝ H⁻ᵀl, without a division.
+    fn apply_line(&self, l: &Line2<S>) -> Line2<S> {
+        let v = cofactor3(&self.matrix) * l.coords;
+        Line2::new(v.x, v.y, v.z)
+    }
+
+    /// The product, validated as [`Homography2::try_from_matrix`] validates.
+    fn try_compose(&self, rhs: &Self) -> Result<Self> {
+        Self::try_from_matrix(&(self.matrix * rhs.matrix))
+    }
 }

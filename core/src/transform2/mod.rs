@@ -5,22 +5,47 @@
 //! general class of the two (`Rigid2 * Similarity2 → Similarity2`,
 //! `Affine2 * Homography2 → Homography2`); `From` widens losslessly; `try_narrow` narrows with
 //! a tolerance.
+//!
+//! | class            | map                    | DOF | checked constructor                  |
+//! |------------------|------------------------|-----|--------------------------------------|
+//! | [`Translation2`] | x ↦ x + t              | 2   | (public field)                       |
+//! | [`Rigid2`]       | x ↦ Rx + t             | 3   | (public fields)                      |
+//! | [`Similarity2`]  | x ↦ sRx + t, s > 0     | 4   | [`Similarity2::try_new`]             |
+//! | [`Affine2`]      | x ↦ Ax + t, A regular  | 6   | [`Affine2::try_new`]                 |
+//! | [`Homography2`]  | x̃ ↦ Hx̃, H regular      | 8   | [`Homography2::try_from_matrix`]     |
+//!
+//! Files by concern: one per class (type, constructors, the [`Transform2`] implementation),
+//! [`widen`] (lossless `From` conversions), [`narrow`] ([`TryNarrow`]), [`ops`] (the 25 `Mul`
+//! implementations).
+//!
+//! ## Validity and composition
+//!
+//! The checked constructors establish each class's invariants (finite entries; s and 1/s finite;
+//! a well-conditioned linear part; a non-singular homography). The infallible
+//! [`Transform2::compose`] and `Mul` multiply in floating point and do not re-check: a product
+//! of near-singular factors can be numerically singular, and a product of huge scales can
+//! overflow. [`Transform2::try_compose`] re-validates the product exactly as the checked
+//! constructor would, and [`Transform2::try_inverse`] always re-checks what it needs.
 
 mod affine2;
 mod homography2;
+pub mod narrow;
+pub mod ops;
 mod rigid2;
 mod similarity2;
 mod translation2;
+pub mod widen;
 
 pub use affine2::Affine2;
 pub use homography2::Homography2;
+pub use narrow::TryNarrow;
 pub use rigid2::Rigid2;
 pub use similarity2::Similarity2;
 pub use translation2::Translation2;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::homog::{Homog2, Line2};
-use crate::linalg::{Matrix3, Point2};
+use crate::linalg::{Matrix3, Point2, all_finite};
 use crate::math::Real;
 use crate::transform_class::{Invariants, TransformClass};
 
@@ -56,4 +81,81 @@ pub trait Transform2<S: Real>: Copy + core::fmt::Debug + Sized {
     fn try_apply_point(&self, p: &Point2<S>) -> Result<Point2<S>>;
     /// Maps a line by H⁻ᵀ (computed from the cofactor matrix, without a division).
     fn apply_line(&self, l: &Line2<S>) -> Line2<S>;
+
+    /// `self ∘ rhs`, validated as the class's checked constructor validates its input.
+    ///
+    /// The default checks that every entry of the product's matrix is finite; classes with
+    /// stronger invariants (a positive scale with a finite reciprocal, a well-conditioned
+    /// linear part, a non-singular homography) check those too.
+    ///
+    /// # Errors
+    /// [`crate::Error::NotFinite`] if the product overflows; the errors of the class's checked
+    /// constructor otherwise.
+    fn try_compose(&self, rhs: &Self) -> Result<Self> {
+        let product = self.compose(rhs);
+        if all_finite(&product.matrix()) {
+            Ok(product)
+        } else {
+            Err(Error::NotFinite)
+        }
+    }
+}
+
+/// The cofactor matrix cof(M) = adj(M)ᵀ = det(M)·M⁻ᵀ: maps lines like M⁻ᵀ, up to scale,
+/// without a division (defined for singular M too).
+#[inline]
+#[must_use]
+pub(crate) fn cofactor3<S: Real>(m: &Matrix3<S>) -> Matrix3<S> {
+    crate::linalg::adjugate3(m).transpose()
+}
+
+/// (x/w, y/w) of a homogeneous point, or why it has none.
+///
+/// # Errors
+/// [`Error::NotFinite`] for a non-finite coordinate or an overflowing quotient,
+/// [`Error::AtInfinity`] for w = 0.
+#[inline]
+pub(crate) fn dehomogenize<S: Real>(x: S, y: S, w: S) -> Result<Point2<S>> {
+    if !x.is_finite() || !y.is_finite() || !w.is_finite() {
+        return Err(Error::NotFinite);
+    }
+    if w == S::ZERO {
+        return Err(Error::AtInfinity);
+    }
+    let p = Point2::new(x / w, y / w);
+    if p.x.is_finite() && p.y.is_finite() {
+        Ok(p)
+    } else {
+        Err(Error::NotFinite)
+    }
+}
+
+/// A finite Euclidean point, or [`Error::NotFinite`] (an overflowing affine map).
+#[inline]
+pub(crate) fn finite_point<S: Real>(p: Point2<S>) -> Result<Point2<S>> {
+    if p.x.is_finite() && p.y.is_finite() {
+        Ok(p)
+    } else {
+        Err(Error::NotFinite)
+    }
+}
+
+/// The homogeneous matrix [[A, t], [0, 0, 1]] of an affine map.
+#[inline]
+#[must_use]
+pub(crate) fn affine_matrix<S: Real>(
+    a: &crate::linalg::Matrix2<S>,
+    t: &crate::linalg::Vector2<S>,
+) -> Matrix3<S> {
+    Matrix3::new(
+        a[(0, 0)],
+        a[(0, 1)],
+        t.x,
+        a[(1, 0)],
+        a[(1, 1)],
+        t.y,
+        S::ZERO,
+        S::ZERO,
+        S::ONE,
+    )
 }
