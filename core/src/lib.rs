@@ -48,7 +48,10 @@
 //! its own scalar).
 
 #![no_std]
-#![forbid(unsafe_code)]
+// No `unsafe` anywhere in the crate except `math::arm_fpu`: a few lines of inline assembly for
+// FPU instructions the portable path lacks (`vsqrt.f32`, `vfma.f32` on the Cortex-M4F), compiled
+// only for hard-float ARM targets and tested bit for bit against the portable path on the chip.
+#![deny(unsafe_code)]
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

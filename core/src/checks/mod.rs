@@ -14,6 +14,7 @@
 pub mod dist;
 pub mod f32_cases;
 pub mod fish;
+pub mod fpu;
 pub mod homo;
 pub mod homog_fit;
 pub mod phong;
@@ -38,6 +39,7 @@ macro_rules! groups {
             ("FISH", fish::run::<$s>),
             ("F32", f32_cases::run::<$s>),
             ("PHONG", phong::run::<$s>),
+            ("FPU", fpu::run::<$s>),
         ]
     };
 }

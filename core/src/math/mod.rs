@@ -9,6 +9,7 @@
 //! |-----------------|--------------|--------------------------------------------------|-------------|
 //! | `f64`           | `libm`       | musl's libm, ≤ 1 ulp for the functions used      | `libm`      |
 //! | `f32`           | `libm`       | musl's libm, ≤ 1 ulp for the functions used      | `libm`      |
+//! | [`FpuF32`]      | FPU + f32 kernels | see [`FpuF32`]: hardware √ and fused multiply-add on the Cortex-M4F, single-precision sine/cosine with a proven bound | `libm` |
 //! | [`MicromathF32`]| `micromath`  | sin/cos/atan2 ≈ 2e-3 rad, sqrt ≈ 5 % (see below) | `micromath` |
 //!
 //! The backend is chosen by *naming a type*, never by a feature that changes the numbers of
@@ -19,12 +20,18 @@
 //! Operations that are exact in IEEE arithmetic (`abs`, `copysign`, `floor`, comparisons, the
 //! error-free transformations of [`compensated`]) are exact for every backend.
 
+#[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+mod arm_fpu;
 pub mod compensated;
+#[cfg(feature = "libm")]
+mod fpu_backend;
 #[cfg(feature = "libm")]
 mod libm_backend;
 #[cfg(feature = "micromath")]
 mod micromath_backend;
 
+#[cfg(feature = "libm")]
+pub use fpu_backend::FpuF32;
 #[cfg(feature = "micromath")]
 pub use micromath_backend::MicromathF32;
 

@@ -1,0 +1,1 @@
+//! Stub: FPU instructions for hard-float ARM.
