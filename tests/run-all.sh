@@ -37,8 +37,10 @@ step "cargo clippy (obscura-core, every feature)"
 cargo clippy -p obscura-core --all-targets --all-features -- -D warnings
 
 # --- tests ---------------------------------------------------------------------------------------
-step "cargo test --workspace"
+step "cargo test --workspace (includes the firmware under QEMU: tests/tests/firmware.rs)"
+rm -f target/firmware/checks-summary.txt
 cargo test --workspace
+step "firmware tests: $(cat target/firmware/checks-summary.txt 2>/dev/null || echo 'no summary written')"
 step "cargo doc (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 
