@@ -29,7 +29,7 @@
 //!   bundled scenes use metres for the world and pixels for the image).
 //! - **Scalars.** Everything is generic over [`Real`]: `f64` for hosts (calibration, reference
 //!   results), `f32` for firmware, both first class and both through the accurate `libm`
-//!   backend; [`math::MicromathF32`] (feature `micromath`) is an explicit opt-in to fast
+//!   backend; `math::MicromathF32` (feature `micromath`) is an explicit opt-in to fast
 //!   approximations whose error the project measures. Aliases such as [`Rigid3F32`] name the
 //!   common instantiations. Tolerances scale with the type's ε: a constant that f64 meets is not
 //!   silently imposed on f32.
@@ -39,7 +39,7 @@
 //! | feature     | default | effect                                                         |
 //! |-------------|---------|----------------------------------------------------------------|
 //! | `libm`      | yes     | implements [`Real`] for `f32` and `f64` (the accurate backend) |
-//! | `micromath` | no      | adds the [`math::MicromathF32`] scalar                          |
+//! | `micromath` | no      | adds the `math::MicromathF32` scalar                          |
 //! | `defmt`     | no      | derives `defmt::Format` on the public types                    |
 //! | `checks`    | no      | the shared example sets run by host tests and by the firmware  |
 //!

@@ -57,6 +57,7 @@ pub fn run_cost<W: Write>(out: &mut W, meter: &crate::cost::Meter) -> bool {
         meter.milliticks_per_instruction()
     );
     crate::ops::measure_all::<f32, W>(out, meter);
+    crate::ops::measure_all::<obscura_core::math::FpuF32, W>(out, meter);
     crate::ops::measure_all::<obscura_core::math::MicromathF32, W>(out, meter);
     crate::ops::measure_all::<f64, W>(out, meter);
     let _ = writeln!(out, "SUMMARY|1|0");

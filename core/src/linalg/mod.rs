@@ -304,7 +304,7 @@ impl<S: Real> Adjugate<S, 4> for SquareKernels {
     }
 }
 
-/// The skew-symmetric matrix [v]ₓ with [v]ₓ·u = v × u.
+/// The skew-symmetric matrix \[v\]ₓ with \[v\]ₓ·u = v × u.
 #[inline]
 #[must_use]
 pub fn skew<S: Real>(v: &Vector3<S>) -> Matrix3<S> {

@@ -17,8 +17,14 @@ use core::fmt;
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 use micromath::F32Ext;
 
-/// An `f32` computed with micromath's fast approximate functions. See the [module
-/// docs](self) for the accuracy it trades away.
+/// An `f32` computed with micromath's fast approximate functions.
+///
+/// Arithmetic is exactly `f32` arithmetic; only the functions differ. micromath documents its
+/// bounds loosely: `sin`, `cos`, `atan`, `atan2` up to ≈ 0.002 rad, `sqrt` ≈ 5 % average
+/// deviation, `tan` much worse near its poles; 0.002 rad is 2 px at a focal length of 1000 px.
+/// It is never used by the crate on its own: a caller names it where speed and code size matter
+/// more than accuracy, and the benchmarks and the firmware report its error beside its cost.
+/// `mul_add` is not fused here (two roundings).
 #[derive(Clone, Copy, Default, PartialEq, PartialOrd, Debug)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[repr(transparent)]

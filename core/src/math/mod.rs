@@ -10,10 +10,10 @@
 //! | `f64`           | `libm`       | musl's libm, ≤ 1 ulp for the functions used      | `libm`      |
 //! | `f32`           | `libm`       | musl's libm, ≤ 1 ulp for the functions used      | `libm`      |
 //! | [`FpuF32`]      | FPU + f32 kernels | see [`FpuF32`]: hardware √ and fused multiply-add on the Cortex-M4F, single-precision sine/cosine with a proven bound | `libm` |
-//! | [`MicromathF32`]| `micromath`  | sin/cos/atan2 ≈ 2e-3 rad, sqrt ≈ 5 % (see below) | `micromath` |
+//! | `MicromathF32` | `micromath`  | sin/cos/atan2 ≈ 2e-3 rad, sqrt ≈ 5 % (see below) | `micromath` |
 //!
 //! The backend is chosen by *naming a type*, never by a feature that changes the numbers of
-//! existing code: enabling `micromath` only makes [`MicromathF32`] available, and `f32` keeps
+//! existing code: enabling `micromath` only makes `MicromathF32` available, and `f32` keeps
 //! computing with libm. Every generic algorithm of the crate runs with each scalar, which is how
 //! the benchmarks and the firmware put an error and a cost beside each backend.
 //!
