@@ -2,13 +2,15 @@
 //!
 //! 1. Hartley normalisation of each set: T moves the centroid to the origin and scales the
 //!    mean distance from it to √2, so every entry of the design matrix is O(1) (HARD-CASES
-//!    HOMOG-1: cond(A) = σ₁/σ₈ drops from 3.8e6 to ≈ 3 for a board far from the origin).
+//!    HOMOG-1: cond(A) = σ₁/σ₈ drops from 3.5e6 to 3.5 for the reference board far from the
+//!    origin).
 //! 2. Each correspondence p ↦ q (normalised) contributes the two rows
 //!    [pₓ, p_y, 1, 0, 0, 0, −qₓpₓ, −qₓp_y, −qₓ] and [0, 0, 0, pₓ, p_y, 1, −q_ypₓ, −q_yp_y, −q_y]
 //!    of A·h = 0, h the row-major entries of Hₙ. They stream into a Givens QR (9×9 R, the
 //!    same singular values and right singular vectors as A; AᵀA is never formed).
 //! 3. h is the right singular vector of the smallest singular value of R (one-sided Jacobi SVD,
-//!    accurate for small singular values). σ₈/σ₁ measures how well it is determined.
+//!    accurate for small singular values, with a stopping rule for the exactly rank-8 system of
+//!    four correspondences). σ₈/σ₁ measures how well it is determined.
 //! 4. H = T_dst⁻¹·Hₙ·T_src, with T_dst⁻¹ taken up to scale as [[1, 0, k·cₓ], [0, 1, k·c_y],
 //!    [0, 0, k]] (no reciprocal), then stored by [`Homography2::try_from_matrix`]: Frobenius
 //!    norm 1, det > 0, never divided by h₂₂ (HARD-CASES HOMOG-3).

@@ -34,6 +34,12 @@ pub const DLT_MIN_INVERSE_CONDITION: f64 = 1e-10;
 pub const DLT_MIN_NORMALIZED_DET: f64 = 1e-12;
 
 /// `bound` raised to the precision floor RCOND_FACTOR·ε of `S`.
+///
+/// ```
+/// use obscura_core::fit::thresholds::{precision_floor, DLT_MIN_INVERSE_CONDITION};
+/// assert_eq!(precision_floor::<f64>(DLT_MIN_INVERSE_CONDITION), 1e-10);
+/// assert!((precision_floor::<f32>(DLT_MIN_INVERSE_CONDITION) - 1.1920929e-4).abs() < 1e-10);
+/// ```
 #[inline]
 #[must_use]
 pub fn precision_floor<S: Real>(bound: f64) -> S {

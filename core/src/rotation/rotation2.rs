@@ -247,6 +247,14 @@ impl<S: Real> Rotation2<S> {
     }
 
     /// Rᵀ·v, the inverse rotation applied to `v`.
+    ///
+    /// ```
+    /// use obscura_core::Rotation2;
+    /// use obscura_core::linalg::Vector2;
+    /// let r = Rotation2::from_angle(1.2_f64);
+    /// let v = Vector2::new(0.3, -2.0);
+    /// assert!((r.inverse_rotate(&r.rotate(&v)) - v).norm() < 1e-15);
+    /// ```
     #[inline]
     #[must_use]
     pub fn inverse_rotate(&self, v: &Vector2<S>) -> Vector2<S> {

@@ -74,6 +74,12 @@ impl<S: Real> Affine2<S> {
     }
 
     /// The identity (A = I, t = 0).
+    ///
+    /// ```
+    /// use obscura_core::Affine2;
+    /// use obscura_core::linalg::Matrix2;
+    /// assert_eq!(Affine2::<f64>::identity().linear(), Matrix2::identity());
+    /// ```
     #[inline]
     #[must_use]
     pub fn identity() -> Self {
@@ -96,6 +102,16 @@ impl<S: Real> Affine2<S> {
 
     /// `self ∘ rhs`: (A₁A₂, A₁t₂ + t₁). Not re-checked (a product of ill-conditioned factors
     /// can be singular in floating point); [`Transform2::try_compose`] checks.
+    ///
+    /// ```
+    /// use obscura_core::Affine2;
+    /// use obscura_core::linalg::{Matrix2, Vector2};
+    /// let a = Affine2::try_new(Matrix2::new(1.0_f64, 1.0, 0.0, 1.0), Vector2::new(1.0, 0.0)).unwrap();
+    /// let b = Affine2::try_new(Matrix2::new(2.0, 0.0, 0.0, 3.0), Vector2::new(0.0, 1.0)).unwrap();
+    /// let ab = a.compose(&b);
+    /// assert_eq!(ab.linear(), Matrix2::new(2.0, 3.0, 0.0, 3.0));
+    /// assert_eq!(ab.translation(), Vector2::new(2.0, 1.0));
+    /// ```
     #[inline]
     #[must_use]
     pub fn compose(&self, rhs: &Self) -> Self {
@@ -120,6 +136,13 @@ impl<S: Real> Affine2<S> {
     }
 
     /// Av.
+    ///
+    /// ```
+    /// use obscura_core::Affine2;
+    /// use obscura_core::linalg::{Matrix2, Vector2};
+    /// let a = Affine2::try_new(Matrix2::new(2.0_f32, 0.0, 0.0, 0.5), Vector2::new(7.0, 7.0)).unwrap();
+    /// assert_eq!(a.transform_vector(&Vector2::new(1.0, 2.0)), Vector2::new(2.0, 1.0));
+    /// ```
     #[inline]
     #[must_use]
     pub fn transform_vector(&self, v: &Vector2<S>) -> Vector2<S> {
@@ -128,6 +151,13 @@ impl<S: Real> Affine2<S> {
 
     /// det A, with Kahan's compensated 2×2 determinant (a few ulp however much the products
     /// cancel).
+    ///
+    /// ```
+    /// use obscura_core::Affine2;
+    /// use obscura_core::linalg::{Matrix2, Vector2};
+    /// let a = Affine2::try_new(Matrix2::new(1.0_f64, 2.0, 3.0, 4.0), Vector2::zeros()).unwrap();
+    /// assert_eq!(a.determinant(), -2.0);
+    /// ```
     #[inline]
     #[must_use]
     pub fn determinant(&self) -> S {

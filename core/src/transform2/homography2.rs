@@ -39,6 +39,23 @@ use crate::transform2::{Transform2, cofactor3, dehomogenize};
 ///
 /// Invariant (checked by [`Homography2::try_from_matrix`]): finite entries, unit Frobenius
 /// norm, det > 0, not singular by the equilibrated test of the module docs.
+///
+/// Points map by H, lines by H⁻ᵀ (through the cofactor matrix), so incidence is kept:
+///
+/// ```
+/// use obscura_core::{Homography2, Transform2};
+/// use obscura_core::homog::{Homog2, Line2};
+/// use obscura_core::linalg::Matrix3;
+/// let h = Homography2::try_from_matrix(&Matrix3::new(
+///     1.0_f64, 0.2, 3.0,
+///     -0.1, 0.9, 1.0,
+///     0.01, 0.02, 1.0,
+/// )).unwrap();
+/// let line = Line2::new(1.0, -1.0, 0.5); // x − y + 0.5 = 0 …
+/// let point = Homog2::new(1.0, 1.5, 1.0); // … passes through (1, 1.5)
+/// let (l, p) = (h.apply_line(&line).coords, h.apply_homog(&point).coords);
+/// assert!(l.dot(&p).abs() < 1e-14 * l.norm() * p.norm());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Homography2<S: Real> {
     matrix: Matrix3<S>,
@@ -154,6 +171,11 @@ impl<S: Real> Homography2<S> {
     }
 
     /// h₂₀ = h₂₁ = 0: the map is affine (parallel lines stay parallel), exactly.
+    ///
+    /// ```
+    /// use obscura_core::{Homography2, Translation2};
+    /// assert!(Homography2::from(Translation2::new(1.0_f64, 2.0)).is_affine());
+    /// ```
     #[inline]
     #[must_use]
     pub fn is_affine(&self) -> bool {
@@ -164,6 +186,17 @@ impl<S: Real> Homography2<S> {
     /// if it vanishes entirely in floating point (factors numerically singular against each
     /// other), the zero matrix is kept and [`Transform2::try_compose`] reports
     /// [`Error::Singular`].
+    ///
+    /// ```
+    /// use obscura_core::{Homography2, Transform2};
+    /// use obscura_core::linalg::{Matrix3, Point2};
+    /// let a = Homography2::try_from_matrix(&Matrix3::new(1.0_f64, 0.0, 1.0, 0.0, 2.0, 0.0, 0.1, 0.0, 1.0)).unwrap();
+    /// let b = Homography2::try_from_matrix(&Matrix3::new(0.5_f64, 0.1, 0.0, 0.0, 1.0, -1.0, 0.0, 0.2, 1.0)).unwrap();
+    /// let p = Point2::new(0.3, 0.4);
+    /// let ab = a.compose(&b).try_apply_point(&p).unwrap();
+    /// let a_b = a.try_apply_point(&b.try_apply_point(&p).unwrap()).unwrap();
+    /// assert!((ab - a_b).norm() < 1e-14);
+    /// ```
     #[inline]
     #[must_use]
     pub fn compose(&self, rhs: &Self) -> Self {

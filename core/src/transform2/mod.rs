@@ -50,6 +50,21 @@ use crate::math::Real;
 use crate::transform_class::{Invariants, TransformClass};
 
 /// The contract shared by every 2D transform class.
+///
+/// Generic code works with any class:
+///
+/// ```
+/// use obscura_core::{Homography2, Rigid2, Rotation2, Transform2};
+/// use obscura_core::linalg::{Point2, Vector2};
+/// fn round_trip<T: Transform2<f64>>(t: &T, p: Point2<f64>) -> f64 {
+///     let q = t.try_apply_point(&p).unwrap();
+///     (t.try_inverse().unwrap().try_apply_point(&q).unwrap() - p).norm()
+/// }
+/// let r = Rigid2::new(Rotation2::from_angle(0.3), Vector2::new(1.0, 2.0));
+/// assert!(round_trip(&r, Point2::new(4.0, 5.0)) < 1e-14);
+/// assert!(round_trip(&Homography2::from(r), Point2::new(4.0, 5.0)) < 1e-14);
+/// assert_eq!(<Homography2<f64> as Transform2<f64>>::DOF, 8);
+/// ```
 pub trait Transform2<S: Real>: Copy + core::fmt::Debug + Sized {
     /// The class of the hierarchy this type represents.
     const CLASS: TransformClass;

@@ -56,6 +56,11 @@ impl<S: Real> Rigid2<S> {
     }
 
     /// The identity (R = I, t = 0).
+    ///
+    /// ```
+    /// use obscura_core::Rigid2;
+    /// assert_eq!(Rigid2::<f64>::identity().rotation.angle(), 0.0);
+    /// ```
     #[inline]
     #[must_use]
     pub fn identity() -> Self {
@@ -86,6 +91,16 @@ impl<S: Real> Rigid2<S> {
     }
 
     /// `self ∘ rhs`: (R₁R₂, R₁t₂ + t₁).
+    ///
+    /// ```
+    /// use obscura_core::{Rigid2, Rotation2};
+    /// use obscura_core::linalg::{Point2, Vector2};
+    /// let a = Rigid2::new(Rotation2::from_angle(0.5_f64), Vector2::new(1.0, 0.0));
+    /// let b = Rigid2::new(Rotation2::from_angle(0.25), Vector2::new(0.0, 2.0));
+    /// let p = Point2::new(0.3, -0.7);
+    /// let ab = a.compose(&b).transform_point(&p);
+    /// assert!((ab - a.transform_point(&b.transform_point(&p))).norm() < 1e-15);
+    /// ```
     #[inline]
     #[must_use]
     pub fn compose(&self, rhs: &Self) -> Self {
@@ -103,6 +118,14 @@ impl<S: Real> Rigid2<S> {
     }
 
     /// Rv (free vectors ignore the translation).
+    ///
+    /// ```
+    /// use obscura_core::{Rigid2, Rotation2};
+    /// use obscura_core::linalg::Vector2;
+    /// let t = Rigid2::new(Rotation2::from_angle(core::f64::consts::PI), Vector2::new(9.0, 9.0));
+    /// let v = t.transform_vector(&Vector2::new(1.0, 0.0));
+    /// assert!((v.x + 1.0).abs() < 1e-15 && v.y.abs() < 1e-15);
+    /// ```
     #[inline]
     #[must_use]
     pub fn transform_vector(&self, v: &Vector2<S>) -> Vector2<S> {

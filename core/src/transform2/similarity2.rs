@@ -92,6 +92,12 @@ impl<S: Real> Similarity2<S> {
     }
 
     /// The identity (s = 1, R = I, t = 0).
+    ///
+    /// ```
+    /// use obscura_core::Similarity2;
+    /// let i = Similarity2::<f32>::identity();
+    /// assert_eq!((i.scale(), i.rotation().angle(), i.translation().x), (1.0, 0.0, 0.0));
+    /// ```
     #[inline]
     #[must_use]
     pub fn identity() -> Self {
@@ -121,6 +127,15 @@ impl<S: Real> Similarity2<S> {
 
     /// `self ∘ rhs`: (s₁s₂, R₁R₂, s₁R₁t₂ + t₁). Not re-checked: if s₁s₂ leaves the range where
     /// s and 1/s are finite (|log₂ s| beyond ≈ 127 in f32), use [`Transform2::try_compose`].
+    ///
+    /// ```
+    /// use obscura_core::{Rotation2, Similarity2};
+    /// use obscura_core::linalg::Vector2;
+    /// let a = Similarity2::try_new(2.0_f64, Rotation2::from_angle(0.5), Vector2::new(1.0, 0.0)).unwrap();
+    /// let b = Similarity2::try_new(1.5, Rotation2::from_angle(-0.25), Vector2::new(0.0, 1.0)).unwrap();
+    /// let ab = a.compose(&b);
+    /// assert!((ab.scale() - 3.0).abs() < 1e-15 && (ab.rotation().angle() - 0.25).abs() < 1e-15);
+    /// ```
     #[inline]
     #[must_use]
     pub fn compose(&self, rhs: &Self) -> Self {
@@ -148,6 +163,13 @@ impl<S: Real> Similarity2<S> {
     }
 
     /// sRv.
+    ///
+    /// ```
+    /// use obscura_core::{Rotation2, Similarity2};
+    /// use obscura_core::linalg::Vector2;
+    /// let s = Similarity2::try_new(2.0_f64, Rotation2::identity(), Vector2::new(5.0, 5.0)).unwrap();
+    /// assert_eq!(s.transform_vector(&Vector2::new(1.0, 2.0)), Vector2::new(2.0, 4.0));
+    /// ```
     #[inline]
     #[must_use]
     pub fn transform_vector(&self, v: &Vector2<S>) -> Vector2<S> {

@@ -60,6 +60,11 @@ impl<S: Real> Translation2<S> {
     }
 
     /// The identity translation (t = 0).
+    ///
+    /// ```
+    /// use obscura_core::Translation2;
+    /// assert_eq!(Translation2::<f32>::identity().vector.x, 0.0);
+    /// ```
     #[inline]
     #[must_use]
     pub fn identity() -> Self {
@@ -82,6 +87,12 @@ impl<S: Real> Translation2<S> {
     }
 
     /// t₁ + t₂.
+    ///
+    /// ```
+    /// use obscura_core::Translation2;
+    /// let t = Translation2::new(1.0_f64, 2.0).compose(&Translation2::new(0.5, -1.0));
+    /// assert_eq!((t.vector.x, t.vector.y), (1.5, 1.0));
+    /// ```
     #[inline]
     #[must_use]
     pub fn compose(&self, rhs: &Self) -> Self {
@@ -98,6 +109,13 @@ impl<S: Real> Translation2<S> {
     }
 
     /// Free vectors are unchanged by a translation.
+    ///
+    /// ```
+    /// use obscura_core::Translation2;
+    /// use obscura_core::linalg::Vector2;
+    /// let v = Vector2::new(1.0_f64, 1.0);
+    /// assert_eq!(Translation2::new(5.0, 5.0).transform_vector(&v), v);
+    /// ```
     #[inline]
     #[must_use]
     pub fn transform_vector(&self, v: &Vector2<S>) -> Vector2<S> {
