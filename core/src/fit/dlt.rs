@@ -19,12 +19,12 @@ use crate::error::{Error, Result};
 use crate::fit::HomographyFit;
 use crate::fit::points::{check_pairs, count};
 use crate::fit::residuals;
-use crate::fit::svd::svd_jacobi_rank_deficient;
 use crate::fit::thresholds::{
     COINCIDENT_FACTOR, DLT_MIN_INVERSE_CONDITION, DLT_MIN_NORMALIZED_DET, MINIMAL_COLLINEAR,
     precision_floor,
 };
 use crate::linalg::qr::GivensQr;
+use crate::linalg::svd::svd_jacobi;
 use crate::linalg::{Matrix3, Point2, Vector2, all_finite, normalized_det};
 use crate::math::compensated::{CompensatedSum, diff_of_products};
 use crate::math::{Real, c};
@@ -133,7 +133,7 @@ pub fn homography2<S: Real>(src: &[Point2<S>], dst: &[Point2<S>]) -> Result<Homo
     if !all_finite(qr.r()) {
         return Err(Error::NotFinite);
     }
-    let svd = svd_jacobi_rank_deficient(qr.r());
+    let svd = svd_jacobi(qr.r());
     if !svd.converged {
         return Err(Error::NotConverged);
     }

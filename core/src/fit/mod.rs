@@ -53,7 +53,6 @@ mod dlt;
 mod points;
 mod procrustes;
 mod residuals;
-mod svd;
 pub mod thresholds;
 mod translation;
 

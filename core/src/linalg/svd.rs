@@ -5,9 +5,16 @@
 //! beyond the matrix, and is generic over the crate's [`Real`]. It orthogonalises the columns of
 //! A by plane rotations, A·V = U·Σ; the singular values are the final column norms.
 //!
+//! A pair of columns is rotated only while both are significant: a column whose squared norm is
+//! at most (ε·‖A‖_F)² is zero to working precision (a rank-deficient A, such as the design
+//! matrix of an exactly determined homography, has one), and the rotation it would receive has
+//! an angle of at most ε·σ₁/σ_p, below the inherent perturbation of the null vector. Without this
+//! rule such a column decays to subnormal dust and keeps triggering rotations until the sweep
+//! cap.
+//!
 //! Cost: O(N³) per sweep, typically 6–10 sweeps for N = 9 in f64, fewer in f32.
 
-use crate::linalg::{SMatrix, max_abs};
+use crate::linalg::{SMatrix, max_abs, norm};
 use crate::math::{Real, c};
 
 /// Upper bound on Jacobi sweeps. Quadratic convergence makes ≈ 10 enough in f64 for N ≤ 16;
@@ -57,6 +64,8 @@ pub fn svd_jacobi<S: Real, const N: usize>(a: &SMatrix<S, N, N>) -> Svd<S, N> {
     }
     // Work on A/scale so column norms cannot overflow or underflow.
     let mut u = a.map(|x| x / scale);
+    // ‖A‖_F is invariant under the column rotations; (ε‖A‖_F)² marks a numerically zero column.
+    let negligible = (S::EPSILON * norm(&u)).sq();
     let tol = S::EPSILON * c::<S>(N as f64);
     let mut converged = false;
     for _ in 0..MAX_SWEEPS {
@@ -70,7 +79,11 @@ pub fn svd_jacobi<S: Real, const N: usize>(a: &SMatrix<S, N, N>) -> Svd<S, N> {
                     beta += y * y;
                     gamma += x * y;
                 }
-                if !(gamma.abs() > tol * (alpha * beta).sqrt()) {
+                // √α·√β rather than √(αβ): the product of two small squared norms underflows.
+                let significant = alpha > negligible
+                    && beta > negligible
+                    && gamma.abs() > tol * alpha.sqrt() * beta.sqrt();
+                if !significant {
                     continue;
                 }
                 rotated = true;
@@ -102,7 +115,7 @@ pub fn svd_jacobi<S: Real, const N: usize>(a: &SMatrix<S, N, N>) -> Svd<S, N> {
     // Column norms are the singular values; sort descending with V's columns.
     let mut sigma = [S::ZERO; N];
     for (j, s) in sigma.iter_mut().enumerate() {
-        *s = crate::linalg::norm(&u.column(j).into_owned()) * scale;
+        *s = norm(&u.column(j).into_owned()) * scale;
     }
     // Selection sort: N is small and this keeps V's columns paired.
     for i in 0..N {
