@@ -1,6 +1,6 @@
 //! Aliases for the common scalar instantiations: `…F32` for firmware, `…F64` for hosts.
 
-use crate::homog::{Homog2, Homog3, Line2, Line3, Plane3};
+use crate::homog::{Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 use crate::rotation::{Rotation2, Rotation3, UnitQuaternion};
 use crate::transform2::{Affine2, Homography2, Rigid2, Similarity2, Translation2};
 use crate::transform3::{Affine3, Projective3, Rigid3, Similarity3, Translation3};
@@ -19,6 +19,7 @@ aliases! {
     Homog3 => Homog3F32, Homog3F64;
     Line2 => Line2F32, Line2F64;
     Line3 => Line3F32, Line3F64;
+    ParametricLine3 => ParametricLine3F32, ParametricLine3F64;
     Plane3 => Plane3F32, Plane3F64;
     Rotation2 => Rotation2F32, Rotation2F64;
     Rotation3 => Rotation3F32, Rotation3F64;

@@ -75,9 +75,11 @@ pub mod transform_class;
 
 pub use aliases::*;
 pub use error::{Error, Result};
-pub use homog::{Homog2, Homog3, Line2, Line3, Plane3};
+pub use homog::{Conditioned, Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 pub use math::Real;
 pub use rotation::{Rotation2, Rotation3, UnitQuaternion};
 pub use transform_class::{Invariants, TransformClass};
-pub use transform2::{Affine2, Homography2, Rigid2, Similarity2, Transform2, Translation2};
+pub use transform2::{
+    Affine2, Homography2, Rigid2, Similarity2, Transform2, Translation2, TryNarrow,
+};
 pub use transform3::{Affine3, Projective3, Rigid3, Similarity3, Transform3, Translation3};
