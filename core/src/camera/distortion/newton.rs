@@ -1,0 +1,279 @@
+//! The safeguarded Newton solvers behind every undistortion: a 2-D Newton iteration with
+//! backtracking that never leaves the valid region (OpenCV models), and a 1-D Newton iteration
+//! safeguarded by bisection on a bracket (the fisheye's radial equation).
+//!
+//! Both stop on a *residual* test whose threshold never drops below the rounding floor of the
+//! model evaluation, so the test can be met in f32 as well as in f64 (HARD-CASES DIST-3), and
+//! both decrease their merit function monotonically, so they cannot cycle (DIST-2). A point is
+//! returned only when the test is met; otherwise the caller gets [`Error::NotConverged`] or,
+//! when the iteration was stopped by the boundary of the valid region,
+//! [`Error::OutsideValidRegion`] (DIST-4).
+
+use super::undistort::{UndistortOptions, Undistorted};
+use crate::error::{Error, Result};
+use crate::linalg::Point2;
+use crate::math::{Real, c};
+
+/// Rounding floor of the residual test, in units of ε times the *scale* of the evaluation
+/// (the magnitude Σ|terms| of the model at x plus ‖J‖∞·|x|∞, the change of the model over one
+/// ulp of x). The computed residual at the float nearest the solution is below ≈ 3–5 such
+/// units for the models here (each term carries ≤ ~10 roundings, mostly cancelling), so 8 is
+/// reachable while still ≤ 2e-6 normalised in f32 for |x| ≲ 1.
+pub const ROUNDING_FLOOR_ULPS: f64 = 8.0;
+
+/// Rounding floor of the 1-D (bracketed) solver, in the same units. The bracket guarantees
+/// termination at adjacent floats anyway, so the test can be tighter than in 2-D: 2ε·scale
+/// keeps the fisheye's |θ_d(θ) − θ_d| within 4ε for ordinary coefficients (HARD-CASES FISH-2).
+pub const ROUNDING_FLOOR_1D_ULPS: f64 = 2.0;
+
+/// When no step can reduce the residual any more (the iteration sits on the rounding noise
+/// of the model), the point is accepted if its residual is within this many ε·scale; beyond
+/// that the stall is reported as a failure. 64 covers evaluation errors of coefficient sets
+/// whose terms cancel strongly, and is still 64·ε ≈ 1.4e-14 relative in f64.
+pub const STAGNATION_FLOOR_ULPS: f64 = 64.0;
+
+/// Sufficient-decrease (Armijo) constant of the backtracking line search on ‖F‖∞: a step of
+/// length t along the Newton direction is accepted when it reduces the residual by at least a
+/// fraction 10⁻⁴·t (along the Newton direction the residual falls as (1 − t)·‖F‖ to first
+/// order, so every short enough step qualifies).
+const ARMIJO: f64 = 1.0e-4;
+
+/// Maximum halvings of the Newton step in one line search (t ≥ 2⁻⁴⁰ ≈ 1e-12).
+const MAX_BACKTRACKS: u32 = 40;
+
+/// A forward model value with its Jacobian and the magnitude for the rounding floor.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Evaluation<S> {
+    /// distort(x).
+    pub(crate) value: [S; 2],
+    /// ∂distort/∂x, `jacobian[row][col]`.
+    pub(crate) jacobian: [[S; 2]; 2],
+    /// max over components of Σ|terms| of the evaluation (bounds its rounding error / ε).
+    pub(crate) magnitude: S,
+}
+
+/// A distortion map as the 2-D solver sees it.
+pub(crate) trait ForwardModel<S: Real> {
+    /// Whether x is inside the (open) valid region.
+    fn contains(&self, x: [S; 2]) -> bool;
+    /// The model at a point inside the valid region.
+    fn evaluate(&self, x: [S; 2]) -> Evaluation<S>;
+}
+
+#[inline]
+fn max_abs2<S: Real>(v: [S; 2]) -> S {
+    v[0].abs().max(v[1].abs())
+}
+
+/// ε·scale of an evaluation at x (see [`ROUNDING_FLOOR_ULPS`]).
+#[inline]
+fn rounding_scale<S: Real>(e: &Evaluation<S>, x: [S; 2]) -> S {
+    let [[a, b], [cc, d]] = e.jacobian;
+    let jnorm = (a.abs() + b.abs()).max(cc.abs() + d.abs());
+    S::EPSILON * (e.magnitude + jnorm * max_abs2(x))
+}
+
+/// Solves distort(x) = `target` for x by Newton's method from `start` (inside the region),
+/// with a backtracking line search that keeps every iterate inside the valid region and
+/// decreases ‖distort(x) − target‖∞ monotonically.
+///
+/// # Errors
+/// [`Error::OutsideValidRegion`] when the iteration stalls against the region boundary or
+/// stops there at the cap (no preimage inside the region), [`Error::NotConverged`] otherwise
+/// when the residual test is not met within `options.max_iterations` steps.
+pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
+    model: &M,
+    target: [S; 2],
+    start: [S; 2],
+    options: &UndistortOptions<S>,
+) -> Result<Undistorted<S>> {
+    if !model.contains(start) {
+        return Err(Error::OutsideValidRegion);
+    }
+    let tolerance = options.sanitized_tolerance();
+    let floor = c::<S>(ROUNDING_FLOOR_ULPS);
+    let stagnation = c::<S>(STAGNATION_FLOOR_ULPS);
+    let armijo = c::<S>(ARMIJO);
+
+    let mut x = start;
+    let mut e = model.evaluate(x);
+    let mut f = [e.value[0] - target[0], e.value[1] - target[1]];
+    let mut residual = max_abs2(f);
+    let mut boundary_limited = false;
+    let mut iterations = 0;
+    loop {
+        let scale = rounding_scale(&e, x);
+        if residual <= tolerance.max(floor * scale) {
+            return Ok(done(x, iterations, residual));
+        }
+        if !residual.is_finite() {
+            return Err(Error::NotFinite);
+        }
+        if iterations >= options.max_iterations {
+            break;
+        }
+        iterations += 1;
+        // Newton step s = −J⁻¹F by Cramer's rule. Inside the region det J > 0 (the region is
+        // built that way); a non-positive or non-finite value means the iterate reached the
+        // numerical edge of the region.
+        let [[a, b], [cc, d]] = e.jacobian;
+        let det = a * d - b * cc;
+        if !(det > S::ZERO) || !det.is_finite() {
+            return Err(Error::OutsideValidRegion);
+        }
+        let step = [-(d * f[0] - b * f[1]) / det, -(a * f[1] - cc * f[0]) / det];
+        if !(step[0].is_finite() && step[1].is_finite()) {
+            return Err(Error::OutsideValidRegion);
+        }
+        // Backtracking: halve until the trial point is inside and reduces the residual enough.
+        let mut t = S::ONE;
+        let mut accepted = None;
+        boundary_limited = false;
+        for _ in 0..MAX_BACKTRACKS {
+            let trial = [x[0] + t * step[0], x[1] + t * step[1]];
+            if model.contains(trial) {
+                let et = model.evaluate(trial);
+                let ft = [et.value[0] - target[0], et.value[1] - target[1]];
+                let rt = max_abs2(ft);
+                if rt <= (S::ONE - armijo * t) * residual {
+                    accepted = Some((trial, et, ft, rt));
+                    break;
+                }
+            } else {
+                boundary_limited = true;
+            }
+            t *= S::HALF;
+        }
+        match accepted {
+            Some((xt, et, ft, rt)) => {
+                x = xt;
+                e = et;
+                f = ft;
+                residual = rt;
+            }
+            None => {
+                // No step reduces the residual: either the iterate sits on the rounding noise
+                // of the model (accept if the residual is small), or it is pressed against the
+                // region boundary (no preimage inside), or the problem is beyond the solver.
+                if residual <= tolerance.max(stagnation * scale) {
+                    return Ok(done(x, iterations, residual));
+                }
+                return Err(if boundary_limited {
+                    Error::OutsideValidRegion
+                } else {
+                    Error::NotConverged
+                });
+            }
+        }
+    }
+    Err(if boundary_limited {
+        Error::OutsideValidRegion
+    } else {
+        Error::NotConverged
+    })
+}
+
+#[inline]
+fn done<S: Real>(x: [S; 2], iterations: u32, residual: S) -> Undistorted<S> {
+    Undistorted {
+        point: Point2::new(x[0], x[1]),
+        iterations,
+        residual,
+    }
+}
+
+/// A scalar model value with its derivative and the magnitude for the rounding floor.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Evaluation1<S> {
+    /// f(θ).
+    pub(crate) value: S,
+    /// f′(θ).
+    pub(crate) derivative: S,
+    /// Σ|terms| of the evaluation of f.
+    pub(crate) magnitude: S,
+}
+
+/// A converged root of the 1-D solver.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Root1<S> {
+    pub(crate) x: S,
+    pub(crate) iterations: u32,
+    pub(crate) residual: S,
+}
+
+/// Solves f(θ) = `target` for θ in the bracket [lo, hi] on which f is increasing with
+/// f(lo) ≤ target ≤ f(hi): Newton steps from `start`, replaced by bisection whenever a step
+/// would leave the current bracket, so the iterate can never leave [lo, hi] (never the root on
+/// the far side of a fold, HARD-CASES FISH-2) and the bracket shrinks every step.
+///
+/// # Errors
+/// [`Error::NotConverged`] if the residual test is not met within the cap.
+pub(crate) fn bracketed_newton_1d<S: Real>(
+    f: impl Fn(S) -> Evaluation1<S>,
+    target: S,
+    lo: S,
+    hi: S,
+    start: S,
+    options: &UndistortOptions<S>,
+) -> Result<Root1<S>> {
+    let tolerance = options.sanitized_tolerance();
+    let floor = c::<S>(ROUNDING_FLOOR_1D_ULPS);
+    let stagnation = c::<S>(STAGNATION_FLOOR_ULPS);
+    let (mut lo, mut hi) = (lo, hi);
+    let mut x = if start >= lo && start < hi {
+        start
+    } else {
+        S::HALF * (lo + hi)
+    };
+    let mut best = Root1 {
+        x,
+        iterations: 0,
+        residual: S::INFINITY,
+    };
+    let mut iterations = 0;
+    loop {
+        let e = f(x);
+        let r = e.value - target;
+        let ar = r.abs();
+        if !(ar >= best.residual) {
+            best = Root1 {
+                x,
+                iterations,
+                residual: ar,
+            };
+        }
+        let scale = S::EPSILON * (e.magnitude + e.derivative.abs() * x.abs());
+        if ar <= tolerance.max(floor * scale) {
+            return Ok(Root1 {
+                x,
+                iterations,
+                residual: ar,
+            });
+        }
+        if iterations >= options.max_iterations {
+            return Err(Error::NotConverged);
+        }
+        iterations += 1;
+        if r < S::ZERO {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let newton = x - r / e.derivative;
+        let next = if newton > lo && newton < hi {
+            newton
+        } else {
+            S::HALF * (lo + hi)
+        };
+        if !(next > lo && next < hi) {
+            // The bracket holds adjacent floats: the best of them is as close as the
+            // precision allows.
+            return if best.residual <= tolerance.max(stagnation * scale) {
+                Ok(Root1 { iterations, ..best })
+            } else {
+                Err(Error::NotConverged)
+            };
+        }
+        x = next;
+    }
+}
