@@ -81,6 +81,13 @@ impl<S: Real> AnyDistortion<S> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a wrong count and as the model's own constructor.
+    ///
+    /// ```
+    /// use obscura_core::camera::distortion::{AnyDistortion, LensModel};
+    /// let d = AnyDistortion::try_new(LensModel::KannalaBrandt4, &[0.1_f32, 0.0, 0.0, 0.0]).unwrap();
+    /// assert_eq!(d.model().name(), "kannala_brandt4");
+    /// assert!(AnyDistortion::<f32>::try_new(LensModel::Pinhole, &[]).is_ok());
+    /// ```
     pub fn try_new(model: LensModel, coefficients: &[S]) -> Result<Self> {
         if coefficients.len() != model.n_distortion() {
             return Err(Error::InvalidParameter);

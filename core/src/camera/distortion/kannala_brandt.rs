@@ -262,6 +262,10 @@ impl<S: Real> KannalaBrandt4<S> {
     /// ```
     pub fn project_ray(&self, ray: &Vector3<S>) -> Result<Point2<S>> {
         let g = self.ray_geometry(ray)?;
+        if g.rho == S::ZERO {
+            // On the axis (Z > 0): exactly the centre, even when 1/Z overflows.
+            return Ok(Point2::new(S::ZERO, S::ZERO));
+        }
         let s = self.poly(g.theta * g.theta) * g.theta_over_rho;
         let p = Point2::new(s * ray.x, s * ray.y);
         if !(p.x.is_finite() && p.y.is_finite()) {

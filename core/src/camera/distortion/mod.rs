@@ -50,38 +50,47 @@
 //!   where the bound is not decisive, when the iteration stalls against the boundary (DIST-4).
 //! - Kannala-Brandt: Newton on θ_d(θ) = r_d safeguarded by bisection on [0, θ_max].
 //!
-//! A result is returned only when the forward residual is ≤ max(`tolerance`, 8ε·s), where s
-//! is the scale of the model's terms at the solution ([`ROUNDING_FLOOR_ULPS`]): the
-//! threshold can always be met in the scalar type (DIST-3's f32 trap). Otherwise the call
-//! returns [`Error::NotConverged`](crate::Error::NotConverged) after
-//! [`UndistortOptions::max_iterations`] steps. Ordinary lenses converge in 3–6 steps.
+//! The iteration stops when the forward residual ‖F‖∞ is ≤ the caller's `tolerance` or at
+//! the resolution of the scalar type: a residual ≤ 2ε·s, where s is the scale of the model's
+//! terms at the iterate ([`ROUNDING_FLOOR_ULPS`]), or a Newton correction below 4 ulps of the
+//! iterate, which is then applied ([`STEP_FLOOR_ULPS`]), or — when rounding noise keeps any
+//! step from reducing the residual — a residual ≤ 64ε·s ([`STAGNATION_FLOOR_ULPS`]). These
+//! tests scale with ε, so they are met in f32 as in f64 (DIST-3's f32 trap), and they make the
+//! result as accurate as the precision allows rather than as loose as a threshold. Otherwise
+//! the call fails with [`Error::NotConverged`](crate::Error::NotConverged) after
+//! [`UndistortOptions::max_iterations`] steps. Ordinary lenses converge in 3–5 steps, points
+//! next to a fold or a pole in up to ≈ 15.
 //!
 //! ## f32 error budget
 //!
-//! Measured by `core/tests/distortion_f32_budget.rs` (run with `--nocapture` to print the
-//! table) against the same computation in f64, over every pixel centre of a 4-px grid on the
-//! whole image, for the two cameras of the issue and three lenses: *typical*
-//! (k1 = −0.28, k2 = 0.07, p1 = 5e-4, p2 = −3e-4), *strong* OpenCV5 barrel
-//! (k1 = −0.42, k2 = 0.18, k3 = −0.03, p1 = 1e-3, p2 = −8e-4) and a *rational wide-angle*
-//! OpenCV8. Errors are in pixels (normalised error × f); "distort" starts from the f32
-//! rounding of the exact undistorted point, "undistort" from the f32 rounding of the pixel's
-//! normalised coordinates.
+//! Measured by `core/tests/distortion_f32_budget.rs` (`--nocapture` prints the table) against
+//! the same computation in f64 with the same coefficient values, on a 161×121 grid of pixels
+//! covering the whole image, for the two cameras of the issue and four lenses: *typical*
+//! OpenCV4 (k1 = −0.28, k2 = 0.07, p1 = 5e-4, p2 = −3e-4), *strong* OpenCV5 barrel
+//! (k1 = −0.42, k2 = 0.18, p1 = 1e-3, p2 = −8e-4, k3 = −0.03), a *rational* wide-angle OpenCV8
+//! (k = 1.2, 0.3, 1e-4, −2e-4, 0.005, 1.6, 0.6, 0.02; the VGA corner is 66° off-axis) and a
+//! fisheye (k = 0.05, −0.01, 0.002, −3e-4). Errors are in pixels of an ideal pinhole image
+//! (f·|Δx|), starting from the f32 rounding of the exact input, so they include its
+//! quantisation.
 //!
-//! | camera              | lens     | distort, max px | undistort, max px |
-//! |---------------------|----------|-----------------|-------------------|
-//! | 640×480, f = 500    | typical  | 1.2e-4          | 1.5e-4            |
-//! | 640×480, f = 500    | strong   | 1.2e-4          | 2.2e-4            |
-//! | 640×480, f = 500    | rational | 1.9e-4          | 2.7e-4            |
-//! | 4000×3000, f = 3000 | typical  | 9.6e-4          | 1.0e-3            |
-//! | 4000×3000, f = 3000 | strong   | 9.9e-4          | 1.5e-3            |
-//! | 4000×3000, f = 3000 | rational | 1.2e-3          | 1.7e-3            |
+//! | camera              | lens     | distort, max (rms) px | undistort, max (rms) px |
+//! |---------------------|----------|-----------------------|-------------------------|
+//! | 640×480, f = 500    | typical  | 6.1e-5 (1.2e-5)       | 2.1e-4 (3.7e-5)         |
+//! | 640×480, f = 500    | strong   | 6.4e-5 (1.3e-5)       | 1.8e-4 (3.3e-5)         |
+//! | 640×480, f = 500    | rational | 7.9e-5 (1.6e-5)       | 2.8e-4 (5.4e-5)         |
+//! | 640×480, f = 500    | fisheye  | 6.4e-5 (1.4e-5)       | 1.1e-4 (2.7e-5)         |
+//! | 4000×3000, f = 3000 | typical  | 3.6e-4 (7.7e-5)       | 1.2e-3 (2.3e-4)         |
+//! | 4000×3000, f = 3000 | strong   | 3.4e-4 (7.9e-5)       | 1.0e-3 (2.1e-4)         |
+//! | 4000×3000, f = 3000 | rational | 5.6e-4 (1.0e-4)       | 1.7e-3 (3.2e-4)         |
+//! | 4000×3000, f = 3000 | fisheye  | 4.0e-4 (9.1e-5)       | 6.6e-4 (1.7e-4)         |
 //!
-//! The error is a few ulp of the normalised coordinate (ε = 1.2e-7, |x| ≲ 1) times f, so it
-//! grows linearly with the focal length: ≈ 2e-4 px for a VGA camera and ≈ 2e-3 px for a 12 MP
-//! one, far below detection noise (≈ 0.05 px). The test asserts 8·ε·f·(1 + |x|) per pixel.
-//! Applications that need better in f32 should work with image coordinates relative to the
-//! principal point (they are; normalised coordinates are already centred) and avoid chaining
-//! many conversions.
+//! Every pixel stays within 2ε·f·(1 + |x|)² (|x| the normalised radius), and the test asserts
+//! 4ε·f·(1 + |x|)²: the error is a few ulp of the normalised coordinates times the focal
+//! length, so it grows linearly with f — ≈ 3e-4 px for a VGA camera, ≈ 2e-3 px for a 12 MP
+//! one, far below detection noise (≈ 0.05 px). Undistortion loses a factor ≈ 3 more than
+//! distortion through 1/σ_min(J) (the barrel compresses the edge). For better than that in
+//! f32, keep the principal point in the image coordinates small (they are: normalised
+//! coordinates are centred) and avoid chaining conversions.
 
 mod any;
 mod jacobians;
@@ -99,7 +108,7 @@ pub use any::AnyDistortion;
 pub use jacobians::DistortionJacobians;
 pub use kannala_brandt::{KannalaBrandt4, RayJacobians};
 pub use model::{LensModel, MAX_DISTORTION_COEFFICIENTS, N_CORE_INTRINSICS};
-pub use newton::{ROUNDING_FLOOR_1D_ULPS, ROUNDING_FLOOR_ULPS, STAGNATION_FLOOR_ULPS};
+pub use newton::{ROUNDING_FLOOR_ULPS, STAGNATION_FLOOR_ULPS, STEP_FLOOR_ULPS};
 pub use none::NoDistortion;
 pub use opencv::{OpenCv4, OpenCv5, OpenCv8, OpenCv12, OpenCvDistortion};
 pub use opencv_region::MAX_RADIUS;
@@ -140,6 +149,15 @@ pub trait Distortion<S: Real, const N: usize> {
     }
 
     /// Whether `point` (undistorted, normalised) is finite and inside the valid region.
+    ///
+    /// ```
+    /// use obscura_core::camera::distortion::{Distortion, OpenCv4};
+    /// use obscura_core::linalg::Point2;
+    /// // p1 = 0.3 folds the map at y = −1/(6 p1) (HARD-CASES DIST-5).
+    /// let d = OpenCv4::try_new([0.0_f64, 0.0, 0.3, 0.0]).unwrap();
+    /// assert!(d.is_valid(&Point2::new(0.0, -0.4)));
+    /// assert!(!d.is_valid(&Point2::new(0.0, -0.6)));
+    /// ```
     fn is_valid(&self, point: &Point2<S>) -> bool;
 
     /// The distorted normalised point of the undistorted normalised point `point`.

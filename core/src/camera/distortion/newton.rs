@@ -16,15 +16,19 @@ use crate::math::{Real, c};
 
 /// Rounding floor of the residual test, in units of ε times the *scale* of the evaluation
 /// (the magnitude Σ|terms| of the model at x plus ‖J‖∞·|x|∞, the change of the model over one
-/// ulp of x). The computed residual at the float nearest the solution is below ≈ 3–5 such
-/// units for the models here (each term carries ≤ ~10 roundings, mostly cancelling), so 8 is
-/// reachable while still ≤ 2e-6 normalised in f32 for |x| ≲ 1.
-pub const ROUNDING_FLOOR_ULPS: f64 = 8.0;
+/// ulp of x). A computed residual this small is at the resolution of the scalar type: no
+/// further step can be trusted to improve it. Evaluations carry a few such units of rounding
+/// noise, so the test is often *not* met exactly at the solution; the step test
+/// ([`STEP_FLOOR_ULPS`]) and the stagnation test then end the iteration.
+pub const ROUNDING_FLOOR_ULPS: f64 = 2.0;
 
-/// Rounding floor of the 1-D (bracketed) solver, in the same units. The bracket guarantees
-/// termination at adjacent floats anyway, so the test can be tighter than in 2-D: 2ε·scale
-/// keeps the fisheye's |θ_d(θ) − θ_d| within 4ε for ordinary coefficients (HARD-CASES FISH-2).
-pub const ROUNDING_FLOOR_1D_ULPS: f64 = 2.0;
+/// Step test: once a Newton correction is below this many ulps of the iterate
+/// (|s|∞ ≤ 4ε·|x|∞), the corrected point is as accurate as the precision resolves and the
+/// iteration stops after taking that step (if it does not increase the residual). With
+/// quadratic convergence this costs at most one step more than an ideal residual test, and it
+/// is what makes the f32 result accurate to ≈ 1 ulp instead of to the tolerance of a looser
+/// residual test (see the f32 error budget in the module docs).
+pub const STEP_FLOOR_ULPS: f64 = 4.0;
 
 /// When no step can reduce the residual any more (the iteration sits on the rounding noise
 /// of the model), the point is accepted if its residual is within this many ε·scale; beyond
@@ -92,6 +96,7 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
     }
     let tolerance = options.sanitized_tolerance();
     let floor = c::<S>(ROUNDING_FLOOR_ULPS);
+    let step_floor = c::<S>(STEP_FLOOR_ULPS) * S::EPSILON;
     let stagnation = c::<S>(STAGNATION_FLOOR_ULPS);
     let armijo = c::<S>(ARMIJO);
 
@@ -125,7 +130,11 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
         if !(step[0].is_finite() && step[1].is_finite()) {
             return Err(Error::OutsideValidRegion);
         }
+        let small_step = max_abs2(step) <= step_floor * max_abs2(x);
+        let in_noise = residual <= stagnation * scale;
         // Backtracking: halve until the trial point is inside and reduces the residual enough.
+        // In the noise regime (a step at the resolution of x, or a residual already at the
+        // stagnation floor) only the full step is tried: halving it cannot beat the noise.
         let mut t = S::ONE;
         let mut accepted = None;
         boundary_limited = false;
@@ -139,6 +148,9 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
                     accepted = Some((trial, et, ft, rt));
                     break;
                 }
+                if small_step || in_noise {
+                    break;
+                }
             } else {
                 boundary_limited = true;
             }
@@ -150,19 +162,23 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
                 e = et;
                 f = ft;
                 residual = rt;
+                if small_step {
+                    // Converged to the resolution of x.
+                    return Ok(done(x, iterations, residual));
+                }
             }
             None => {
-                // No step reduces the residual: either the iterate sits on the rounding noise
-                // of the model (accept if the residual is small), or it is pressed against the
-                // region boundary (no preimage inside), or the problem is beyond the solver.
+                // No step reduces the residual: the iterate is pressed against the region
+                // boundary (the preimage, if any, lies outside), or it sits on the rounding
+                // noise of the model (accept if the residual is that small), or the problem is
+                // beyond the solver.
+                if boundary_limited {
+                    return Err(Error::OutsideValidRegion);
+                }
                 if residual <= tolerance.max(stagnation * scale) {
                     return Ok(done(x, iterations, residual));
                 }
-                return Err(if boundary_limited {
-                    Error::OutsideValidRegion
-                } else {
-                    Error::NotConverged
-                });
+                return Err(Error::NotConverged);
             }
         }
     }
@@ -217,7 +233,8 @@ pub(crate) fn bracketed_newton_1d<S: Real>(
     options: &UndistortOptions<S>,
 ) -> Result<Root1<S>> {
     let tolerance = options.sanitized_tolerance();
-    let floor = c::<S>(ROUNDING_FLOOR_1D_ULPS);
+    let floor = c::<S>(ROUNDING_FLOOR_ULPS);
+    let step_floor = c::<S>(STEP_FLOOR_ULPS) * S::EPSILON;
     let stagnation = c::<S>(STAGNATION_FLOOR_ULPS);
     let (mut lo, mut hi) = (lo, hi);
     let mut x = if start >= lo && start < hi {
@@ -260,6 +277,20 @@ pub(crate) fn bracketed_newton_1d<S: Real>(
             hi = x;
         }
         let newton = x - r / e.derivative;
+        if newton > lo && newton < hi && (newton - x).abs() <= step_floor * x.abs() {
+            // A correction at the resolution of θ: take it if it helps, and stop.
+            let rn = (f(newton).value - target).abs();
+            let (x, ar) = if rn <= ar { (newton, rn) } else { (x, ar) };
+            return if ar <= tolerance.max(stagnation * scale) {
+                Ok(Root1 {
+                    x,
+                    iterations,
+                    residual: ar,
+                })
+            } else {
+                Err(Error::NotConverged)
+            };
+        }
         let next = if newton > lo && newton < hi {
             newton
         } else {

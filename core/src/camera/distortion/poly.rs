@@ -233,8 +233,8 @@ mod tests {
 
     #[test]
     fn roots_of_a_product_of_linear_factors() {
-        // (x − 0.5)(x − 2)(x − 3)(x + 1) = x⁴ − 4.5x³ + 3.5x² + 5.5x − 3
-        let p = Poly::new([-3.0_f64, 5.5, 3.5, -4.5, 1.0]);
+        // (x − 0.5)(x − 2)(x − 3)(x + 1) = x⁴ − 4.5x³ + 3x² + 5.5x − 3
+        let p = Poly::new([-3.0_f64, 5.5, 3.0, -4.5, 1.0]);
         let r = real_roots(&p, 0.0, 10.0);
         let v: [f64; 3] = [0.5, 2.0, 3.0];
         assert_eq!(r.iter().count(), 3);

@@ -7,21 +7,21 @@ use crate::math::Real;
 
 /// Default iteration cap of the undistortion solvers.
 ///
-/// Newton converges quadratically: ordinary lenses need 3–6 steps in f64 and f32 (DIST-3),
-/// points within a few per cent of a fold (where the derivative of the radial map vanishes)
-/// converge only linearly at first and need up to ≈ 20. 32 leaves a margin and still bounds
-/// the cost of a point that has no preimage (≈ 32 evaluations of the model and its Jacobian).
+/// Newton converges quadratically: ordinary lenses need 3–5 steps in f64 and f32 (DIST-3),
+/// points close to a fold or a pole (where the map is nearly singular or very steep) converge
+/// only linearly at first and need up to ≈ 15 (measured over the example sets of
+/// `core/tests/distortion_suite.rs`). 32 leaves a margin and still bounds the cost of a point
+/// that has no preimage (≈ 32 evaluations of the model and its Jacobian).
 pub const DEFAULT_MAX_ITERATIONS: u32 = 32;
 
 /// Options of an undistortion call: an iteration cap and a residual tolerance.
 ///
 /// The tolerance is on the forward residual ‖distort(x) − x_d‖∞ in normalised image units
-/// (pixels divided by the focal length; [`UndistortOptions::from_pixels`] converts). A
-/// tolerance below what the scalar type can resolve is raised to the model's *rounding floor*,
-/// ≈ 8ε times the magnitude of the terms of the model at the solution (see the module docs of
-/// [`crate::camera::distortion`]): a fixed threshold such as 1e-12 can never be met in f32,
-/// and the solver would always report [`Error::NotConverged`] (HARD-CASES DIST-3). The default
-/// tolerance is 0, i.e. "as accurate as the precision allows".
+/// (pixels divided by the focal length; [`UndistortOptions::from_pixels`] converts). The
+/// iteration also stops, successfully, at the resolution of the scalar type (see the module
+/// docs of [`crate::camera::distortion`]): a tolerance below it cannot be met, and a fixed
+/// threshold such as 1e-12 can never be met in f32 (HARD-CASES DIST-3), so the solver does not
+/// insist. The default tolerance is 0, i.e. "as accurate as the precision allows".
 ///
 /// ```
 /// use obscura_core::camera::distortion::UndistortOptions;
