@@ -74,6 +74,10 @@ pub mod transform3;
 pub mod transform_class;
 
 pub use aliases::*;
+pub use camera::distortion::{
+    AnyDistortion, Distortion, KannalaBrandt4, LensModel, NoDistortion, OpenCv4, OpenCv5, OpenCv8,
+    OpenCv12, OpenCvDistortion, UndistortOptions,
+};
 pub use error::{Error, Result};
 pub use homog::{Conditioned, Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 pub use math::Real;
