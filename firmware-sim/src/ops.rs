@@ -7,7 +7,10 @@ use crate::cost::{Meter, report};
 use core::fmt::Write;
 use obscura_core::linalg::{Matrix3, Point2, Vector2, try_inverse};
 use obscura_core::math::c;
-use obscura_core::{Homography2, Line2, Real, Rigid2, Rotation2, Transform2, fit};
+use obscura_core::{
+    Distortion, Homography2, KannalaBrandt4, Line2, OpenCv4, OpenCv5, OpenCv8, OpenCv12, Real,
+    Rigid2, Rotation2, Transform2, UndistortOptions, fit,
+};
 
 /// Scalar inputs in [0.1, 3): arguments for the elementary functions.
 pub const SCALARS: [f64; 8] = [0.1, 0.37, 0.5, 0.93, 1.2, 1.7, 2.4, 2.9];
@@ -70,6 +73,68 @@ pub fn measure_all<S: Real, W: Write>(out: &mut W, meter: &Meter) {
         meter.instructions(&ms, |m| try_inverse(&m)),
     );
     geometry_2d::<S, W>(out, meter);
+    distortion::<S, W>(out, meter);
+}
+
+/// Normalised image points inside a 640×480 image at f ≈ 500 px (|x| ≤ 0.6, |y| ≤ 0.45).
+fn normalized_points<S: Real>() -> [Point2<S>; 4] {
+    [
+        Point2::new(c(0.05), c(-0.02)),
+        Point2::new(c(0.31), c(0.22)),
+        Point2::new(c(-0.52), c(0.17)),
+        Point2::new(c(0.44), c(-0.4)),
+    ]
+}
+
+/// Distort and undistort one normalised point with the model `d`, reporting both costs.
+fn distortion_model<S: Real, W: Write, const N: usize>(
+    out: &mut W,
+    meter: &Meter,
+    name: &str,
+    d: &impl Distortion<S, N>,
+) {
+    let pts = normalized_points::<S>();
+    let distorted = pts.map(|p| d.distort(&p).unwrap_or(p));
+    let opts = UndistortOptions::default();
+    let mut op = heapless::String::<48>::new();
+    let _ = write!(op, "{name}_distort");
+    report(
+        out,
+        &op,
+        S::NAME,
+        meter.instructions(&pts, |p| d.distort(&p)),
+    );
+    op.clear();
+    let _ = write!(op, "{name}_undistort");
+    report(
+        out,
+        &op,
+        S::NAME,
+        meter.instructions(&distorted, |p| d.undistort(&p, &opts)),
+    );
+}
+
+/// The typical lens of HARD-CASES DIST-3 (k1 = −0.28, k2 = 0.07, p1 = 5e-4, p2 = −3e-4), with
+/// small higher-order terms for the longer models.
+fn distortion<S: Real, W: Write>(out: &mut W, meter: &Meter) {
+    let k = [
+        -0.28, 0.07, 5e-4, -3e-4, -0.01, 0.02, -0.004, 0.001, 1e-4, -2e-4, 5e-5, 1e-5,
+    ];
+    if let Ok(d) = OpenCv4::<S>::try_new([c(k[0]), c(k[1]), c(k[2]), c(k[3])]) {
+        distortion_model(out, meter, "opencv4", &d);
+    }
+    if let Ok(d) = OpenCv5::<S>::try_new([c(k[0]), c(k[1]), c(k[2]), c(k[3]), c(k[4])]) {
+        distortion_model(out, meter, "opencv5", &d);
+    }
+    if let Ok(d) = OpenCv8::<S>::try_new(core::array::from_fn(|i| c(k[i]))) {
+        distortion_model(out, meter, "opencv8", &d);
+    }
+    if let Ok(d) = OpenCv12::<S>::try_new(core::array::from_fn(|i| c(k[i]))) {
+        distortion_model(out, meter, "opencv12", &d);
+    }
+    if let Ok(d) = KannalaBrandt4::<S>::try_new([c(-0.02), c(0.003), c(-0.001), c(2e-4)]) {
+        distortion_model(out, meter, "kb4", &d);
+    }
 }
 
 /// A 9×6 board of 30 mm squares seen through a mild homography: the fixed-size DLT's input.
