@@ -1,5 +1,7 @@
 //! Aliases for the common scalar instantiations: `…F32` for firmware, `…F64` for hosts.
 
+use crate::camera::pinhole::Pinhole;
+use crate::camera::thin_lens::ThinLens;
 use crate::homog::{Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 use crate::rotation::{Rotation2, Rotation3, UnitQuaternion};
 use crate::transform2::{Affine2, Homography2, Rigid2, Similarity2, Translation2};
@@ -34,4 +36,6 @@ aliases! {
     Similarity3 => Similarity3F32, Similarity3F64;
     Affine3 => Affine3F32, Affine3F64;
     Projective3 => Projective3F32, Projective3F64;
+    Pinhole => PinholeF32, PinholeF64;
+    ThinLens => ThinLensF32, ThinLensF64;
 }

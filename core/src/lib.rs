@@ -78,6 +78,9 @@ pub use camera::distortion::{
     AnyDistortion, Distortion, KannalaBrandt4, LensModel, NoDistortion, OpenCv4, OpenCv5, OpenCv8,
     OpenCv12, OpenCvDistortion, UndistortOptions,
 };
+pub use camera::fov::{FieldOfView, focal_from_fov, fov_from_focal};
+pub use camera::pinhole::Pinhole;
+pub use camera::thin_lens::{DepthOfField, FarLimit, ThinLens};
 pub use error::{Error, Result};
 pub use homog::{Conditioned, Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 pub use math::Real;

@@ -80,16 +80,28 @@ fn round_trip<S: Real, N: Sample<S>, W: Transform2<S> + From<N> + TryNarrow<S, N
 }
 
 /// A generic member of W (the sampled draw, which has no special structure) is not in N.
-fn rejects<S: Real, N, W: Sample<S> + TryNarrow<S, N>>(u: &[f64; 8]) -> Result<(), TestCaseError> {
-    // Draws whose dropped part happens to be tiny would be members: require a margin.
+fn rejects<S: Real, N: Transform2<S>, W: Sample<S> + TryNarrow<S, N>>(
+    u: &[f64; 8],
+) -> Result<(), TestCaseError> {
+    // A draw whose dropped part happens to be tiny is a member of N: require a margin, measured
+    // as the distance of W's matrix (scaled to m₂₂ = 1) from the class N specifically.
     let w = W::sample(u);
     let m = W::sample_matrix(u);
+    prop_assume!(m[(2, 2)].abs() > 0.1);
+    let m = m / m[(2, 2)];
     let a = Matrix2::new(m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
-    let far = (m[(2, 0)].abs() + m[(2, 1)].abs() > 1e-3)
-        || ((a[(0, 0)] - a[(1, 1)]).abs() + (a[(0, 1)] + a[(1, 0)]).abs() > 1e-2)
-        || (a.determinant().abs().sqrt() - 1.0).abs() > 1e-2
-        || (a - Matrix2::identity()).abs().max() > 1e-2;
-    prop_assume!(far);
+    let perspective = m[(2, 0)].abs() + m[(2, 1)].abs();
+    let non_conformal = (a[(0, 0)] - a[(1, 1)]).abs() + (a[(0, 1)] + a[(1, 0)]).abs();
+    let non_unit_scale = (a.determinant().abs().sqrt() - 1.0).abs();
+    let non_identity = (a - Matrix2::identity()).abs().max();
+    let distance = match N::CLASS {
+        TransformClass::Affine => perspective,
+        TransformClass::Similarity => perspective + non_conformal,
+        TransformClass::Rigid => perspective + non_conformal + non_unit_scale,
+        TransformClass::Translation => perspective + non_identity,
+        TransformClass::Projective => 0.0,
+    };
+    prop_assume!(distance > 1e-2);
     let narrowed: Result<N, Error> = w.try_narrow(s(1e-4));
     prop_assert!(narrowed.is_err());
     Ok(())
