@@ -79,6 +79,7 @@ pub use camera::distortion::{
     OpenCv12, OpenCvDistortion, UndistortOptions,
 };
 pub use camera::fov::{FieldOfView, focal_from_fov, fov_from_focal};
+pub use camera::model::{Camera, ProjectionJacobians};
 pub use camera::pinhole::Pinhole;
 pub use camera::thin_lens::{DepthOfField, FarLimit, ThinLens};
 pub use error::{Error, Result};

@@ -1,6 +1,8 @@
-//! Image formation: the pinhole camera, field of view, the thin lens, and lens distortion.
+//! Image formation: the pinhole camera, field of view, the thin lens, lens distortion, and
+//! [`model::Camera`] which chains intrinsics and distortion with their Jacobians.
 
 pub mod distortion;
 pub mod fov;
+pub mod model;
 pub mod pinhole;
 pub mod thin_lens;
