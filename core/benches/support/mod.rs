@@ -33,7 +33,11 @@ impl ErrorStats {
             sum2 += e * e;
             count += 1;
         }
-        let rms = if count > 0 { (sum2 / count as f64).sqrt() } else { 0.0 };
+        let rms = if count > 0 {
+            (sum2 / count as f64).sqrt()
+        } else {
+            0.0
+        };
         Self { max, rms, count }
     }
 }
@@ -44,7 +48,10 @@ pub struct Row {
     pub group: String,
     pub op: String,
     pub variant: String,
+    /// Median over criterion's samples of the mean time per call.
     pub ns_per_op: f64,
+    /// Fastest sample: the least load-sensitive estimate on a shared machine.
+    pub ns_min: f64,
     pub error: Option<ErrorStats>,
     pub error_unit: &'static str,
 }
@@ -75,7 +82,11 @@ impl Suite {
             .sample_size(samples)
             .without_plots()
             .configure_from_args();
-        Self { name, criterion, rows: Vec::new() }
+        Self {
+            name,
+            criterion,
+            rows: Vec::new(),
+        }
     }
 
     /// Times `op` over `inputs` (cycled) and records a row with the given error statistics.
@@ -89,7 +100,10 @@ impl Suite {
         error: Option<ErrorStats>,
         error_unit: &'static str,
     ) {
-        assert!(!inputs.is_empty(), "{group}/{op}/{variant}: empty input set");
+        assert!(
+            !inputs.is_empty(),
+            "{group}/{op}/{variant}: empty input set"
+        );
         let samples: Rc<RefCell<Vec<f64>>> = Rc::default();
         let sink = Rc::clone(&samples);
         let id = format!("{group}/{op}/{variant}");
@@ -107,18 +121,25 @@ impl Suite {
                     black_box(f(black_box(x)));
                 }
                 let elapsed = start.elapsed();
-                sink.borrow_mut().push(elapsed.as_secs_f64() * 1e9 / iters.max(1) as f64);
+                sink.borrow_mut()
+                    .push(elapsed.as_secs_f64() * 1e9 / iters.max(1) as f64);
                 elapsed
             });
         });
         let mut s = samples.borrow().clone();
         s.sort_by(f64::total_cmp);
-        let ns = if s.is_empty() { f64::NAN } else { s[s.len() / 2] };
+        let ns = if s.is_empty() {
+            f64::NAN
+        } else {
+            s[s.len() / 2]
+        };
+        let ns_min = s.first().copied().unwrap_or(f64::NAN);
         self.rows.push(Row {
             group: group.into(),
             op: op.into(),
             variant: variant.into(),
             ns_per_op: ns,
+            ns_min,
             error,
             error_unit,
         });
@@ -129,8 +150,11 @@ impl Suite {
     pub fn finish(self) {
         let mut md = String::new();
         let _ = writeln!(md, "\n## {}\n", self.name);
-        let _ = writeln!(md, "| group | operation | variant | ns/op | × first | max error | RMS error |");
-        let _ = writeln!(md, "|---|---|---|---:|---:|---:|---:|");
+        let _ = writeln!(
+            md,
+            "| group | operation | variant | ns/op (median) | ns/op (min) | × first | max error | RMS error |"
+        );
+        let _ = writeln!(md, "|---|---|---|---:|---:|---:|---:|---:|");
         let mut json_rows = Vec::new();
         for (i, r) in self.rows.iter().enumerate() {
             let first = self.rows[..=i]
@@ -138,21 +162,25 @@ impl Suite {
                 .find(|x| x.group == r.group && x.op == r.op)
                 .map_or(r.ns_per_op, |x| x.ns_per_op);
             let (max, rms) = r.error.map_or(("—".into(), "—".into()), |e| {
-                (format!("{:.2e} {}", e.max, r.error_unit), format!("{:.2e}", e.rms))
+                (
+                    format!("{:.2e} {}", e.max, r.error_unit),
+                    format!("{:.2e}", e.rms),
+                )
             });
             let _ = writeln!(
                 md,
-                "| {} | {} | {} | {:.2} | {:.2} | {} | {} |",
+                "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} |",
                 r.group,
                 r.op,
                 r.variant,
                 r.ns_per_op,
+                r.ns_min,
                 r.ns_per_op / first,
                 max,
                 rms
             );
             json_rows.push(serde_json::json!({
-                "group": r.group, "op": r.op, "variant": r.variant, "ns_per_op": r.ns_per_op,
+                "group": r.group, "op": r.op, "variant": r.variant, "ns_per_op": r.ns_per_op, "ns_min": r.ns_min,
                 "ratio_to_first": r.ns_per_op / first,
                 "error_max": r.error.map(|e| e.max), "error_rms": r.error.map(|e| e.rms),
                 "error_count": r.error.map(|e| e.count), "error_unit": r.error_unit,

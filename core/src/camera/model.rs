@@ -42,6 +42,28 @@ pub struct ProjectionJacobians<S: Real, const N: usize> {
     pub d_distortion: SMatrix<S, 2, N>,
 }
 
+/// The normalised point (X/Z, Y/Z).
+///
+/// # Errors
+/// [`Error::NotFinite`] for non-finite input or overflowing quotients, [`Error::BehindCamera`]
+/// for Z ≤ 0.
+#[inline]
+pub fn normalized<S: Real>(p: &Point3<S>) -> Result<Point2<S>> {
+    if !(p.z > S::ZERO) {
+        return Err(if p.z.is_nan() {
+            Error::NotFinite
+        } else {
+            Error::BehindCamera
+        });
+    }
+    let iz = p.z.recip();
+    let (x, y) = (p.x * iz, p.y * iz);
+    if !(x.is_finite() && y.is_finite() && iz.is_finite()) {
+        return Err(Error::NotFinite);
+    }
+    Ok(Point2::new(x, y))
+}
+
 /// The normalised point (X/Z, Y/Z) and its Jacobian ∂x/∂P = [[1/Z, 0, −X/Z²], [0, 1/Z, −Y/Z²]].
 ///
 /// # Errors
@@ -100,7 +122,17 @@ impl<S: Real, D> Camera<S, D> {
     where
         D: Distortion<S, N>,
     {
-        let (x, _) = normalized_with_jacobian(p)?;
+        // X/Z, Y/Z without a finiteness check of their own: every distortion model rejects a
+        // non-finite normalised point (Error::NotFinite) before using it.
+        if !(p.z > S::ZERO) {
+            return Err(if p.z.is_nan() {
+                Error::NotFinite
+            } else {
+                Error::BehindCamera
+            });
+        }
+        let iz = p.z.recip();
+        let x = Point2::new(p.x * iz, p.y * iz);
         let xd = self.distortion.distort(&x)?;
         self.pinhole.pixel_from_normalized(&xd)
     }

@@ -625,7 +625,7 @@ fn quotient_residual<S: Real>(x: S, z: S, q: S) -> S {
 /// `Ok((x, y))` if both are finite, else [`Error::NotFinite`].
 #[inline]
 fn finite_point<S: Real>(x: S, y: S) -> Result<Point2<S>> {
-    if x.is_finite() && y.is_finite() {
+    if x.both_finite(y) {
         Ok(Point2::new(x, y))
     } else {
         Err(Error::NotFinite)

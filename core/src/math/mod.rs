@@ -179,6 +179,12 @@ pub trait Real:
     fn is_finite(self) -> bool {
         self.abs() < Self::INFINITY
     }
+    /// `true` when both `self` and `other` are finite, decided with one comparison:
+    /// x·0 + y·0 is exactly 0 for finite x, y and NaN when either is NaN or ±∞.
+    #[inline]
+    fn both_finite(self, other: Self) -> bool {
+        self * Self::ZERO + other * Self::ZERO == Self::ZERO
+    }
     /// The smaller of two values; if one is NaN, the other.
     #[inline]
     fn min(self, other: Self) -> Self {

@@ -96,6 +96,19 @@ impl<S: Real> Coefficients<S> {
         (n, d)
     }
 
+    /// The distorted point for the 4- and 5-coefficient models (k4 … s4 are zero): the
+    /// polynomial radial factor and the tangential terms only; `u` = x² + y².
+    #[inline]
+    fn distort_polynomial(&self, x: S, y: S, u: S) -> [S; 2] {
+        let radial = S::ONE + u * (self.k1 + u * (self.k2 + u * self.k3));
+        let two = S::TWO;
+        let a1 = two * x * y;
+        [
+            x * radial + self.p1 * a1 + self.p2 * (u + two * x * x),
+            y * radial + self.p1 * (u + two * y * y) + self.p2 * a1,
+        ]
+    }
+
     /// The distorted point (no validity check).
     #[inline]
     fn distort(&self, x: S, y: S) -> [S; 2] {
@@ -290,16 +303,27 @@ impl<S: Real, const N: usize> OpenCvDistortion<S, N> {
         x * x + y * y < self.region.u_max
     }
 
+    /// The hot path of `distort`: one comparison `u < u_max` decides validity and finiteness
+    /// together (it is false for NaN and ∞), so a valid point costs no other branch; the error
+    /// is classified only on the failure path. For N ≤ 5 the rational and thin-prism terms are
+    /// absent at compile time.
+    #[inline]
     fn distort_impl(&self, p: &Point2<S>) -> Result<Point2<S>> {
         let (x, y) = (p.x, p.y);
-        if !(x.is_finite() && y.is_finite()) {
-            return Err(Error::NotFinite);
+        let u = x * x + y * y;
+        if !(u < self.region.u_max) {
+            return Err(if x.is_finite() && y.is_finite() {
+                Error::OutsideValidRegion
+            } else {
+                Error::NotFinite
+            });
         }
-        if !self.contains_xy(x, y) {
-            return Err(Error::OutsideValidRegion);
-        }
-        let [xd, yd] = self.k.distort(x, y);
-        if !(xd.is_finite() && yd.is_finite()) {
+        let [xd, yd] = if N <= 5 {
+            self.k.distort_polynomial(x, y, u)
+        } else {
+            self.k.distort(x, y)
+        };
+        if !xd.both_finite(yd) {
             return Err(Error::NotFinite);
         }
         Ok(Point2::new(xd, yd))
