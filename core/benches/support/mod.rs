@@ -147,7 +147,16 @@ impl Suite {
 
     /// Prints the Markdown table (time ratio against the first variant of each (group, op)) and
     /// writes the JSON file.
-    pub fn finish(self) {
+    pub fn finish(mut self) {
+        // Variants of the same operation side by side, in the order they ran.
+        let mut order: Vec<(String, String)> = Vec::new();
+        for r in &self.rows {
+            let key = (r.group.clone(), r.op.clone());
+            if !order.contains(&key) {
+                order.push(key);
+            }
+        }
+        self.rows.sort_by_key(|r| order.iter().position(|k| k.0 == r.group && k.1 == r.op));
         let mut md = String::new();
         let _ = writeln!(md, "\n## {}\n", self.name);
         let _ = writeln!(
