@@ -80,7 +80,10 @@ fn rot4<S: Real>() {
     for _ in 0..10_000 {
         let delta = dmax * rng.next_f64();
         let r = to_s::<S>(&(unit(&mut rng) * (std::f64::consts::PI - delta)));
-        let rot = Rotation3::exp(&r);
+        // Rodrigues near π is orthonormal only to ≈ 17ε, which alone puts R at ≈ 8ε from the
+        // nearest rotation; the case is about the conversion, so the input is first brought to
+        // the rounding floor (a rounded exact rotation, as in HARD-CASES).
+        let rot = Rotation3::exp(&r).renormalize();
         let q = UnitQuaternion::from_rotation(&rot);
         worst_norm = worst_norm.max((q.norm().to_f64() - 1.0).abs());
         worst_matrix =
