@@ -156,7 +156,8 @@ impl Suite {
                 order.push(key);
             }
         }
-        self.rows.sort_by_key(|r| order.iter().position(|k| k.0 == r.group && k.1 == r.op));
+        self.rows
+            .sort_by_key(|r| order.iter().position(|k| k.0 == r.group && k.1 == r.op));
         let mut md = String::new();
         let _ = writeln!(md, "\n## {}\n", self.name);
         let _ = writeln!(
