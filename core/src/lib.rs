@@ -82,6 +82,7 @@ pub use camera::fov::{FieldOfView, focal_from_fov, fov_from_focal};
 pub use camera::model::{Camera, ProjectionJacobians};
 pub use camera::pinhole::Pinhole;
 pub use camera::thin_lens::{DepthOfField, FarLimit, ThinLens};
+pub use camera::world_projection::WorldProjectionJacobians;
 pub use error::{Error, Result};
 pub use homog::{Conditioned, Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 pub use math::Real;

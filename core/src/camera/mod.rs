@@ -6,3 +6,4 @@ pub mod fov;
 pub mod model;
 pub mod pinhole;
 pub mod thin_lens;
+pub mod world_projection;
