@@ -11,7 +11,7 @@
 //! ```
 //!
 //! For a solver that updates rotations multiplicatively, R ← R·exp(δ), the Jacobian with
-//! respect to δ at δ = 0 is ∂u/∂P_c · (−R[P_w]ₓ): [`WorldProjectionJacobians::d_local_rotation`].
+//! respect to δ at δ = 0 is ∂u/∂P_c · (−R·\[P_w\]ₓ): [`WorldProjectionJacobians::d_local_rotation`].
 
 use crate::camera::distortion::Distortion;
 use crate::camera::model::{Camera, N_PINHOLE, ProjectionJacobians};
