@@ -15,6 +15,7 @@ pub mod dist;
 pub mod f32_cases;
 pub mod fish;
 pub mod fpu;
+pub mod golden;
 pub mod homo;
 pub mod homog_fit;
 pub mod phong;
@@ -40,6 +41,7 @@ macro_rules! groups {
             ("F32", f32_cases::run::<$s>),
             ("PHONG", phong::run::<$s>),
             ("FPU", fpu::run::<$s>),
+            ("GOLDEN", golden::run::<$s>),
         ]
     };
 }
