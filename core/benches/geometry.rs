@@ -214,7 +214,10 @@ fn rotation_rows<S: Real>(suite: &mut Suite) {
     let r64: Vec<[f64; 3]> = (0..N_INPUTS)
         .map(|_| {
             let theta = 10f64.powf(rng.uniform(-6.0, 0.49));
-            let (a, b) = (rng.uniform(0.0, std::f64::consts::TAU), rng.uniform(-1.0, 1.0));
+            let (a, b) = (
+                rng.uniform(0.0, std::f64::consts::TAU),
+                rng.uniform(-1.0, 1.0),
+            );
             let k = (1.0 - b * b).sqrt();
             [theta * k * a.cos(), theta * k * a.sin(), theta * b]
         })
