@@ -84,6 +84,11 @@ pub use camera::pinhole::Pinhole;
 pub use camera::thin_lens::{DepthOfField, FarLimit, ThinLens};
 pub use camera::world_projection::WorldProjectionJacobians;
 pub use error::{Error, Result};
+
+/// The README's examples, compiled and run as doctests so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+struct ReadmeDoctests;
 pub use homog::{Conditioned, Homog2, Homog3, Line2, Line3, ParametricLine3, Plane3};
 pub use math::Real;
 pub use rotation::{Rotation2, Rotation3, UnitQuaternion};
