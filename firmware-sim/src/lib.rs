@@ -6,7 +6,7 @@
 //!
 //! The programs' logic lives in this library and writes plain text lines to any
 //! [`core::fmt::Write`]; each binary is a thin shell that supplies the semihosting console and
-//! the exit status on the chip ([`platform`]) or stdout on the host. So the host runs the very
+//! the exit status on the chip (the `platform` module, compiled for the chip only) or stdout on the host. So the host runs the very
 //! same program, and the integration tests compare its lines with the chip's, bit for bit.
 //!
 //! ## Output protocol
