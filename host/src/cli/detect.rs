@@ -1,0 +1,181 @@
+//! `obscura detect IMAGES... --board WxH [--out corners.json]`.
+//!
+//! Loads every image (PNG or JPEG, 8/16-bit, grey or colour), finds the board, refines the
+//! corners and writes [`corners.json`](crate::corners_json) to `--out` or standard output.
+//! Images are processed in parallel (`--jobs`); the JSON lists them in the order given. One
+//! line per image goes to standard error as it finishes (`[k/n] path: found …` or
+//! `… : not found: reason`), which doubles as progress on long runs. An image that cannot be
+//! read, or holds no complete board, is reported with its reason and the run goes on.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use crate::corners_json::{CornersFile, ImageEntry, to_json};
+use crate::detect::{BoardSize, Detector, DetectorSettings, NotFound};
+use crate::imageio::{ImageIoError, load_grey};
+
+/// Arguments of `obscura detect`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct DetectArgs {
+    /// Images to search (PNG or JPEG; 8/16-bit; grey or colour).
+    #[arg(required = true, value_name = "IMAGES")]
+    pub images: Vec<PathBuf>,
+    /// Inner corners of the board, W (per row) x H (rows), e.g. 9x6.
+    #[arg(long, value_name = "WxH")]
+    pub board: BoardSize,
+    /// Where to write corners.json (standard output if omitted).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Images processed in parallel (default: the number of CPUs).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Do not print a line per image.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// What a run did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DetectSummary {
+    /// Images given.
+    pub images: usize,
+    /// Images with a board.
+    pub found: usize,
+}
+
+/// Why `detect` could not finish (per-image problems are not errors: they are reported in the
+/// output).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DetectCommandError {
+    /// The output could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file, or `-` for standard output.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start {jobs} worker threads: {message}")]
+    Threads {
+        /// Threads requested.
+        jobs: usize,
+        /// The thread pool's message.
+        message: String,
+    },
+}
+
+/// Detects `board` in one image file.
+#[must_use]
+pub fn detect_file(detector: &mut Detector, path: &std::path::Path, board: BoardSize) -> ImageEntry {
+    let image = path.display().to_string();
+    match load_grey(path) {
+        Err(e) => ImageEntry {
+            image,
+            image_size: None,
+            outcome: Err(NotFound::Unreadable(match e {
+                ImageIoError::Io { source, .. } => source.to_string(),
+                ImageIoError::Decode { message, .. } => message,
+                other => other.to_string(),
+            })),
+        },
+        Ok(loaded) => {
+            let size = [loaded.image.width(), loaded.image.height()];
+            ImageEntry {
+                image,
+                image_size: Some(size),
+                outcome: detector.detect(&loaded.image, board),
+            }
+        }
+    }
+}
+
+/// Runs `obscura detect`.
+///
+/// # Errors
+/// [`DetectCommandError`] if the output cannot be written or the threads cannot start.
+pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| DetectCommandError::Threads {
+            jobs,
+            message: e.to_string(),
+        })?;
+    let n = args.images.len();
+    let done = AtomicUsize::new(0);
+    let entries: Vec<ImageEntry> = pool.install(|| {
+        args.images
+            .par_iter()
+            .map_init(
+                || Detector::new(DetectorSettings::default()),
+                |det, path| {
+                    let entry = detect_file(det, path, args.board);
+                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    if !args.quiet {
+                        eprintln!("[{k}/{n}] {}", describe(&entry));
+                    }
+                    entry
+                },
+            )
+            .collect()
+    });
+    let found = entries.iter().filter(|e| e.outcome.is_ok()).count();
+    let file = CornersFile {
+        board: args.board,
+        images: entries,
+    };
+    let text = to_json(&file);
+    match &args.out {
+        Some(path) => std::fs::write(path, text).map_err(|source| DetectCommandError::Write {
+            path: path.clone(),
+            source,
+        })?,
+        None => std::io::stdout()
+            .lock()
+            .write_all(text.as_bytes())
+            .map_err(|source| DetectCommandError::Write {
+                path: PathBuf::from("-"),
+                source,
+            })?,
+    }
+    if !args.quiet {
+        let dest = args
+            .out
+            .as_ref()
+            .map_or_else(|| "standard output".to_owned(), |p| p.display().to_string());
+        eprintln!("detect: board {} found in {found} of {n} images; corners written to {dest}", args.board);
+    }
+    Ok(DetectSummary { images: n, found })
+}
+
+/// The per-image line.
+#[must_use]
+pub fn describe(entry: &ImageEntry) -> String {
+    match &entry.outcome {
+        Ok(b) => {
+            let flagged = b.flagged();
+            let flags = if flagged > 0 {
+                format!(", {flagged} flagged")
+            } else {
+                String::new()
+            };
+            format!(
+                "{}: found {} corners (max residual {:.3}{flags})",
+                entry.image,
+                b.corners.len(),
+                b.max_residual()
+            )
+        }
+        Err(reason) => format!("{}: not found: {reason}", entry.image),
+    }
+}

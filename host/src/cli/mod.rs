@@ -1,0 +1,4 @@
+//! The command-line front ends, one module per subcommand. `main.rs` only parses arguments
+//! (with the `Args` structs here) and dispatches; each `run` returns a typed error.
+
+pub mod detect;

@@ -1,0 +1,480 @@
+//! Checkerboard detection: find the W×H inner corners of a checkerboard in a grey image and
+//! refine them to sub-pixel accuracy.
+//!
+//! ```no_run
+//! use obscura::detect::{BoardSize, Detector};
+//! let img = obscura::imageio::load_grey("calib-data/photos/opencv-right/right01.jpg".as_ref())?.image;
+//! let mut detector = Detector::default();
+//! match detector.detect(&img, BoardSize::new(9, 6)?) {
+//!     Ok(found) => println!("corner 0 at {:?}", found.corners[0].position),
+//!     Err(reason) => println!("not found: {reason}"),
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # Conventions
+//! * Pixel (0, 0) is the **centre** of the top-left pixel (OpenCV's and mrcal's convention);
+//!   x right, y down. Accepted positions lie in `[−0.5, w − 0.5] × [−0.5, h − 0.5]`.
+//! * A board of W×H inner corners has W corners per row and H rows (mrcal's
+//!   `--object-width-n W --object-height-n H`). Corner `(row i, col j)` is the board point
+//!   `(j·s, i·s, 0)` for square size `s`, and corners are listed **row-major**: index
+//!   `i·W + j`, row 0 first.
+//!
+//! # Corner ordering
+//! The same physical corner comes first in every image of a set:
+//! 1. **Rows have W corners.** For W ≠ H the long/short sides fix which grid direction is a
+//!    row.
+//! 2. **Not mirrored.** The board's x axis (along a row) turned towards its y axis (down the
+//!    columns) is clockwise on the screen — as for any board seen from its printed side, so
+//!    that the board frame's z axis points away from the camera.
+//! 3. **Corner 0 is at a dark corner square.** The first cell (between corners 0, 1, W and
+//!    W + 1) is dark, hence so is the board's corner square diagonally outside corner 0. When
+//!    W + H is odd (e.g. 9×6) the two ends of each diagonal have squares of different colours,
+//!    so this singles out one of the two readings left by rules 1–2: the order is the same in
+//!    every image and does not change when the image is rotated by 180°. The colour is voted
+//!    over all cells of the board, so glare on part of it does not flip the decision.
+//! 4. **Symmetric boards** (W + H even: the 180° rotation keeps the colours; for W = H even
+//!    also the 90° ones) cannot be disambiguated from the board alone. Among the readings that
+//!    remain after rules 1–3, corner 0 is the one **nearest to pixel (0, 0)** of the image. This
+//!    is consistent across images as long as the board is not turned by more than ≈ 45° (or
+//!    90° for W ≠ H) between them; use a board with W + H odd when it matters.
+//!
+//! # Pipeline
+//! One job per module:
+//! * [`smooth`](self) — Gaussian smoothing (σ = [`DetectorSettings::detect_sigma`]) and, for
+//!   images larger than [`DetectorSettings::max_detect_side`], 2× box downsampling for the
+//!   *search* (refinement always runs at full resolution);
+//! * `response` — the saddle response `ρ = −det H` of the smoothed image;
+//! * `candidates` — its local maxima, strongest first, with their Hessians;
+//! * `grid` — seed cell, growth by local prediction with checker-polarity tests, and
+//!   completion by probing (no straight-row assumption);
+//! * `order` — the ordering rules above;
+//! * `refine` — the point-symmetry sub-pixel fit with a window adapted to the local corner
+//!   spacing (see [`RefineStatus`] for what can go wrong with one corner).
+//!
+//! Buffers live in the [`Detector`] and are reused from image to image; detection of one image
+//! is single-threaded (run one `Detector` per thread to parallelise over images).
+
+mod board;
+mod candidates;
+mod grid;
+mod order;
+mod refine;
+mod response;
+mod smooth;
+
+pub use board::{BoardSize, BoardSizeError};
+pub use refine::{MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings, RefineStatus};
+
+use crate::imageio::ImageF32;
+use candidates::{Buckets, Candidate};
+use grid::{Assembler, GridOutcome};
+use refine::Refiner;
+
+/// One refined corner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Corner {
+    /// Position `[x, y]` in pixels (see the conventions); always finite.
+    pub position: [f64; 2],
+    /// Estimated standard deviation of each coordinate (px), from the fit's residual and
+    /// curvature: a relative weight, not a calibrated error bar.
+    pub sigma: f64,
+    /// Normalised point-symmetry residual (RMS residual / window contrast; lower is better,
+    /// ≈ noise/contrast on a clean corner).
+    pub residual: f64,
+    /// What became of the refinement.
+    pub status: RefineStatus,
+}
+
+/// A board found in an image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoardCorners {
+    /// The board that was searched for.
+    pub board: BoardSize,
+    /// W·H corners in board order (row-major, W per row; see the ordering rules).
+    pub corners: Vec<Corner>,
+}
+
+impl BoardCorners {
+    /// The largest normalised residual over the corners.
+    #[must_use]
+    pub fn max_residual(&self) -> f64 {
+        self.corners.iter().map(|c| c.residual).fold(0.0, f64::max)
+    }
+
+    /// Number of corners whose status is not [`RefineStatus::Converged`].
+    #[must_use]
+    pub fn flagged(&self) -> usize {
+        self.corners
+            .iter()
+            .filter(|c| c.status != RefineStatus::Converged)
+            .count()
+    }
+}
+
+/// Why no board was reported for an image.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum NotFound {
+    /// The file could not be read or decoded (the decoder's message).
+    #[error("unreadable: {0}")]
+    Unreadable(String),
+    /// No checkerboard structure at all.
+    #[error("no board")]
+    NoBoard,
+    /// A grid of the board's pattern, but fewer corners than W·H (cut off by the image border,
+    /// occluded, or too weak).
+    #[error("partial board: {found} of {expected} corners")]
+    PartialBoard {
+        /// Corners found.
+        found: usize,
+        /// W·H.
+        expected: usize,
+    },
+    /// A grid that does not fit the requested size in either orientation.
+    #[error("wrong board size: found a grid of at least {cols}x{rows} inner corners")]
+    WrongBoardSize {
+        /// Corners per row of the grid found (a lower bound: growth stops past the board).
+        cols: usize,
+        /// Rows of the grid found.
+        rows: usize,
+    },
+    /// The grid was found but some corners could not be refined.
+    #[error("low quality: {failed} of {expected} corners could not be refined")]
+    LowQuality {
+        /// Corners whose refinement failed (near border, low contrast, not converged).
+        failed: usize,
+        /// W·H.
+        expected: usize,
+    },
+}
+
+impl NotFound {
+    /// The stable lower-case name used in `corners.json`.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Unreadable(_) => "unreadable",
+            Self::NoBoard => "no_board",
+            Self::PartialBoard { .. } => "partial_board",
+            Self::WrongBoardSize { .. } => "wrong_board_size",
+            Self::LowQuality { .. } => "low_quality",
+        }
+    }
+}
+
+/// Tuning of the detector. The defaults suit 8- and 16-bit images of boards with squares from
+/// ≈ 6 px to a few hundred px.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DetectorSettings {
+    /// σ (px at detection scale) of the smoothing before the saddle response.
+    pub detect_sigma: f32,
+    /// Images whose longer side exceeds this are searched at half resolution (repeatedly).
+    pub max_detect_side: usize,
+    /// The sub-pixel fit.
+    pub refine: RefineSettings,
+}
+
+impl Default for DetectorSettings {
+    fn default() -> Self {
+        Self {
+            detect_sigma: 1.5,
+            max_detect_side: 2048,
+            refine: RefineSettings::default(),
+        }
+    }
+}
+
+/// Candidates kept per image: 4 per board corner plus 100 for clutter.
+fn candidate_cap(board: BoardSize) -> usize {
+    4 * board.corner_count() + 100
+}
+
+/// Smallest image side (px) searched: a board needs at least 2×2 squares of ≥ 3 px.
+const MIN_IMAGE_SIDE: usize = 8;
+/// Probe acceptance: largest move from the prediction, as a fraction of the spacing.
+const PROBE_MOVE_FRACTION: f64 = 0.35;
+/// Probe acceptance: largest normalised symmetry residual (half the flagging threshold: a
+/// probed corner has no candidate to vouch for it).
+const PROBE_MAX_RESIDUAL: f64 = 0.5 * MAX_RESIDUAL;
+/// Probe acceptance: smallest saddle response relative to the median of the grid's candidates
+/// (ρ ∝ contrast², so 0.01 ↔ 10 % of the typical contrast).
+const PROBE_MIN_RELATIVE_RESPONSE: f32 = 0.01;
+
+/// The checkerboard detector, holding its settings and reusable buffers.
+#[derive(Debug, Default)]
+pub struct Detector {
+    settings: DetectorSettings,
+    level_buf: Vec<f32>,
+    level_tmp: Vec<f32>,
+    smooth: Vec<f32>,
+    tmp: Vec<f32>,
+    kernel: Vec<f32>,
+    response: Vec<f32>,
+    cands: Vec<Candidate>,
+    buckets: Buckets,
+    assembler: Assembler,
+    refiner: Refiner,
+}
+
+impl Detector {
+    /// A detector with the given settings.
+    ///
+    /// ```
+    /// use obscura::detect::{Detector, DetectorSettings};
+    /// let d = Detector::new(DetectorSettings::default());
+    /// assert_eq!(d.settings().detect_sigma, 1.5);
+    /// ```
+    #[must_use]
+    pub fn new(settings: DetectorSettings) -> Self {
+        Self {
+            settings,
+            ..Self::default()
+        }
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &DetectorSettings {
+        &self.settings
+    }
+
+    /// Finds `board` in `image` (grey, any scale) and refines its corners.
+    ///
+    /// # Errors
+    /// [`NotFound`] with the reason (never [`NotFound::Unreadable`], which is for files).
+    ///
+    /// ```
+    /// use obscura::detect::{BoardSize, Detector, NotFound};
+    /// use obscura::imageio::ImageF32;
+    /// let blank = ImageF32::filled(64, 48, 0.5);
+    /// let r = Detector::default().detect(&blank, BoardSize::new(4, 3).unwrap());
+    /// assert_eq!(r, Err(NotFound::NoBoard));
+    /// ```
+    pub fn detect(&mut self, image: &ImageF32, board: BoardSize) -> Result<BoardCorners, NotFound> {
+        let (w0, h0) = (image.width(), image.height());
+        if w0 < MIN_IMAGE_SIDE || h0 < MIN_IMAGE_SIDE {
+            return Err(NotFound::NoBoard);
+        }
+        // Search level: halve until the longer side fits.
+        self.level_buf.clear();
+        self.level_buf
+            .extend(image.data().iter().map(|&v| if v.is_finite() { v } else { 0.0 }));
+        let (mut w, mut h) = (w0, h0);
+        let mut scale = 1usize;
+        while w.max(h) > self.settings.max_detect_side.max(MIN_IMAGE_SIDE) && w / 2 >= MIN_IMAGE_SIDE && h / 2 >= MIN_IMAGE_SIDE {
+            let dims = smooth::downsample2(&self.level_buf, w, h, &mut self.level_tmp);
+            std::mem::swap(&mut self.level_buf, &mut self.level_tmp);
+            (w, h) = dims;
+            scale *= 2;
+        }
+        smooth::gaussian_kernel(self.settings.detect_sigma, &mut self.kernel);
+        smooth::blur(&self.level_buf, w, h, &self.kernel, &mut self.tmp, &mut self.smooth);
+        let max_resp = response::saddle_response(&self.smooth, w, h, &mut self.response);
+        candidates::extract(
+            &self.response,
+            &self.smooth,
+            w,
+            h,
+            max_resp,
+            candidate_cap(board),
+            &mut self.cands,
+        );
+        if self.cands.len() < 4 {
+            return Err(NotFound::NoBoard);
+        }
+        self.buckets.build(&self.cands, w, h);
+
+        // Detection-scale ↔ full-resolution coordinates (pixel centres).
+        let sc = scale as f64;
+        let to_full = move |p: [f32; 2]| {
+            [
+                f64::from(p[0]) * sc + 0.5 * (sc - 1.0),
+                f64::from(p[1]) * sc + 0.5 * (sc - 1.0),
+            ]
+        };
+        let to_det = move |p: [f64; 2]| {
+            [
+                ((p[0] - 0.5 * (sc - 1.0)) / sc) as f32,
+                ((p[1] - 0.5 * (sc - 1.0)) / sc) as f32,
+            ]
+        };
+
+        let smooth_img = &self.smooth;
+        let sample = |p: [f32; 2]| bilinear(smooth_img, w, h, p);
+        let mut strengths: Vec<f32> = self.cands.iter().take(board.corner_count()).map(|c| c.strength).collect();
+        strengths.sort_by(f32::total_cmp);
+        let typical = strengths.get(strengths.len() / 2).copied().unwrap_or(0.0);
+        let refiner = &mut self.refiner;
+        let rs = self.settings.refine;
+        let mut probe = |p: [f32; 2], spacing: f32, want: f32, (ej, ei): ([f32; 2], [f32; 2])| {
+            let spacing_full = f64::from(spacing) * sc;
+            let half = half_window(spacing_full, &rs);
+            let out = refiner.refine(
+                image,
+                to_full(p),
+                half,
+                PROBE_MOVE_FRACTION * spacing_full,
+                rs.sigma,
+            );
+            if out.status != RefineStatus::Converged || out.residual > PROBE_MAX_RESIDUAL {
+                return None;
+            }
+            let q = to_det(out.pos);
+            let (xi, yi) = (q[0].round(), q[1].round());
+            if !(xi >= 1.0 && yi >= 1.0 && xi < (w - 1) as f32 && yi < (h - 1) as f32) {
+                return None;
+            }
+            let hs = response::hessian_at(smooth_img, w, h, xi as usize, yi as usize);
+            let c = Candidate {
+                p: q,
+                strength: hs[1] * hs[1] - hs[0] * hs[2],
+                hessian: hs,
+            };
+            (c.strength > PROBE_MIN_RELATIVE_RESPONSE * typical
+                && c.mixed(ej, ei) * want > 0.0
+                && candidates::ring_is_x_junction(&sample, q, spacing))
+            .then_some(q)
+        };
+        let outcome = self
+            .assembler
+            .assemble(&self.cands, &self.buckets, board, &sample, &mut probe);
+        let grid = match outcome {
+            GridOutcome::Complete(g) => g,
+            GridOutcome::Incomplete {
+                count,
+                rows,
+                cols,
+                too_large,
+            } => {
+                return Err(if too_large {
+                    NotFound::WrongBoardSize { cols: cols.max(rows), rows: cols.min(rows) }
+                } else if count >= 4 {
+                    NotFound::PartialBoard {
+                        found: count,
+                        expected: board.corner_count(),
+                    }
+                } else {
+                    NotFound::NoBoard
+                });
+            }
+        };
+        let Some(ordered) = order::board_order(&grid, board, &sample) else {
+            return Err(NotFound::PartialBoard {
+                found: grid.count,
+                expected: board.corner_count(),
+            });
+        };
+        let full: Vec<[f64; 2]> = ordered.iter().map(|&p| to_full(p)).collect();
+        let corners = self.refine_all(image, board, &full);
+        let failed = corners.iter().filter(|c| !c.status.is_refined()).count();
+        if std::env::var_os("OBSCURA_DEBUG").is_some() {
+            for (k, c) in corners.iter().enumerate() {
+                if c.status != RefineStatus::Converged {
+                    eprintln!("corner {k}: {:?} at {:?} (from {:?})", c.status, c.position, full.get(k));
+                }
+            }
+        }
+        if failed > 0 {
+            return Err(NotFound::LowQuality {
+                failed,
+                expected: board.corner_count(),
+            });
+        }
+        Ok(BoardCorners { board, corners })
+    }
+
+    /// Refines every corner with a window from its nearest grid neighbour (of 8).
+    fn refine_all(&mut self, image: &ImageF32, board: BoardSize, pts: &[[f64; 2]]) -> Vec<Corner> {
+        let (w, h) = (board.cols(), board.rows());
+        let rs = self.settings.refine;
+        let mut out = Vec::with_capacity(pts.len());
+        for r in 0..h {
+            for c in 0..w {
+                let k = r * w + c;
+                let Some(&p) = pts.get(k) else { continue };
+                // Nearest of the 8 grid neighbours: on a sheared or strongly foreshortened
+                // board a diagonal neighbour can be nearer than the row/column ones.
+                let mut spacing = f64::INFINITY;
+                for (dr, dc) in [(-1i64, -1i64), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)] {
+                    let (rr, cc) = (r as i64 + dr, c as i64 + dc);
+                    if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
+                        continue;
+                    }
+                    if let Some(q) = pts.get(rr as usize * w + cc as usize) {
+                        spacing = spacing.min((q[0] - p[0]).hypot(q[1] - p[1]));
+                    }
+                }
+                let half = half_window(spacing, &rs);
+                let res = self.refiner.refine(image, p, half, rs.max_move_fraction.min(0.5) * spacing, rs.sigma);
+                out.push(Corner {
+                    position: res.pos,
+                    sigma: res.sigma,
+                    residual: res.residual,
+                    status: res.status,
+                });
+            }
+        }
+        out
+    }
+}
+
+/// Refines one corner near `initial` (px) of a board whose corners are `spacing` px apart
+/// (the smallest distance to a neighbouring corner): the window is
+/// `min(window_fraction · spacing, max_half_window)` and the move limit
+/// `max_move_fraction · spacing` (see [`RefineSettings`] and the `refine` module's method).
+///
+/// ```
+/// use obscura::detect::{RefineSettings, RefineStatus, refine_corner};
+/// use obscura::imageio::ImageF32;
+/// // An ideal X-junction through (15.25, 14.5) (sampled at pixel centres).
+/// let img = ImageF32::from_fn(32, 32, |x, y| {
+///     if (x as f64 > 15.25) == (y as f64 > 14.5) { 0.9 } else { 0.1 }
+/// });
+/// let c = refine_corner(&img, [16.0, 14.0], 20.0, &RefineSettings::default());
+/// assert_eq!(c.status, RefineStatus::Converged);
+/// assert!((c.position[0] - 15.25).abs() < 0.3 && (c.position[1] - 14.5).abs() < 0.3);
+/// ```
+#[must_use]
+pub fn refine_corner(image: &ImageF32, initial: [f64; 2], spacing: f64, settings: &RefineSettings) -> Corner {
+    let half = half_window(spacing, settings);
+    let res = Refiner::default().refine(
+        image,
+        initial,
+        half,
+        settings.max_move_fraction.min(0.5) * spacing,
+        settings.sigma,
+    );
+    Corner {
+        position: res.pos,
+        sigma: res.sigma,
+        residual: res.residual,
+        status: res.status,
+    }
+}
+
+/// Half-window for a corner whose nearest neighbour is `spacing` px away (CORNER-3: the window
+/// never reaches half-way to the neighbour).
+fn half_window(spacing: f64, rs: &RefineSettings) -> usize {
+    let f = rs.window_fraction.clamp(0.1, 0.5);
+    let r = (f * spacing).floor();
+    if r.is_finite() && r > 0.0 {
+        (r as usize).min(rs.max_half_window.max(MIN_HALF_WINDOW))
+    } else {
+        MIN_HALF_WINDOW
+    }
+}
+
+/// Bilinear sample of a `w × h` buffer at `p` (clamped to the image).
+fn bilinear(img: &[f32], w: usize, h: usize, p: [f32; 2]) -> f32 {
+    if w == 0 || h == 0 || !p[0].is_finite() || !p[1].is_finite() {
+        return 0.0;
+    }
+    let x = p[0].clamp(0.0, (w - 1) as f32);
+    let y = p[1].clamp(0.0, (h - 1) as f32);
+    let (x0, y0) = (x.floor() as usize, y.floor() as usize);
+    let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
+    let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+    let at = |xx: usize, yy: usize| img.get(yy * w + xx).copied().unwrap_or(0.0);
+    (1.0 - fy) * ((1.0 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1.0 - fx) * at(x0, y1) + fx * at(x1, y1))
+}

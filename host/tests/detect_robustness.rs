@@ -1,0 +1,212 @@
+//! Images without a board, partial boards, wrong sizes, unreadable files, degenerate images,
+//! and the refinement hard cases CORNER-2 (saturated acute corners) and CORNER-4 (flat
+//! patches, image border).
+
+mod support;
+
+use obscura::cli::detect::detect_file;
+use obscura::detect::{BoardSize, Detector, NotFound, RefineSettings, RefineStatus, refine_corner};
+use obscura::imageio::{ImageF32, PngDepth, load_grey, save_png};
+use support::synth::{Scene, SplitMix};
+
+fn b96() -> BoardSize {
+    BoardSize::new(9, 6).unwrap()
+}
+
+fn photo(n: usize) -> ImageF32 {
+    load_grey(&support::photos()[n]).unwrap().image
+}
+
+#[test]
+fn degenerate_images_do_not_panic() {
+    let mut det = Detector::default();
+    for (w, h) in [(0, 0), (1, 1), (1, 100), (7, 7), (8, 8), (9, 300), (300, 9)] {
+        assert_eq!(det.detect(&ImageF32::filled(w, h, 0.5), b96()), Err(NotFound::NoBoard), "{w}x{h}");
+    }
+}
+
+#[test]
+fn huge_blank_image_is_no_board() {
+    let img = ImageF32::filled(6000, 4000, 0.3);
+    assert_eq!(Detector::default().detect(&img, b96()), Err(NotFound::NoBoard));
+}
+
+#[test]
+fn noise_image_has_no_board() {
+    let mut rng = SplitMix(7);
+    let img = ImageF32::from_fn(640, 480, |_, _| rng.uniform() as f32);
+    let r = Detector::default().detect(&img, b96());
+    assert!(r.is_err(), "{r:?}");
+}
+
+#[test]
+fn non_finite_samples_give_finite_output() {
+    let mut img = photo(0);
+    for (k, v) in img.data_mut().iter_mut().enumerate() {
+        if k % 997 == 0 {
+            *v = f32::NAN;
+        } else if k % 1999 == 0 {
+            *v = f32::INFINITY;
+        }
+    }
+    if let Ok(b) = Detector::default().detect(&img, b96()) {
+        for c in &b.corners {
+            assert!(c.position.iter().all(|v| v.is_finite()) && c.sigma.is_finite() && c.residual.is_finite());
+        }
+    }
+    let all_nan = ImageF32::filled(64, 64, f32::NAN);
+    assert_eq!(Detector::default().detect(&all_nan, b96()), Err(NotFound::NoBoard));
+}
+
+/// A photo cut so that only part of the board is visible.
+#[test]
+fn partial_board_is_reported_with_the_count() {
+    let img = photo(0); // right01: board spans x ≈ 75–450
+    let crop = ImageF32::from_fn(260, 480, |x, y| img.get(x, y).unwrap());
+    match Detector::default().detect(&crop, b96()) {
+        Err(NotFound::PartialBoard { found, expected }) => {
+            assert_eq!(expected, 54);
+            assert!((12..54).contains(&found), "{found}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn wrong_board_size_is_reported() {
+    let img = photo(2);
+    let r = Detector::default().detect(&img, BoardSize::new(7, 5).unwrap());
+    assert!(matches!(r, Err(NotFound::WrongBoardSize { .. })), "{r:?}");
+    // A larger board than the one in view: only part of it can be found.
+    let r = Detector::default().detect(&img, BoardSize::new(10, 7).unwrap());
+    assert!(matches!(r, Err(NotFound::PartialBoard { found: 54, expected: 70 })), "{r:?}");
+}
+
+#[test]
+fn unreadable_files_are_reported_with_the_decoder_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = dir.path().join("empty.png");
+    std::fs::write(&empty, b"").unwrap();
+    let text = dir.path().join("notes.jpg");
+    std::fs::write(&text, b"this is not an image\n").unwrap();
+    let jpg = std::fs::read(&support::photos()[0]).unwrap();
+    let truncated = dir.path().join("truncated.jpg");
+    std::fs::write(&truncated, &jpg[..jpg.len() / 3]).unwrap();
+    let missing = dir.path().join("missing.png");
+    let mut det = Detector::default();
+    for (path, needle) in [
+        (&empty, "empty"),
+        (&text, "format"),
+        (&missing, "No such file"),
+    ] {
+        let e = detect_file(&mut det, path, b96());
+        match &e.outcome {
+            Err(NotFound::Unreadable(m)) => assert!(m.contains(needle), "{}: {m}", path.display()),
+            other => panic!("{}: {other:?}", path.display()),
+        }
+        assert_eq!(e.image_size, None);
+    }
+    // A truncated JPEG either fails to decode or decodes a partial image: never a panic, and
+    // never a complete board.
+    let e = detect_file(&mut det, &truncated, b96());
+    assert!(e.outcome.is_err());
+}
+
+/// 16-bit and colour PNGs of a photo give the same corners as the 8-bit grey JPEG.
+#[test]
+fn sixteen_bit_and_colour_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let img = photo(3);
+    let mut det = Detector::default();
+    let reference = det.detect(&img, b96()).unwrap();
+    let p16 = dir.path().join("p16.png");
+    save_png(&p16, &img, PngDepth::Sixteen).unwrap();
+    let loaded = load_grey(&p16).unwrap();
+    assert_eq!((loaded.bit_depth, loaded.channels), (16, 1));
+    let rgb = dir.path().join("rgb.png");
+    let buf: Vec<u8> = img.data().iter().flat_map(|&v| [(v * 255.0).round() as u8; 3]).collect();
+    image::save_buffer(&rgb, &buf, 640, 480, image::ExtendedColorType::Rgb8).unwrap();
+    for path in [&p16, &rgb] {
+        let e = detect_file(&mut det, path, b96());
+        let found = e.outcome.unwrap_or_else(|r| panic!("{}: {r}", path.display()));
+        for (a, b) in found.corners.iter().zip(&reference.corners) {
+            let d = (a.position[0] - b.position[0]).hypot(a.position[1] - b.position[1]);
+            assert!(d < 1e-3, "{}: {d}", path.display());
+        }
+    }
+}
+
+/// CORNER-4: flat and edge-only windows are refused with the initial position, finite.
+#[test]
+fn corner_4_flat_edge_and_border() {
+    let s = RefineSettings::default();
+    let flat = ImageF32::filled(64, 64, 0.5);
+    let c = refine_corner(&flat, [31.3, 30.8], 20.0, &s);
+    assert_eq!(c.status, RefineStatus::LowContrast);
+    assert_eq!(c.position, [31.3, 30.8]);
+    let edge = ImageF32::from_fn(64, 64, |x, _| if x < 32 { 0.2 } else { 0.8 });
+    let c = refine_corner(&edge, [31.5, 30.0], 20.0, &s);
+    assert!(!c.status.is_refined(), "{c:?}");
+    let faint = ImageF32::from_fn(64, 64, |x, y| if (x < 32) == (y < 32) { 0.5 } else { 0.501 });
+    let c = refine_corner(&faint, [31.5, 31.5], 20.0, &s);
+    assert_eq!(c.status, RefineStatus::LowContrast);
+    // A corner at y = 499.52 in a 500-px image (opencv #25138): flagged, in range, no panic.
+    let img = ImageF32::from_fn(640, 500, |x, y| if (x < 320) == (y < 499) { 0.2 } else { 0.8 });
+    for init in [[319.5, 499.52], [-0.5, -0.5], [639.5, 250.0], [1e30, 1.0], [f64::NAN, 3.0]] {
+        let c = refine_corner(&img, init, 30.0, &s);
+        assert!(!c.status.is_refined(), "{init:?}: {c:?}");
+        let [x, y] = c.position;
+        assert!((-0.5..=639.5).contains(&x) && (-0.5..=499.5).contains(&y), "{init:?}: {c:?}");
+    }
+    // Three pixels from the border the window shrinks but the corner is still refined.
+    let img = ImageF32::from_fn(64, 64, |x, y| if (x as f64 > 5.3) == (y as f64 > 31.6) { 0.8 } else { 0.2 });
+    let c = refine_corner(&img, [5.0, 32.0], 30.0, &s);
+    assert!(c.status.is_refined(), "{c:?}");
+}
+
+/// Renders one sheared board whose corners have `angle` (rad) between the edges, blurred and
+/// with the white clipped (light 230 on a 30..230 range clipped at 170).
+fn saturated_acute(angle: f64, blur: f64) -> Scene {
+    let sq = 40.0;
+    let hm = [
+        [sq, sq * angle.cos(), 160.0],
+        [0.0, sq * angle.sin(), 120.0],
+        [0.0, 0.0, 1.0],
+    ];
+    let mut s = Scene::new(640, 480, 5, 4, hm);
+    s.dark = 30.0;
+    s.light = 230.0;
+    s.background = 30.0;
+    s.gain = 255.0 / 170.0;
+    s.blur_sigma = blur;
+    s
+}
+
+/// CORNER-2: a saturated acute corner is either accurate (≤ 0.1 px) or flagged; never a
+/// silent error > 0.5 px — from the detector and from direct refinement started 1 px off.
+#[test]
+fn corner_2_saturated_acute_corners() {
+    for (deg, blur) in [(40.0f64, 1.5), (25.0, 2.5)] {
+        let s = saturated_acute(deg.to_radians(), blur);
+        let r = s.render();
+        let spacing = 40.0 * (deg.to_radians() / 2.0).sin() * 2.0; // shorter diagonal-free side bound
+        let spacing = spacing.min(40.0 * deg.to_radians().sin());
+        let mut worst = 0.0f64;
+        for t in &r.truth {
+            let c = refine_corner(&r.image, [t[0] + 0.7, t[1] - 0.7], spacing, &RefineSettings::default());
+            let e = (c.position[0] - t[0]).hypot(c.position[1] - t[1]);
+            if c.status == RefineStatus::Converged {
+                assert!(e <= 0.1, "{deg}°: error {e} px not flagged ({c:?})");
+                worst = worst.max(e);
+            }
+            assert!(c.status != RefineStatus::Converged || e <= 0.5);
+        }
+        println!("{deg}° blur {blur} clipped: worst unflagged error {worst:.3} px");
+        if let Ok(found) = Detector::default().detect(&r.image, BoardSize::new(5, 4).unwrap()) {
+            for (c, t) in found.corners.iter().zip(&r.truth) {
+                let e = (c.position[0] - t[0]).hypot(c.position[1] - t[1]);
+                assert!(c.status != RefineStatus::Converged || e <= 0.1, "{deg}°: {e}");
+            }
+        }
+    }
+}
