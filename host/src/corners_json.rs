@@ -135,7 +135,12 @@ pub fn to_json(file: &CornersFile) -> String {
     let _ = writeln!(s, "{{");
     let _ = writeln!(s, "  \"format\": {},", json_str(FORMAT));
     let _ = writeln!(s, "  \"version\": {VERSION},");
-    let _ = writeln!(s, "  \"board\": [{}, {}],", file.board.cols(), file.board.rows());
+    let _ = writeln!(
+        s,
+        "  \"board\": [{}, {}],",
+        file.board.cols(),
+        file.board.rows()
+    );
     let _ = write!(s, "  \"images\": [");
     for (k, e) in file.images.iter().enumerate() {
         s.push_str(if k == 0 { "\n" } else { ",\n" });
@@ -180,7 +185,11 @@ fn write_entry(s: &mut String, e: &ImageEntry) {
                 list(&|c| format!("[{}, {}]", num(c.position[0]), num(c.position[1])))
             );
             let _ = writeln!(s, "      \"corner_sigma\": [{}],", list(&|c| num(c.sigma)));
-            let _ = writeln!(s, "      \"corner_residual\": [{}],", list(&|c| num(c.residual)));
+            let _ = writeln!(
+                s,
+                "      \"corner_residual\": [{}],",
+                list(&|c| num(c.residual))
+            );
             let _ = writeln!(
                 s,
                 "      \"corner_status\": [{}]",
@@ -204,7 +213,11 @@ fn write_entry(s: &mut String, e: &ImageEntry) {
                 }
                 _ => String::new(),
             };
-            let _ = writeln!(s, "      \"detail\": {}{extra}", json_str(&reason.to_string()));
+            let _ = writeln!(
+                s,
+                "      \"detail\": {}{extra}",
+                json_str(&reason.to_string())
+            );
         }
     }
     s.push_str("    }");
@@ -254,14 +267,27 @@ impl Reader<'_> {
             return self.err(field, format!("expected an object, found {}", kind(v)));
         };
         if let Some(k) = m.keys().find(|k| !allowed.contains(&k.as_str())) {
-            let name = if field.is_empty() { k.clone() } else { format!("{field}.{k}") };
+            let name = if field.is_empty() {
+                k.clone()
+            } else {
+                format!("{field}.{k}")
+            };
             return self.err(&name, "unknown field");
         }
         Ok(m)
     }
 
-    fn get<'v>(&self, m: &'v Map<String, Value>, parent: &str, key: &str) -> R<(&'v Value, String)> {
-        let name = if parent.is_empty() { key.to_owned() } else { format!("{parent}.{key}") };
+    fn get<'v>(
+        &self,
+        m: &'v Map<String, Value>,
+        parent: &str,
+        key: &str,
+    ) -> R<(&'v Value, String)> {
+        let name = if parent.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{parent}.{key}")
+        };
         match m.get(key) {
             Some(v) => Ok((v, name)),
             None => self.err(&name, "missing"),
@@ -272,14 +298,20 @@ impl Reader<'_> {
         match v.as_u64() {
             Some(n) if n >= min => usize::try_from(n).or_else(|_| self.err(field, "too large")),
             Some(n) => self.err(field, format!("{n} is below the minimum {min}")),
-            None => self.err(field, format!("expected a non-negative integer, found {}", kind(v))),
+            None => self.err(
+                field,
+                format!("expected a non-negative integer, found {}", kind(v)),
+            ),
         }
     }
 
     fn finite(&self, v: &Value, field: &str) -> R<f64> {
         match v.as_f64() {
             Some(x) if x.is_finite() => Ok(x),
-            _ => self.err(field, format!("expected a finite number, found {}", kind(v))),
+            _ => self.err(
+                field,
+                format!("expected a finite number, found {}", kind(v)),
+            ),
         }
     }
 
@@ -287,17 +319,19 @@ impl Reader<'_> {
         let Some(a) = v.as_array() else {
             return self.err(field, format!("expected an array, found {}", kind(v)));
         };
-        if let Some(n) = len {
-            if a.len() != n {
-                return self.err(field, format!("expected {n} entries, found {}", a.len()));
-            }
+        if let Some(n) = len
+            && a.len() != n
+        {
+            return self.err(field, format!("expected {n} entries, found {}", a.len()));
         }
         Ok(a)
     }
 
     fn string<'v>(&self, v: &'v Value, field: &str) -> R<&'v str> {
-        v.as_str()
-            .map_or_else(|| self.err(field, format!("expected a string, found {}", kind(v))), Ok)
+        v.as_str().map_or_else(
+            || self.err(field, format!("expected a string, found {}", kind(v))),
+            Ok,
+        )
     }
 
     fn pair(&self, v: &Value, field: &str, min: u64) -> R<[usize; 2]> {
@@ -305,7 +339,10 @@ impl Reader<'_> {
         let (Some(x), Some(y)) = (a.first(), a.get(1)) else {
             return self.err(field, "expected 2 entries");
         };
-        Ok([self.uint(x, &format!("{field}[0]"), min)?, self.uint(y, &format!("{field}[1]"), min)?])
+        Ok([
+            self.uint(x, &format!("{field}[0]"), min)?,
+            self.uint(y, &format!("{field}[1]"), min)?,
+        ])
     }
 
     fn file(&self, root: &Value) -> R<CornersFile> {
@@ -317,7 +354,10 @@ impl Reader<'_> {
         let (v, f) = self.get(m, "", "version")?;
         let version = self.uint(v, &f, 0)?;
         if version as u64 != VERSION {
-            return self.err(&f, format!("version {version} is not supported (expected {VERSION})"));
+            return self.err(
+                &f,
+                format!("version {version} is not supported (expected {VERSION})"),
+            );
         }
         let (v, f) = self.get(m, "", "board")?;
         let [w, h] = self.pair(v, &f, 0)?;
@@ -339,9 +379,20 @@ impl Reader<'_> {
             v,
             field,
             &[
-                "image", "found", "image_size", "corners", "corner_sigma", "corner_residual",
-                "corner_status", "reason", "detail", "message", "found_corners", "expected",
-                "grid", "failed",
+                "image",
+                "found",
+                "image_size",
+                "corners",
+                "corner_sigma",
+                "corner_residual",
+                "corner_status",
+                "reason",
+                "detail",
+                "message",
+                "found_corners",
+                "expected",
+                "grid",
+                "failed",
             ],
         )?;
         let (iv, f) = self.get(m, field, "image")?;
@@ -356,7 +407,15 @@ impl Reader<'_> {
         } else {
             Some(self.pair(sv, &sf, 1)?)
         };
-        let allowed_found = ["image", "found", "image_size", "corners", "corner_sigma", "corner_residual", "corner_status"];
+        let allowed_found = [
+            "image",
+            "found",
+            "image_size",
+            "corners",
+            "corner_sigma",
+            "corner_residual",
+            "corner_status",
+        ];
         if found {
             if let Some(k) = m.keys().find(|k| !allowed_found.contains(&k.as_str())) {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is true");
@@ -380,7 +439,10 @@ impl Reader<'_> {
                     let name = format!("{pf}[{d}]");
                     let val = self.finite(c, &name)?;
                     if !(-0.5..=lim as f64 - 0.5).contains(&val) {
-                        return self.err(&name, format!("{val} is outside the image [-0.5, {}]", lim as f64 - 0.5));
+                        return self.err(
+                            &name,
+                            format!("{val} is outside the image [-0.5, {}]", lim as f64 - 0.5),
+                        );
                     }
                     pos[d] = val;
                 }
@@ -411,7 +473,12 @@ impl Reader<'_> {
                 outcome: Ok(BoardCorners { board, corners }),
             });
         }
-        for k in ["corners", "corner_sigma", "corner_residual", "corner_status"] {
+        for k in [
+            "corners",
+            "corner_sigma",
+            "corner_residual",
+            "corner_status",
+        ] {
             if m.contains_key(k) {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is false");
             }

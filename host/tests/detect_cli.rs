@@ -20,7 +20,12 @@ fn detect_writes_every_image_in_order_and_goes_on_after_failures() {
     std::fs::write(&text, b"hello").unwrap();
     let photos = support::photos();
     let out = dir.path().join("corners.json");
-    let args: Vec<std::path::PathBuf> = vec![photos[0].clone(), bad.clone(), photos[5].clone(), text.clone()];
+    let args: Vec<std::path::PathBuf> = vec![
+        photos[0].clone(),
+        bad.clone(),
+        photos[5].clone(),
+        text.clone(),
+    ];
     let run = obscura()
         .arg("detect")
         .args(&args)
@@ -28,10 +33,17 @@ fn detect_writes_every_image_in_order_and_goes_on_after_failures() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let stderr = String::from_utf8_lossy(&run.stderr);
     for a in &args {
-        let line = stderr.lines().find(|l| l.contains(&*a.display().to_string())).unwrap_or_else(|| panic!("{stderr}"));
+        let line = stderr
+            .lines()
+            .find(|l| l.contains(&*a.display().to_string()))
+            .unwrap_or_else(|| panic!("{stderr}"));
         assert!(line.starts_with('['), "{line}");
     }
     assert!(stderr.contains("found in 2 of 4 images"), "{stderr}");
@@ -41,11 +53,22 @@ fn detect_writes_every_image_in_order_and_goes_on_after_failures() {
     for (e, a) in file.images.iter().zip(&args) {
         assert_eq!(e.image, a.display().to_string());
     }
-    assert!(file.images[0].outcome.as_ref().is_ok_and(|b| b.corners.len() == 54));
+    assert!(
+        file.images[0]
+            .outcome
+            .as_ref()
+            .is_ok_and(|b| b.corners.len() == 54)
+    );
     assert_eq!(file.images[0].image_size, Some([640, 480]));
-    assert!(matches!(file.images[1].outcome, Err(NotFound::Unreadable(_))));
+    assert!(matches!(
+        file.images[1].outcome,
+        Err(NotFound::Unreadable(_))
+    ));
     assert!(file.images[2].outcome.is_ok());
-    assert!(matches!(file.images[3].outcome, Err(NotFound::Unreadable(_))));
+    assert!(matches!(
+        file.images[3].outcome,
+        Err(NotFound::Unreadable(_))
+    ));
 }
 
 #[test]
@@ -72,12 +95,28 @@ fn detect_to_stdout_matches_library() {
 
 #[test]
 fn bad_arguments_fail_with_a_message() {
-    let run = obscura().args(["detect", "x.png", "--board", "9by6"]).output().unwrap();
+    let run = obscura()
+        .args(["detect", "x.png", "--board", "9by6"])
+        .output()
+        .unwrap();
     assert!(!run.status.success());
     assert!(String::from_utf8_lossy(&run.stderr).contains("9by6"));
-    let run = obscura().args(["detect", "--board", "9x6"]).output().unwrap();
+    let run = obscura()
+        .args(["detect", "--board", "9x6"])
+        .output()
+        .unwrap();
     assert!(!run.status.success());
-    let run = obscura().args(["detect", "x.png", "--board", "9x6", "--out", "/nonexistent/dir/c.json"]).output().unwrap();
+    let run = obscura()
+        .args([
+            "detect",
+            "x.png",
+            "--board",
+            "9x6",
+            "--out",
+            "/nonexistent/dir/c.json",
+        ])
+        .output()
+        .unwrap();
     assert!(!run.status.success());
     assert!(String::from_utf8_lossy(&run.stderr).contains("/nonexistent/dir/c.json"));
 }
@@ -97,7 +136,11 @@ const GOOD: &str = r#"{
 
 fn field_error(text: &str) -> (String, String) {
     match parse_corners(text, "bad.json".as_ref()) {
-        Err(CornersJsonError::Field { file, field, problem }) => {
+        Err(CornersJsonError::Field {
+            file,
+            field,
+            problem,
+        }) => {
             assert_eq!(file, std::path::PathBuf::from("bad.json"));
             (field, problem)
         }
@@ -111,7 +154,13 @@ fn reader_accepts_the_schema() {
     assert_eq!(f.images.len(), 3);
     let b = f.images[0].outcome.as_ref().unwrap();
     assert_eq!(b.corners[5].position, [30.0, 20.5]);
-    assert_eq!(f.images[2].outcome, Err(NotFound::PartialBoard { found: 4, expected: 6 }));
+    assert_eq!(
+        f.images[2].outcome,
+        Err(NotFound::PartialBoard {
+            found: 4,
+            expected: 6
+        })
+    );
     // Round trip through the writer.
     let again = parse_corners(&obscura::corners_json::to_json(&f), "again.json".as_ref()).unwrap();
     assert_eq!(again, f);
@@ -120,26 +169,81 @@ fn reader_accepts_the_schema() {
 #[test]
 fn reader_names_file_field_and_problem() {
     let cases = [
-        (GOOD.replace("\"version\": 1", "\"version\": 2"), "version", "not supported"),
-        (GOOD.replace("\"board\": [3, 2]", "\"board\": [3, 1]"), "board", "at least 2"),
-        (GOOD.replace("[30, 20.5]]", "[30]]"), "images[0].corners[5]", "expected 2 entries"),
-        (GOOD.replace("[30, 20.5]]", "[30, 80]]"), "images[0].corners[5][1]", "outside the image"),
-        (GOOD.replace("[[10, 10], ", "["), "images[0].corners", "expected 6 entries"),
-        (GOOD.replace("\"asymmetric\"", "\"great\""), "images[0].corner_status[4]", "unknown status"),
-        (GOOD.replace("\"reason\": \"unreadable\"", "\"reason\": \"tired\""), "images[1].reason", "unknown reason"),
-        (GOOD.replace("\"found\": true,", ""), "images[0].found", "missing"),
-        (GOOD.replace("\"image\": \"a.png\",", "\"image\": \"a.png\", \"colour\": 1,"), "images[0].colour", "unknown field"),
-        (GOOD.replace("0.01, 0.01]", "0.01, -1]"), "images[0].corner_sigma[5]", "negative"),
-        (GOOD.replace("\"obscura-corners\"", "\"other\""), "format", "expected"),
+        (
+            GOOD.replace("\"version\": 1", "\"version\": 2"),
+            "version",
+            "not supported",
+        ),
+        (
+            GOOD.replace("\"board\": [3, 2]", "\"board\": [3, 1]"),
+            "board",
+            "at least 2",
+        ),
+        (
+            GOOD.replace("[30, 20.5]]", "[30]]"),
+            "images[0].corners[5]",
+            "expected 2 entries",
+        ),
+        (
+            GOOD.replace("[30, 20.5]]", "[30, 80]]"),
+            "images[0].corners[5][1]",
+            "outside the image",
+        ),
+        (
+            GOOD.replace("[[10, 10], ", "["),
+            "images[0].corners",
+            "expected 6 entries",
+        ),
+        (
+            GOOD.replace("\"asymmetric\"", "\"great\""),
+            "images[0].corner_status[4]",
+            "unknown status",
+        ),
+        (
+            GOOD.replace("\"reason\": \"unreadable\"", "\"reason\": \"tired\""),
+            "images[1].reason",
+            "unknown reason",
+        ),
+        (
+            GOOD.replace("\"found\": true,", ""),
+            "images[0].found",
+            "missing",
+        ),
+        (
+            GOOD.replace(
+                "\"image\": \"a.png\",",
+                "\"image\": \"a.png\", \"colour\": 1,",
+            ),
+            "images[0].colour",
+            "unknown field",
+        ),
+        (
+            GOOD.replace("0.01, 0.01]", "0.01, -1]"),
+            "images[0].corner_sigma[5]",
+            "negative",
+        ),
+        (
+            GOOD.replace("\"obscura-corners\"", "\"other\""),
+            "format",
+            "expected",
+        ),
     ];
     for (text, field, problem) in cases {
         let (f, p) = field_error(&text);
         assert_eq!(f, field, "{p}");
         assert!(p.contains(problem), "{field}: {p}");
-        let msg = parse_corners(&text, "bad.json".as_ref()).unwrap_err().to_string();
-        assert!(msg.starts_with("bad.json: ") && msg.contains(field), "{msg}");
+        let msg = parse_corners(&text, "bad.json".as_ref())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.starts_with("bad.json: ") && msg.contains(field),
+            "{msg}"
+        );
     }
-    assert!(matches!(parse_corners("{ not json", "x.json".as_ref()), Err(CornersJsonError::Syntax { .. })));
+    assert!(matches!(
+        parse_corners("{ not json", "x.json".as_ref()),
+        Err(CornersJsonError::Syntax { .. })
+    ));
     let e = read_corners("/nonexistent/corners.json".as_ref()).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/corners.json"));
 }

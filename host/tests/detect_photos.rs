@@ -50,14 +50,22 @@ fn all_thirteen_found_with_54_refined_corners() {
         for c in &b.corners {
             assert_eq!(c.status, RefineStatus::Converged, "{name}: {c:?}");
             let [x, y] = c.position;
-            assert!(x >= -0.5 && y >= -0.5 && x <= img.width() as f64 - 0.5 && y <= img.height() as f64 - 0.5);
+            assert!(
+                x >= -0.5
+                    && y >= -0.5
+                    && x <= img.width() as f64 - 0.5
+                    && y <= img.height() as f64 - 0.5
+            );
         }
     }
 }
 
 #[test]
 fn close_to_opencv() {
-    let text = std::fs::read_to_string(support::workspace().join("calib-data/detect/opencv_right_corners.json")).unwrap();
+    let text = std::fs::read_to_string(
+        support::workspace().join("calib-data/detect/opencv_right_corners.json"),
+    )
+    .unwrap();
     let fixture: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(fixture["cv2_version"], "4.6.0");
     let all = detect_all();
@@ -77,10 +85,14 @@ fn close_to_opencv() {
             .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
             .collect();
         assert_eq!(cv.len(), 54);
-        let errs = match_errors(&positions(b), &cv).unwrap_or_else(|| panic!("{name}: not one-to-one"));
+        let errs =
+            match_errors(&positions(b), &cv).unwrap_or_else(|| panic!("{name}: not one-to-one"));
         let (rms, _, max, _) = error_stats(&errs);
         println!("{name}: rms {rms:.3} max {max:.3} px from OpenCV");
-        assert!(rms <= RMS_TOLERANCE && max <= MAX_TOLERANCE, "{name}: rms {rms} max {max}");
+        assert!(
+            rms <= RMS_TOLERANCE && max <= MAX_TOLERANCE,
+            "{name}: rms {rms} max {max}"
+        );
         worst = worst.max(rms);
     }
     println!("worst RMS difference {worst:.3} px");
@@ -108,7 +120,10 @@ fn disc_mean(img: &ImageF32, p: [f64; 2]) -> f64 {
 fn cell_centre(p: &[[f64; 2]], r: usize, c: usize) -> [f64; 2] {
     let k = r * 9 + c;
     let q = [p[k], p[k + 1], p[k + 9], p[k + 10]];
-    [q.iter().map(|v| v[0]).sum::<f64>() / 4.0, q.iter().map(|v| v[1]).sum::<f64>() / 4.0]
+    [
+        q.iter().map(|v| v[0]).sum::<f64>() / 4.0,
+        q.iter().map(|v| v[1]).sum::<f64>() / 4.0,
+    ]
 }
 
 /// The documented order, checked on the raw pixels: rows of 9 (corner 8 ends row 0: the
@@ -120,12 +135,18 @@ fn ordering_is_the_documented_one_in_every_photo() {
         let p = positions(&b);
         let d = |a: usize, c: usize| (p[a][0] - p[c][0]).hypot(p[a][1] - p[c][1]);
         assert!(d(0, 8) > d(0, 45), "{name}: rows are not the long side");
-        let (ec, er) = ([p[1][0] - p[0][0], p[1][1] - p[0][1]], [p[9][0] - p[0][0], p[9][1] - p[0][1]]);
+        let (ec, er) = (
+            [p[1][0] - p[0][0], p[1][1] - p[0][1]],
+            [p[9][0] - p[0][0], p[9][1] - p[0][1]],
+        );
         assert!(ec[0] * er[1] - ec[1] * er[0] > 0.0, "{name}: mirrored");
         let first = disc_mean(&img, cell_centre(&p, 0, 0));
         let second = disc_mean(&img, cell_centre(&p, 0, 1));
         let last = disc_mean(&img, cell_centre(&p, 4, 7));
-        assert!(first + 0.2 < second, "{name}: first cell is not dark ({first} vs {second})");
+        assert!(
+            first + 0.2 < second,
+            "{name}: first cell is not dark ({first} vs {second})"
+        );
         assert!(last > first + 0.2, "{name}: last cell is not light");
     }
 }
@@ -138,12 +159,17 @@ fn order_and_positions_invariant_under_180_degree_rotation() {
         let mut data = img.data().to_vec();
         data.reverse();
         let rotated = ImageF32::new(img.width(), img.height(), data).unwrap();
-        let rb = det.detect(&rotated, board()).unwrap_or_else(|e| panic!("{name} rotated: {e}"));
+        let rb = det
+            .detect(&rotated, board())
+            .unwrap_or_else(|e| panic!("{name} rotated: {e}"));
         let (w, h) = (img.width() as f64 - 1.0, img.height() as f64 - 1.0);
         for (k, (c, r)) in b.corners.iter().zip(&rb.corners).enumerate() {
             let back = [w - r.position[0], h - r.position[1]];
             let e = (back[0] - c.position[0]).hypot(back[1] - c.position[1]);
-            assert!(e < 0.01, "{name}: corner {k} differs by {e} px after rotation");
+            assert!(
+                e < 0.01,
+                "{name}: corner {k} differs by {e} px after rotation"
+            );
         }
     }
 }

@@ -21,14 +21,21 @@ fn photo(n: usize) -> ImageF32 {
 fn degenerate_images_do_not_panic() {
     let mut det = Detector::default();
     for (w, h) in [(0, 0), (1, 1), (1, 100), (7, 7), (8, 8), (9, 300), (300, 9)] {
-        assert_eq!(det.detect(&ImageF32::filled(w, h, 0.5), b96()), Err(NotFound::NoBoard), "{w}x{h}");
+        assert_eq!(
+            det.detect(&ImageF32::filled(w, h, 0.5), b96()),
+            Err(NotFound::NoBoard),
+            "{w}x{h}"
+        );
     }
 }
 
 #[test]
 fn huge_blank_image_is_no_board() {
     let img = ImageF32::filled(6000, 4000, 0.3);
-    assert_eq!(Detector::default().detect(&img, b96()), Err(NotFound::NoBoard));
+    assert_eq!(
+        Detector::default().detect(&img, b96()),
+        Err(NotFound::NoBoard)
+    );
 }
 
 #[test]
@@ -51,11 +58,18 @@ fn non_finite_samples_give_finite_output() {
     }
     if let Ok(b) = Detector::default().detect(&img, b96()) {
         for c in &b.corners {
-            assert!(c.position.iter().all(|v| v.is_finite()) && c.sigma.is_finite() && c.residual.is_finite());
+            assert!(
+                c.position.iter().all(|v| v.is_finite())
+                    && c.sigma.is_finite()
+                    && c.residual.is_finite()
+            );
         }
     }
     let all_nan = ImageF32::filled(64, 64, f32::NAN);
-    assert_eq!(Detector::default().detect(&all_nan, b96()), Err(NotFound::NoBoard));
+    assert_eq!(
+        Detector::default().detect(&all_nan, b96()),
+        Err(NotFound::NoBoard)
+    );
 }
 
 /// A photo cut so that only part of the board is visible.
@@ -79,7 +93,16 @@ fn wrong_board_size_is_reported() {
     assert!(matches!(r, Err(NotFound::WrongBoardSize { .. })), "{r:?}");
     // A larger board than the one in view: only part of it can be found.
     let r = Detector::default().detect(&img, BoardSize::new(10, 7).unwrap());
-    assert!(matches!(r, Err(NotFound::PartialBoard { found: 54, expected: 70 })), "{r:?}");
+    assert!(
+        matches!(
+            r,
+            Err(NotFound::PartialBoard {
+                found: 54,
+                expected: 70
+            })
+        ),
+        "{r:?}"
+    );
 }
 
 #[test]
@@ -124,11 +147,17 @@ fn sixteen_bit_and_colour_png() {
     let loaded = load_grey(&p16).unwrap();
     assert_eq!((loaded.bit_depth, loaded.channels), (16, 1));
     let rgb = dir.path().join("rgb.png");
-    let buf: Vec<u8> = img.data().iter().flat_map(|&v| [(v * 255.0).round() as u8; 3]).collect();
+    let buf: Vec<u8> = img
+        .data()
+        .iter()
+        .flat_map(|&v| [(v * 255.0).round() as u8; 3])
+        .collect();
     image::save_buffer(&rgb, &buf, 640, 480, image::ExtendedColorType::Rgb8).unwrap();
     for path in [&p16, &rgb] {
         let e = detect_file(&mut det, path, b96());
-        let found = e.outcome.unwrap_or_else(|r| panic!("{}: {r}", path.display()));
+        let found = e
+            .outcome
+            .unwrap_or_else(|r| panic!("{}: {r}", path.display()));
         for (a, b) in found.corners.iter().zip(&reference.corners) {
             let d = (a.position[0] - b.position[0]).hypot(a.position[1] - b.position[1]);
             assert!(d < 1e-3, "{}: {d}", path.display());
@@ -147,19 +176,42 @@ fn corner_4_flat_edge_and_border() {
     let edge = ImageF32::from_fn(64, 64, |x, _| if x < 32 { 0.2 } else { 0.8 });
     let c = refine_corner(&edge, [31.5, 30.0], 20.0, &s);
     assert!(!c.status.is_refined(), "{c:?}");
-    let faint = ImageF32::from_fn(64, 64, |x, y| if (x < 32) == (y < 32) { 0.5 } else { 0.501 });
+    let faint = ImageF32::from_fn(
+        64,
+        64,
+        |x, y| if (x < 32) == (y < 32) { 0.5 } else { 0.501 },
+    );
     let c = refine_corner(&faint, [31.5, 31.5], 20.0, &s);
     assert_eq!(c.status, RefineStatus::LowContrast);
     // A corner at y = 499.52 in a 500-px image (opencv #25138): flagged, in range, no panic.
-    let img = ImageF32::from_fn(640, 500, |x, y| if (x < 320) == (y < 499) { 0.2 } else { 0.8 });
-    for init in [[319.5, 499.52], [-0.5, -0.5], [639.5, 250.0], [1e30, 1.0], [f64::NAN, 3.0]] {
+    let img = ImageF32::from_fn(
+        640,
+        500,
+        |x, y| if (x < 320) == (y < 499) { 0.2 } else { 0.8 },
+    );
+    for init in [
+        [319.5, 499.52],
+        [-0.5, -0.5],
+        [639.5, 250.0],
+        [1e30, 1.0],
+        [f64::NAN, 3.0],
+    ] {
         let c = refine_corner(&img, init, 30.0, &s);
         assert!(!c.status.is_refined(), "{init:?}: {c:?}");
         let [x, y] = c.position;
-        assert!((-0.5..=639.5).contains(&x) && (-0.5..=499.5).contains(&y), "{init:?}: {c:?}");
+        assert!(
+            (-0.5..=639.5).contains(&x) && (-0.5..=499.5).contains(&y),
+            "{init:?}: {c:?}"
+        );
     }
     // Three pixels from the border the window shrinks but the corner is still refined.
-    let img = ImageF32::from_fn(64, 64, |x, y| if (x as f64 > 5.3) == (y as f64 > 31.6) { 0.8 } else { 0.2 });
+    let img = ImageF32::from_fn(64, 64, |x, y| {
+        if (x as f64 > 5.3) == (y as f64 > 31.6) {
+            0.8
+        } else {
+            0.2
+        }
+    });
     let c = refine_corner(&img, [5.0, 32.0], 30.0, &s);
     assert!(c.status.is_refined(), "{c:?}");
 }
@@ -193,7 +245,12 @@ fn corner_2_saturated_acute_corners() {
         let spacing = spacing.min(40.0 * deg.to_radians().sin());
         let mut worst = 0.0f64;
         for t in &r.truth {
-            let c = refine_corner(&r.image, [t[0] + 0.7, t[1] - 0.7], spacing, &RefineSettings::default());
+            let c = refine_corner(
+                &r.image,
+                [t[0] + 0.7, t[1] - 0.7],
+                spacing,
+                &RefineSettings::default(),
+            );
             let e = (c.position[0] - t[0]).hypot(c.position[1] - t[1]);
             if c.status == RefineStatus::Converged {
                 assert!(e <= 0.1, "{deg}°: error {e} px not flagged ({c:?})");
@@ -205,7 +262,10 @@ fn corner_2_saturated_acute_corners() {
         if let Ok(found) = Detector::default().detect(&r.image, BoardSize::new(5, 4).unwrap()) {
             for (c, t) in found.corners.iter().zip(&r.truth) {
                 let e = (c.position[0] - t[0]).hypot(c.position[1] - t[1]);
-                assert!(c.status != RefineStatus::Converged || e <= 0.1, "{deg}°: {e}");
+                assert!(
+                    c.status != RefineStatus::Converged || e <= 0.1,
+                    "{deg}°: {e}"
+                );
             }
         }
     }

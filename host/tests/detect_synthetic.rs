@@ -17,12 +17,17 @@ fn errors(scene: &Scene) -> Vec<[f64; 2]> {
     let found = Detector::default().detect(&r.image, b).unwrap_or_else(|e| {
         if let Some(dir) = std::env::var_os("OBSCURA_SAVE_FAILURES") {
             let path = std::path::Path::new(&dir).join(format!("fail-{}.png", scene.seed));
-            let _ = obscura::imageio::save_png(&path, &r.image, obscura::imageio::PngDepth::Sixteen);
+            let _ =
+                obscura::imageio::save_png(&path, &r.image, obscura::imageio::PngDepth::Sixteen);
         }
         panic!("board not found: {e}")
     });
     for c in &found.corners {
-        assert!(c.position.iter().all(|v| v.is_finite()) && c.sigma.is_finite() && c.residual.is_finite());
+        assert!(
+            c.position.iter().all(|v| v.is_finite())
+                && c.sigma.is_finite()
+                && c.residual.is_finite()
+        );
     }
     found
         .corners
@@ -46,7 +51,10 @@ fn condition(variants: u64, f: impl Fn(&mut Scene)) -> Vec<[f64; 2]> {
 fn report(name: &str, errs: &[[f64; 2]]) -> (f64, f64, f64, f64) {
     let (rms, mean, max, bias) = synth::error_stats(errs);
     let b = bias[0].hypot(bias[1]);
-    println!("{name:<28} n={:<4} rms={rms:.4} mean={mean:.4} max={max:.4} |bias|={b:.4}", errs.len());
+    println!(
+        "{name:<28} n={:<4} rms={rms:.4} mean={mean:.4} max={max:.4} |bias|={b:.4}",
+        errs.len()
+    );
     (rms, mean, max, b)
 }
 
@@ -57,7 +65,10 @@ fn clean_default_scene_rms_below_0_03() {
     let errs = condition(2, |_| {});
     let (rms, mean, max, bias) = report("clean", &errs);
     assert!(rms <= 0.03, "rms {rms}");
-    assert!(mean <= 0.05 && max <= 0.1 && bias <= 0.02, "{mean} {max} {bias}");
+    assert!(
+        mean <= 0.05 && max <= 0.1 && bias <= 0.02,
+        "{mean} {max} {bias}"
+    );
 }
 
 /// CORNER-1: blur σ ∈ {0.7, 1.5, 3}: mean ≤ 0.05, max ≤ 0.1, mean bias ≤ 0.02 px.
@@ -66,7 +77,10 @@ fn blur_corner_1_bounds() {
     for sigma in [0.7, 1.5, 3.0] {
         let errs = condition(2, |s| s.blur_sigma = sigma);
         let (_, mean, max, bias) = report(&format!("blur {sigma}"), &errs);
-        assert!(mean <= 0.05 && max <= 0.1 && bias <= 0.02, "blur {sigma}: {mean} {max} {bias}");
+        assert!(
+            mean <= 0.05 && max <= 0.1 && bias <= 0.02,
+            "blur {sigma}: {mean} {max} {bias}"
+        );
     }
 }
 
@@ -79,7 +93,10 @@ fn noise_corner_1_bounds() {
             s.blur_sigma = blur;
         });
         let (_, mean, max, bias) = report(&format!("noise {noise} blur {blur}"), &errs);
-        assert!(mean <= 0.05 && max <= 0.1 && bias <= 0.02, "noise {noise}: {mean} {max} {bias}");
+        assert!(
+            mean <= 0.05 && max <= 0.1 && bias <= 0.02,
+            "noise {noise}: {mean} {max} {bias}"
+        );
     }
 }
 
@@ -95,7 +112,8 @@ fn fisheye_curved_rows() {
     // The rows really are curved: the middle corner of row 0 is far off the chord.
     let (a, m, b) = (t[0], t[4], t[8]);
     let chord = [b[0] - a[0], b[1] - a[1]];
-    let off = ((m[0] - a[0]) * chord[1] - (m[1] - a[1]) * chord[0]).abs() / chord[0].hypot(chord[1]);
+    let off =
+        ((m[0] - a[0]) * chord[1] - (m[1] - a[1]) * chord[0]).abs() / chord[0].hypot(chord[1]);
     println!("fisheye: sagitta of row 0 = {off:.1} px");
     assert!(off > 15.0, "row 0 sagitta {off}");
     let errs = errors(&s);
@@ -107,14 +125,34 @@ fn fisheye_curved_rows() {
 /// (checked by index), no corner moved to a neighbour.
 #[test]
 fn strong_perspective_corner_3() {
-    let hm = camera_homography(9, 6, 900.0, [319.5, 239.5], 24.0, 1.31, 0.1, 0.05, [0.0, 0.0]);
+    let hm = camera_homography(
+        9,
+        6,
+        900.0,
+        [319.5, 239.5],
+        24.0,
+        1.31,
+        0.1,
+        0.05,
+        [0.0, 0.0],
+    );
     let s = Scene::new(640, 480, 9, 6, hm);
     let t = s.truth();
     let min_spacing = (0..6)
         .flat_map(|i| (0..8).map(move |j| (i, j)))
         .map(|(i, j)| {
-            let (p, q, r) = (t[i * 9 + j], t[i * 9 + j + 1], t[if i < 5 { (i + 1) * 9 + j } else { (i - 1) * 9 + j }]);
-            (q[0] - p[0]).hypot(q[1] - p[1]).min((r[0] - p[0]).hypot(r[1] - p[1]))
+            let (p, q, r) = (
+                t[i * 9 + j],
+                t[i * 9 + j + 1],
+                t[if i < 5 {
+                    (i + 1) * 9 + j
+                } else {
+                    (i - 1) * 9 + j
+                }],
+            );
+            (q[0] - p[0])
+                .hypot(q[1] - p[1])
+                .min((r[0] - p[0]).hypot(r[1] - p[1]))
         })
         .fold(f64::INFINITY, f64::min);
     println!("perspective: min spacing {min_spacing:.1} px");
@@ -155,7 +193,17 @@ fn low_light() {
 /// Telephoto close-up: ≈ 110 px squares, defocused (σ = 3).
 #[test]
 fn telephoto_large_squares_defocused() {
-    let hm = camera_homography(9, 6, 4000.0, [639.5, 479.5], 36.0, 0.15, 0.1, -0.2, [0.0, 0.0]);
+    let hm = camera_homography(
+        9,
+        6,
+        4000.0,
+        [639.5, 479.5],
+        36.0,
+        0.15,
+        0.1,
+        -0.2,
+        [0.0, 0.0],
+    );
     let mut s = Scene::new(1280, 960, 9, 6, hm);
     s.blur_sigma = 3.0;
     s.noise = 1.0;
@@ -183,12 +231,25 @@ fn subpixel_phases() {
     for k in 0..6u32 {
         let dx = f64::from(k) * 0.173;
         let dy = f64::from(k) * 0.291;
-        let hm = camera_homography(9, 6, 800.0, [319.5 + dx, 239.5 + dy], 24.0, 0.2, 0.3, 0.4 + 0.05 * f64::from(k), [0.0, 0.0]);
+        let hm = camera_homography(
+            9,
+            6,
+            800.0,
+            [319.5 + dx, 239.5 + dy],
+            24.0,
+            0.2,
+            0.3,
+            0.4 + 0.05 * f64::from(k),
+            [0.0, 0.0],
+        );
         let mut s = Scene::new(640, 480, 9, 6, hm);
         // The whole board, margin included, is inside the image.
         for (u, v) in [(-1.6, -1.6), (9.6, -1.6), (-1.6, 6.6), (9.6, 6.6)] {
             let p = s.project(u, v);
-            assert!(p[0] > 0.0 && p[1] > 0.0 && p[0] < 639.0 && p[1] < 479.0, "{p:?}");
+            assert!(
+                p[0] > 0.0 && p[1] > 0.0 && p[0] < 639.0 && p[1] < 479.0,
+                "{p:?}"
+            );
         }
         s.blur_sigma = if k % 2 == 0 { 0.0 } else { 1.0 };
         s.noise = 1.0;
@@ -196,7 +257,10 @@ fn subpixel_phases() {
         all.extend(errors(&s));
     }
     let (_, mean, max, bias) = report("sub-pixel phases 640x480", &all);
-    assert!(mean <= 0.05 && max <= 0.1 && bias <= 0.02, "{mean} {max} {bias}");
+    assert!(
+        mean <= 0.05 && max <= 0.1 && bias <= 0.02,
+        "{mean} {max} {bias}"
+    );
 }
 
 /// Statuses on the clean scene are all `Converged`.
@@ -204,7 +268,36 @@ fn subpixel_phases() {
 fn clean_scene_corners_all_converged() {
     let s = synth::default_scene(0);
     let r = s.render();
-    let found = Detector::default().detect(&r.image, BoardSize::new(9, 6).unwrap()).unwrap();
-    assert!(found.corners.iter().all(|c| c.status == RefineStatus::Converged));
+    let found = Detector::default()
+        .detect(&r.image, BoardSize::new(9, 6).unwrap())
+        .unwrap();
+    assert!(
+        found
+            .corners
+            .iter()
+            .all(|c| c.status == RefineStatus::Converged)
+    );
     assert!(found.max_residual() < 0.05, "{}", found.max_residual());
+}
+
+/// Axis-aligned, fronto-parallel boards (every edge along a pixel row or column: the worst
+/// case for interpolation) at several sub-pixel phases.
+#[test]
+fn axis_aligned_boards() {
+    let mut all = Vec::new();
+    for k in 0..5u32 {
+        let (dx, dy) = (f64::from(k) * 0.2 + 0.05, f64::from(k) * 0.13 + 0.31);
+        let hm = [
+            [34.0, 0.0, 150.0 + dx],
+            [0.0, 34.0, 130.0 + dy],
+            [0.0, 0.0, 1.0],
+        ];
+        let s = Scene::new(640, 480, 9, 6, hm);
+        all.extend(errors(&s));
+    }
+    let (rms, mean, max, bias) = report("axis-aligned 34 px squares", &all);
+    assert!(
+        rms <= 0.03 && max <= 0.1 && bias <= 0.02,
+        "{rms} {mean} {max} {bias}"
+    );
 }

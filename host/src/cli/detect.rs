@@ -72,7 +72,11 @@ pub enum DetectCommandError {
 
 /// Detects `board` in one image file.
 #[must_use]
-pub fn detect_file(detector: &mut Detector, path: &std::path::Path, board: BoardSize) -> ImageEntry {
+pub fn detect_file(
+    detector: &mut Detector,
+    path: &std::path::Path,
+    board: BoardSize,
+) -> ImageEntry {
     let image = path.display().to_string();
     match load_grey(path) {
         Err(e) => ImageEntry {
@@ -153,7 +157,10 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
             .out
             .as_ref()
             .map_or_else(|| "standard output".to_owned(), |p| p.display().to_string());
-        eprintln!("detect: board {} found in {found} of {n} images; corners written to {dest}", args.board);
+        eprintln!(
+            "detect: board {} found in {found} of {n} images; corners written to {dest}",
+            args.board
+        );
     }
     Ok(DetectSummary { images: n, found })
 }

@@ -12,6 +12,8 @@ const NMS_RADIUS: usize = 2;
 /// with contrast², so 1e-3 keeps corners down to ≈ 3 % of the strongest corner's contrast.
 const RELATIVE_THRESHOLD: f32 = 1e-3;
 
+/// Pixels tested at a time by the branch-free maximum scan.
+const SCAN_BLOCK: usize = 16;
 /// Bucket side (px at detection scale) of the spatial index.
 const BUCKET: f32 = 8.0;
 
@@ -37,7 +39,8 @@ impl Candidate {
     }
 }
 
-/// Fills `out` with the strongest response maxima (at most `cap`, strongest first).
+/// Fills `out` with the strongest response maxima (at most `cap`, strongest first). `maxbuf`
+/// and `rowmax` are scratch buffers.
 pub(crate) fn extract(
     resp: &[f32],
     smooth: &[f32],
@@ -45,6 +48,8 @@ pub(crate) fn extract(
     h: usize,
     max_resp: f32,
     cap: usize,
+    maxbuf: &mut Vec<f32>,
+    rowmax: &mut Vec<f32>,
     out: &mut Vec<Candidate>,
 ) {
     out.clear();
@@ -53,50 +58,104 @@ pub(crate) fn extract(
         return;
     }
     let threshold = max_resp * RELATIVE_THRESHOLD;
+    // Separable (2r+1)² max filter: horizontal maxima into `maxbuf`, then each candidate
+    // compares with the vertical maximum of those.
+    // Columns [r, w − r) of every row are overwritten; the rest is never read.
+    maxbuf.resize(w * h, 0.0);
+    for (src, dst) in resp.chunks_exact(w).zip(maxbuf.chunks_exact_mut(w)) {
+        if let (Some(d), Some(s0)) = (dst.get_mut(r..w - r), src.get(..w - 2 * r)) {
+            d.copy_from_slice(s0);
+            for t in 1..=2 * r {
+                if let Some(st) = src.get(t..t + w - 2 * r) {
+                    for (o, &v) in d.iter_mut().zip(st) {
+                        *o = if v > *o { v } else { *o };
+                    }
+                }
+            }
+        }
+    }
     let at = |x: usize, y: usize| resp.get(y * w + x).copied().unwrap_or(0.0);
+    rowmax.resize(w, 0.0);
     for y in r + 1..h - r - 1 {
         let Some(row) = resp.get(y * w..(y + 1) * w) else {
             break;
         };
-        for x in r + 1..w - r - 1 {
-            let v = row.get(x).copied().unwrap_or(0.0);
-            if !(v > threshold) {
+        // Vertical maximum of the horizontal maxima: the (2r+1)² maximum of each pixel.
+        if let Some(first) = maxbuf.get((y - r) * w..(y - r + 1) * w) {
+            for (o, &v) in rowmax.iter_mut().zip(first) {
+                *o = v;
+            }
+        }
+        for yy in y - r + 1..=y + r {
+            if let Some(m) = maxbuf.get(yy * w..(yy + 1) * w) {
+                for (o, &v) in rowmax.iter_mut().zip(m) {
+                    *o = if v > *o { v } else { *o };
+                }
+            }
+        }
+        // Branch-free test of 16 pixels at a time (vectorises); maxima are rare.
+        let (lo, hi) = (r + 1, w - r - 1);
+        let (Some(vals), Some(maxs)) = (row.get(lo..hi), rowmax.get(lo..hi)) else {
+            continue;
+        };
+        for (ci, (vs, ms)) in vals
+            .chunks(SCAN_BLOCK)
+            .zip(maxs.chunks(SCAN_BLOCK))
+            .enumerate()
+        {
+            let mut any = false;
+            for (&v, &m) in vs.iter().zip(ms) {
+                any |= (v > threshold) & (v >= m);
+            }
+            if !any {
                 continue;
             }
-            // Strict maximum over earlier pixels, ≥ over later ones: one winner per plateau.
-            let mut is_max = true;
-            'nb: for yy in y - r..=y + r {
-                for xx in x - r..=x + r {
-                    let u = at(xx, yy);
-                    let earlier = (yy, xx) < (y, x);
-                    if (earlier && u >= v) || (!earlier && u > v) {
-                        is_max = false;
-                        break 'nb;
+            for (k, (&v, &m)) in vs.iter().zip(ms).enumerate() {
+                if !(v > threshold) || v < m {
+                    continue;
+                }
+                let x = lo + ci * SCAN_BLOCK + k;
+                // Plateaus: keep the first pixel in raster order.
+                let mut first = true;
+                'nb: for yy in y - r..=y {
+                    for xx in x - r..=x + r {
+                        if (yy, xx) >= (y, x) {
+                            break 'nb;
+                        }
+                        if at(xx, yy) >= v {
+                            first = false;
+                            break 'nb;
+                        }
                     }
                 }
-            }
-            if !is_max {
-                continue;
-            }
-            let peak = |a: f32, c: f32, b: f32| {
-                let den = a - 2.0 * c + b;
-                if den < 0.0 {
-                    (0.5 * (a - b) / den).clamp(-0.5, 0.5)
-                } else {
-                    0.0
+                if !first {
+                    continue;
                 }
-            };
-            let dx = peak(at(x - 1, y), v, at(x + 1, y));
-            let dy = peak(at(x, y - 1), v, at(x, y + 1));
-            out.push(Candidate {
-                p: [x as f32 + dx, y as f32 + dy],
-                strength: v,
-                hessian: hessian_at(smooth, w, h, x, y),
-            });
+                let peak = |a: f32, c: f32, b: f32| {
+                    let den = a - 2.0 * c + b;
+                    if den < 0.0 {
+                        (0.5 * (a - b) / den).clamp(-0.5, 0.5)
+                    } else {
+                        0.0
+                    }
+                };
+                let dx = peak(at(x - 1, y), v, at(x + 1, y));
+                let dy = peak(at(x, y - 1), v, at(x, y + 1));
+                out.push(Candidate {
+                    p: [x as f32 + dx, y as f32 + dy],
+                    strength: v,
+                    hessian: hessian_at(smooth, w, h, x, y),
+                });
+            }
         }
     }
-    out.sort_by(|a, b| b.strength.total_cmp(&a.strength));
-    out.truncate(cap);
+    let by_strength = |a: &Candidate, b: &Candidate| b.strength.total_cmp(&a.strength);
+    if out.len() > cap && cap > 0 {
+        out.select_nth_unstable_by(cap - 1, by_strength);
+        out.truncate(cap);
+    }
+    // Stable order for equal strengths: raster order of the scan, hence deterministic.
+    out.sort_by(by_strength);
 }
 
 /// A uniform bucket grid over candidate positions for radius queries.
@@ -195,20 +254,33 @@ const RING_HYSTERESIS: f32 = 0.1;
 
 /// `true` if the ring of radius `RING_FRACTION · spacing` around `p` looks like an X-junction:
 /// four alternating sectors, point-symmetric. `sample` reads the smoothed image.
-pub(crate) fn ring_is_x_junction(sample: &dyn Fn([f32; 2]) -> f32, p: [f32; 2], spacing: f32) -> bool {
+pub(crate) fn ring_is_x_junction(
+    sample: &dyn Fn([f32; 2]) -> f32,
+    p: [f32; 2],
+    spacing: f32,
+) -> bool {
     let r = (RING_FRACTION * spacing).max(RING_MIN_RADIUS);
     let mut v = [0.0f32; RING_SAMPLES];
     for (k, s) in v.iter_mut().enumerate() {
         let t = k as f32 * std::f32::consts::TAU / RING_SAMPLES as f32;
         *s = sample([p[0] + r * t.cos(), p[1] + r * t.sin()]);
     }
-    let (lo, hi) = v.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (lo, hi) = v
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     let range = hi - lo;
     if !(range > 0.0) {
         return false;
     }
     let half = RING_SAMPLES / 2;
-    let asym: f32 = v.iter().take(half).zip(v.iter().skip(half)).map(|(a, b)| (a - b).abs()).sum::<f32>()
+    let asym: f32 = v
+        .iter()
+        .take(half)
+        .zip(v.iter().skip(half))
+        .map(|(a, b)| (a - b).abs())
+        .sum::<f32>()
         / (half as f32 * range);
     if !(asym <= RING_MAX_ASYMMETRY) {
         return false;

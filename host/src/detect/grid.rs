@@ -95,7 +95,8 @@ impl Grid {
 
     /// The cell at (i, j), if filled.
     pub(crate) fn get(&self, i: i32, j: i32) -> Option<Cell> {
-        self.index(i, j).and_then(|k| self.cells.get(k).copied().flatten())
+        self.index(i, j)
+            .and_then(|k| self.cells.get(k).copied().flatten())
     }
 
     /// Position at (i, j), if filled.
@@ -187,9 +188,11 @@ impl Grid {
         let mut n = 0.0f32;
         let mut spacing = f32::INFINITY;
         for (di, dj) in [(-1, -1), (-1, 1), (1, -1), (1, 1)] {
-            if let (Some(a), Some(b), Some(c)) =
-                (self.pos(i + di, j), self.pos(i, j + dj), self.pos(i + di, j + dj))
-            {
+            if let (Some(a), Some(b), Some(c)) = (
+                self.pos(i + di, j),
+                self.pos(i, j + dj),
+                self.pos(i + di, j + dj),
+            ) {
                 let p = sub(add(a, b), c);
                 acc = add(acc, p);
                 n += 1.0;
@@ -240,7 +243,8 @@ pub(crate) enum GridOutcome {
 
 /// What a probe needs to know and returns: position (detection px), spacing (detection px),
 /// expected polarity sign and local axes; the refined position (detection px) if accepted.
-pub(crate) type Probe<'a> = dyn FnMut([f32; 2], f32, f32, ([f32; 2], [f32; 2])) -> Option<[f32; 2]> + 'a;
+pub(crate) type Probe<'a> =
+    dyn FnMut([f32; 2], f32, f32, ([f32; 2], [f32; 2])) -> Option<[f32; 2]> + 'a;
 
 /// Reusable state of the assembly.
 #[derive(Debug, Default)]
@@ -291,28 +295,28 @@ impl Assembler {
                 continue;
             }
             seeds += 1;
-            let dbg = std::env::var_os("OBSCURA_DEBUG").is_some();
             let Some(quad) = seed_cell(cands, seed, sample) else {
-                if dbg {
-                    eprintln!("seed {seed} at {:?} s={}: no cell", cands[seed].p, cands[seed].strength);
-                }
+                continue;
+            };
+            let [Some(ca), Some(cb), Some(cc)] = [quad[0], quad[1], quad[2]].map(|k| cands.get(k))
+            else {
                 continue;
             };
             self.used.clear();
             self.used.resize(cands.len(), false);
             self.grid.reset(cap as i32 + 1);
-            let [a, b, c, d] = quad;
-            let (pa, pb, pc) = (cands[a].p, cands[b].p, cands[c].p);
-            self.grid.s0 = cands[a].mixed(sub(pb, pa), sub(pc, pa)).signum();
-            for (k, (i, j)) in [(a, (0, 0)), (b, (0, 1)), (c, (1, 0)), (d, (1, 1))] {
-                self.grid.set(
-                    i,
-                    j,
-                    Cell {
-                        p: cands[k].p,
-                        cand: Some(k),
-                    },
-                );
+            self.grid.s0 = ca.mixed(sub(cb.p, ca.p), sub(cc.p, ca.p)).signum();
+            for (k, (i, j)) in quad.into_iter().zip([(0, 0), (0, 1), (1, 0), (1, 1)]) {
+                if let Some(cand) = cands.get(k) {
+                    self.grid.set(
+                        i,
+                        j,
+                        Cell {
+                            p: cand.p,
+                            cand: Some(k),
+                        },
+                    );
+                }
                 if let Some(u) = self.used.get_mut(k) {
                     *u = true;
                 }
@@ -322,17 +326,6 @@ impl Assembler {
                 if let Some(t) = cell.cand.and_then(|k| self.taken.get_mut(k)) {
                     *t = true;
                 }
-            }
-            if std::env::var_os("OBSCURA_DEBUG").is_some() {
-                let mut line = String::from("GRID");
-                for i in self.grid.imin..=self.grid.imax {
-                    for j in self.grid.jmin..=self.grid.jmax {
-                        if let Some(c) = self.grid.get(i, j) {
-                            line.push_str(&format!(" {i},{j},{:.1},{:.1}", c.p[0], c.p[1]));
-                        }
-                    }
-                }
-                eprintln!("{line}");
             }
             let (rows, cols) = self.grid.dims();
             if fits(board, rows, cols) && self.grid.count >= 4 {
@@ -356,7 +349,13 @@ impl Assembler {
     }
 
     /// Grows the grid with candidates until nothing more matches.
-    fn grow(&mut self, cands: &[Candidate], buckets: &Buckets, cap: usize, sample: &dyn Fn([f32; 2]) -> f32) {
+    fn grow(
+        &mut self,
+        cands: &[Candidate],
+        buckets: &Buckets,
+        cap: usize,
+        sample: &dyn Fn([f32; 2]) -> f32,
+    ) {
         loop {
             let mut added = self.sweep(cands, buckets, cap, false, sample);
             if added == 0 {
@@ -426,7 +425,14 @@ impl Assembler {
                     });
                     if let Some((k, _)) = found {
                         if let Some(cand) = cands.get(k) {
-                            self.grid.set(i, j, Cell { p: cand.p, cand: Some(k) });
+                            self.grid.set(
+                                i,
+                                j,
+                                Cell {
+                                    p: cand.p,
+                                    cand: Some(k),
+                                },
+                            );
                         }
                         if let Some(u) = self.used.get_mut(k) {
                             *u = true;
@@ -459,7 +465,8 @@ impl Assembler {
                 );
                 for i in i0..=i1 {
                     for j in j0..=j1 {
-                        if budget == 0 || self.grid.get(i, j).is_some() || failed.contains(&(i, j)) {
+                        if budget == 0 || self.grid.get(i, j).is_some() || failed.contains(&(i, j))
+                        {
                             continue;
                         }
                         let (r, c) = self.grid.dims_with(i, j);
@@ -502,7 +509,11 @@ impl Assembler {
 
 /// The smallest valid checker cell with `seed` as one corner: `[A, B, C, D]` for cells
 /// (0,0), (0,1), (1,0), (1,1).
-fn seed_cell(cands: &[Candidate], seed: usize, sample: &dyn Fn([f32; 2]) -> f32) -> Option<[usize; 4]> {
+fn seed_cell(
+    cands: &[Candidate],
+    seed: usize,
+    sample: &dyn Fn([f32; 2]) -> f32,
+) -> Option<[usize; 4]> {
     let a = cands.get(seed)?;
     // The nearest neighbours, by brute force (the candidate list is capped).
     let mut near: [(f32, usize); SEED_NEIGHBOURS] = [(f32::INFINITY, usize::MAX); SEED_NEIGHBOURS];
@@ -553,14 +564,18 @@ fn seed_cell(cands: &[Candidate], seed: usize, sample: &dyn Fn([f32; 2]) -> f32)
                 }
                 let Some(ck) = cands.get(k) else { continue };
                 let dd = norm(sub(ck.p, pd));
-                if dd <= radius && ck.mixed(e1, e2) * ma > 0.0 && dbest.is_none_or(|(_, x)| dd < x) {
+                if dd <= radius && ck.mixed(e1, e2) * ma > 0.0 && dbest.is_none_or(|(_, x)| dd < x)
+                {
                     dbest = Some((k, dd));
                 }
             }
             let Some((d, _)) = dbest else { continue };
             let Some(cd) = cands.get(d) else { continue };
             let spacing = db.min(dc);
-            if ![a.p, cb.p, cc.p, cd.p].iter().all(|&p| ring_is_x_junction(sample, p, spacing)) {
+            if ![a.p, cb.p, cc.p, cd.p]
+                .iter()
+                .all(|&p| ring_is_x_junction(sample, p, spacing))
+            {
                 continue;
             }
             // The cell's centre has the colour the polarity predicts.

@@ -69,7 +69,7 @@ pub use refine::{MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings, Re
 use crate::imageio::ImageF32;
 use candidates::{Buckets, Candidate};
 use grid::{Assembler, GridOutcome};
-use refine::Refiner;
+use refine::{Refiner, Source};
 
 /// One refined corner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -211,6 +211,8 @@ pub struct Detector {
     tmp: Vec<f32>,
     kernel: Vec<f32>,
     response: Vec<f32>,
+    maxbuf: Vec<f32>,
+    rowmax: Vec<f32>,
     cands: Vec<Candidate>,
     buckets: Buckets,
     assembler: Assembler,
@@ -258,18 +260,32 @@ impl Detector {
         }
         // Search level: halve until the longer side fits.
         self.level_buf.clear();
-        self.level_buf
-            .extend(image.data().iter().map(|&v| if v.is_finite() { v } else { 0.0 }));
+        self.level_buf.extend(
+            image
+                .data()
+                .iter()
+                .map(|&v| if v.is_finite() { v } else { 0.0 }),
+        );
         let (mut w, mut h) = (w0, h0);
         let mut scale = 1usize;
-        while w.max(h) > self.settings.max_detect_side.max(MIN_IMAGE_SIDE) && w / 2 >= MIN_IMAGE_SIDE && h / 2 >= MIN_IMAGE_SIDE {
+        while w.max(h) > self.settings.max_detect_side.max(MIN_IMAGE_SIDE)
+            && w / 2 >= MIN_IMAGE_SIDE
+            && h / 2 >= MIN_IMAGE_SIDE
+        {
             let dims = smooth::downsample2(&self.level_buf, w, h, &mut self.level_tmp);
             std::mem::swap(&mut self.level_buf, &mut self.level_tmp);
             (w, h) = dims;
             scale *= 2;
         }
         smooth::gaussian_kernel(self.settings.detect_sigma, &mut self.kernel);
-        smooth::blur(&self.level_buf, w, h, &self.kernel, &mut self.tmp, &mut self.smooth);
+        smooth::blur(
+            &self.level_buf,
+            w,
+            h,
+            &self.kernel,
+            &mut self.tmp,
+            &mut self.smooth,
+        );
         let max_resp = response::saddle_response(&self.smooth, w, h, &mut self.response);
         candidates::extract(
             &self.response,
@@ -278,6 +294,8 @@ impl Detector {
             h,
             max_resp,
             candidate_cap(board),
+            &mut self.maxbuf,
+            &mut self.rowmax,
             &mut self.cands,
         );
         if self.cands.len() < 4 {
@@ -302,16 +320,31 @@ impl Detector {
 
         let smooth_img = &self.smooth;
         let sample = |p: [f32; 2]| bilinear(smooth_img, w, h, p);
-        let mut strengths: Vec<f32> = self.cands.iter().take(board.corner_count()).map(|c| c.strength).collect();
+        let mut strengths: Vec<f32> = self
+            .cands
+            .iter()
+            .take(board.corner_count())
+            .map(|c| c.strength)
+            .collect();
         strengths.sort_by(f32::total_cmp);
         let typical = strengths.get(strengths.len() / 2).copied().unwrap_or(0.0);
         let refiner = &mut self.refiner;
         let rs = self.settings.refine;
+        // At full resolution with equal σ the detection smoothing is the fit's smoothing.
+        let source = if scale == 1 && rs.sigma.to_bits() == self.settings.detect_sigma.to_bits() {
+            Source::Smoothed {
+                data: smooth_img,
+                width: w,
+                height: h,
+            }
+        } else {
+            Source::Raw(image)
+        };
         let mut probe = |p: [f32; 2], spacing: f32, want: f32, (ej, ei): ([f32; 2], [f32; 2])| {
             let spacing_full = f64::from(spacing) * sc;
             let half = half_window(spacing_full, &rs);
             let out = refiner.refine(
-                image,
+                source,
                 to_full(p),
                 half,
                 PROBE_MOVE_FRACTION * spacing_full,
@@ -336,9 +369,9 @@ impl Detector {
                 && candidates::ring_is_x_junction(&sample, q, spacing))
             .then_some(q)
         };
-        let outcome = self
-            .assembler
-            .assemble(&self.cands, &self.buckets, board, &sample, &mut probe);
+        let outcome =
+            self.assembler
+                .assemble(&self.cands, &self.buckets, board, &sample, &mut probe);
         let grid = match outcome {
             GridOutcome::Complete(g) => g,
             GridOutcome::Incomplete {
@@ -348,7 +381,10 @@ impl Detector {
                 too_large,
             } => {
                 return Err(if too_large {
-                    NotFound::WrongBoardSize { cols: cols.max(rows), rows: cols.min(rows) }
+                    NotFound::WrongBoardSize {
+                        cols: cols.max(rows),
+                        rows: cols.min(rows),
+                    }
                 } else if count >= 4 {
                     NotFound::PartialBoard {
                         found: count,
@@ -366,15 +402,8 @@ impl Detector {
             });
         };
         let full: Vec<[f64; 2]> = ordered.iter().map(|&p| to_full(p)).collect();
-        let corners = self.refine_all(image, board, &full);
+        let corners = refine_all(refiner, source, board, &full, &rs);
         let failed = corners.iter().filter(|c| !c.status.is_refined()).count();
-        if std::env::var_os("OBSCURA_DEBUG").is_some() {
-            for (k, c) in corners.iter().enumerate() {
-                if c.status != RefineStatus::Converged {
-                    eprintln!("corner {k}: {:?} at {:?} (from {:?})", c.status, c.position, full.get(k));
-                }
-            }
-        }
         if failed > 0 {
             return Err(NotFound::LowQuality {
                 failed,
@@ -383,40 +412,60 @@ impl Detector {
         }
         Ok(BoardCorners { board, corners })
     }
+}
 
-    /// Refines every corner with a window from its nearest grid neighbour (of 8).
-    fn refine_all(&mut self, image: &ImageF32, board: BoardSize, pts: &[[f64; 2]]) -> Vec<Corner> {
-        let (w, h) = (board.cols(), board.rows());
-        let rs = self.settings.refine;
-        let mut out = Vec::with_capacity(pts.len());
-        for r in 0..h {
-            for c in 0..w {
-                let k = r * w + c;
-                let Some(&p) = pts.get(k) else { continue };
-                // Nearest of the 8 grid neighbours: on a sheared or strongly foreshortened
-                // board a diagonal neighbour can be nearer than the row/column ones.
-                let mut spacing = f64::INFINITY;
-                for (dr, dc) in [(-1i64, -1i64), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)] {
-                    let (rr, cc) = (r as i64 + dr, c as i64 + dc);
-                    if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
-                        continue;
-                    }
-                    if let Some(q) = pts.get(rr as usize * w + cc as usize) {
-                        spacing = spacing.min((q[0] - p[0]).hypot(q[1] - p[1]));
-                    }
+/// Refines every corner with a window from its nearest grid neighbour (of 8).
+fn refine_all(
+    refiner: &mut Refiner,
+    source: Source<'_>,
+    board: BoardSize,
+    pts: &[[f64; 2]],
+    rs: &RefineSettings,
+) -> Vec<Corner> {
+    let (w, h) = (board.cols(), board.rows());
+    let mut out = Vec::with_capacity(pts.len());
+    for r in 0..h {
+        for c in 0..w {
+            let k = r * w + c;
+            let Some(&p) = pts.get(k) else { continue };
+            // Nearest of the 8 grid neighbours: on a sheared or strongly foreshortened
+            // board a diagonal neighbour can be nearer than the row/column ones.
+            let mut spacing = f64::INFINITY;
+            for (dr, dc) in [
+                (-1i64, -1i64),
+                (-1, 0),
+                (-1, 1),
+                (0, -1),
+                (0, 1),
+                (1, -1),
+                (1, 0),
+                (1, 1),
+            ] {
+                let (rr, cc) = (r as i64 + dr, c as i64 + dc);
+                if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
+                    continue;
                 }
-                let half = half_window(spacing, &rs);
-                let res = self.refiner.refine(image, p, half, rs.max_move_fraction.min(0.5) * spacing, rs.sigma);
-                out.push(Corner {
-                    position: res.pos,
-                    sigma: res.sigma,
-                    residual: res.residual,
-                    status: res.status,
-                });
+                if let Some(q) = pts.get(rr as usize * w + cc as usize) {
+                    spacing = spacing.min((q[0] - p[0]).hypot(q[1] - p[1]));
+                }
             }
+            let half = half_window(spacing, rs);
+            let res = refiner.refine(
+                source,
+                p,
+                half,
+                rs.max_move_fraction.min(0.5) * spacing,
+                rs.sigma,
+            );
+            out.push(Corner {
+                position: res.pos,
+                sigma: res.sigma,
+                residual: res.residual,
+                status: res.status,
+            });
         }
-        out
     }
+    out
 }
 
 /// Refines one corner near `initial` (px) of a board whose corners are `spacing` px apart
@@ -436,10 +485,15 @@ impl Detector {
 /// assert!((c.position[0] - 15.25).abs() < 0.3 && (c.position[1] - 14.5).abs() < 0.3);
 /// ```
 #[must_use]
-pub fn refine_corner(image: &ImageF32, initial: [f64; 2], spacing: f64, settings: &RefineSettings) -> Corner {
+pub fn refine_corner(
+    image: &ImageF32,
+    initial: [f64; 2],
+    spacing: f64,
+    settings: &RefineSettings,
+) -> Corner {
     let half = half_window(spacing, settings);
     let res = Refiner::default().refine(
-        image,
+        Source::Raw(image),
         initial,
         half,
         settings.max_move_fraction.min(0.5) * spacing,
@@ -476,5 +530,6 @@ fn bilinear(img: &[f32], w: usize, h: usize, p: [f32; 2]) -> f32 {
     let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
     let (fx, fy) = (x - x0 as f32, y - y0 as f32);
     let at = |xx: usize, yy: usize| img.get(yy * w + xx).copied().unwrap_or(0.0);
-    (1.0 - fy) * ((1.0 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1.0 - fx) * at(x0, y1) + fx * at(x1, y1))
+    (1.0 - fy) * ((1.0 - fx) * at(x0, y0) + fx * at(x1, y0))
+        + fy * ((1.0 - fx) * at(x0, y1) + fx * at(x1, y1))
 }

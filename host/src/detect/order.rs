@@ -59,14 +59,16 @@ pub(crate) fn board_order(
                 let (mut hand, mut vote) = (0.0f64, 0.0f64);
                 for r in 0..h - 1 {
                     for c in 0..w - 1 {
-                        let (p00, p01, p10, p11) = (p(r, c)?, p(r, c + 1)?, p(r + 1, c)?, p(r + 1, c + 1)?);
+                        let (p00, p01, p10, p11) =
+                            (p(r, c)?, p(r, c + 1)?, p(r + 1, c)?, p(r + 1, c + 1)?);
                         let (ec, er) = (sub(p01, p00), sub(p10, p00));
                         hand += f64::from(ec[0] * er[1] - ec[1] * er[0]);
                         let centre = [
                             0.25 * (p00[0] + p01[0] + p10[0] + p11[0]),
                             0.25 * (p00[1] + p01[1] + p10[1] + p11[1]),
                         ];
-                        let corners = 0.25 * (sample(p00) + sample(p01) + sample(p10) + sample(p11));
+                        let corners =
+                            0.25 * (sample(p00) + sample(p01) + sample(p10) + sample(p11));
                         let d = f64::from(sample(centre) - corners);
                         vote += if (r + c) % 2 == 0 { d } else { -d };
                     }

@@ -22,9 +22,12 @@
 //! `∂r/∂g = −2u`.
 //!
 //! Because every sample `c ± u` has the same fractional offset, one bilinear weight set serves
-//! the whole window, and the interpolation errors of `S(c + u)` and `S(c − u)` are equal to
-//! second order (mirror-image fractional offsets on a mirror-image signal) and cancel in `r_u`:
-//! the fit has no central-difference or interpolation bias on sharp edges.
+//! the whole window, and the second-order interpolation errors of `S(c + u)` and `S(c − u)`
+//! are equal (the same offset on a mirror-image signal) and cancel in `r_u`: there is no
+//! central-difference bias of the kind gradient methods have on sharp edges. What remains is
+//! a third-order term that depends on the sub-pixel phase; it is largest for sharp edges
+//! aligned with the pixel grid, measured ≤ 0.015 px at σ = 1.5 with R ≥ 6 (it shrinks as R
+//! grows) and ≈ 0.005 px on rotated boards.
 //!
 //! # Window and safeguards (HARD-CASES CORNER-3, CORNER-4)
 //! The caller chooses `R ≤ 0.45 ×` the smallest distance to a neighbouring corner, so the
@@ -70,6 +73,10 @@ const PINNED_FRACTION: f64 = 0.95;
 const MIN_MOVE_MARGIN: i64 = 2;
 /// Initial Levenberg–Marquardt damping relative to the diagonal.
 const INITIAL_DAMPING: f64 = 1e-3;
+/// Damping floor after accepted steps.
+const MIN_DAMPING: f64 = 1e-9;
+/// Damping at which the search gives up stepping (steps are then ≈ 1e-6 of Gauss–Newton's).
+const MAX_DAMPING: f64 = 1e6;
 
 /// What became of one corner's refinement.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -128,6 +135,9 @@ impl RefineStatus {
 pub struct RefineSettings {
     /// σ (px) of the Gaussian applied before the fit. It removes noise and makes bilinear
     /// interpolation accurate; it cannot bias the centre (a symmetric blur keeps the symmetry).
+    /// When it equals [`DetectorSettings::detect_sigma`](super::DetectorSettings) and the image
+    /// is searched at full resolution, the detector's smoothed image is reused (no extra
+    /// smoothing per corner).
     pub sigma: f32,
     /// Largest half-window (px). Cost grows as its square.
     pub max_half_window: usize,
@@ -140,7 +150,7 @@ pub struct RefineSettings {
 impl Default for RefineSettings {
     fn default() -> Self {
         Self {
-            sigma: 1.0,
+            sigma: 1.5,
             max_half_window: 9,
             window_fraction: 0.45,
             max_move_fraction: 0.4,
@@ -175,6 +185,53 @@ struct Eval {
     contrast: f64,
 }
 
+/// Where the fit reads its samples.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Source<'a> {
+    /// The whole image, already smoothed with the fit's σ, row-major `width × height`.
+    Smoothed {
+        /// Samples.
+        data: &'a [f32],
+        /// Width (px).
+        width: usize,
+        /// Height (px).
+        height: usize,
+    },
+    /// The raw image: the refiner smooths a patch around each corner.
+    Raw(&'a ImageF32),
+}
+
+impl Source<'_> {
+    fn dims(&self) -> (i64, i64) {
+        match self {
+            Self::Smoothed { width, height, .. } => (*width as i64, *height as i64),
+            Self::Raw(img) => (img.width() as i64, img.height() as i64),
+        }
+    }
+}
+
+/// Smoothed samples the fit may read: `data[(y − oy)·stride + (x − ox)]` for
+/// `x ∈ vx`, `y ∈ vy` (inclusive, image px).
+#[derive(Clone, Copy, Debug)]
+struct View<'a> {
+    data: &'a [f32],
+    stride: usize,
+    ox: i64,
+    oy: i64,
+    vx: (i64, i64),
+    vy: (i64, i64),
+}
+
+/// A window offset `u` (one of each ± pair): lattice indices of `+u` and `−u`, `u`, weight.
+#[derive(Clone, Copy, Debug)]
+struct Offset {
+    plus: usize,
+    minus: usize,
+    ux: f64,
+    uy: f64,
+    w: f64,
+}
+
 /// Reusable buffers for refining many corners without allocating.
 #[derive(Debug, Default)]
 pub(crate) struct Refiner {
@@ -183,31 +240,23 @@ pub(crate) struct Refiner {
     raw: Vec<f32>,
     tmp: Vec<f32>,
     smooth: Vec<f32>,
-    /// Smoothed region: origin (image px) and size.
-    ox: i64,
-    oy: i64,
-    rw: usize,
-    rh: usize,
-    /// Extent (image px, inclusive) inside which samples are valid.
-    vx: (i64, i64),
-    vy: (i64, i64),
     lattice: Vec<f64>,
-    offsets: Vec<(i32, i32, f64)>,
+    offsets: Vec<Offset>,
     offsets_r: usize,
 }
 
 impl Refiner {
     /// Refines the corner near `init` (full-resolution px) with half-window `half_window` and
-    /// move limit `max_move` (px).
+    /// move limit `max_move` (px); `sigma` is the smoothing of a [`Source::Raw`] image.
     pub(crate) fn refine(
         &mut self,
-        img: &ImageF32,
+        src: Source<'_>,
         init: [f64; 2],
         half_window: usize,
         max_move: f64,
         sigma: f32,
     ) -> Refined {
-        let (w, h) = (img.width() as i64, img.height() as i64);
+        let (w, h) = src.dims();
         let fallback = |status, half_window| Refined {
             pos: clamp_to_image(init, w, h),
             sigma: f64::from(u16::MAX),
@@ -216,13 +265,15 @@ impl Refiner {
             half_window,
             status,
         };
-        if !init[0].is_finite() || !init[1].is_finite() || !max_move.is_finite() || w < 1 || h < 1
-        {
+        if !init[0].is_finite() || !init[1].is_finite() || !max_move.is_finite() || w < 1 || h < 1 {
             return fallback(RefineStatus::NotConverged, 0);
         }
         let (ix, iy) = (init[0].floor() as i64, init[1].floor() as i64);
         // Room to the border: samples reach n − R − 1 .. n + R + 2 around the moving centre n.
-        let room = [ix - 1, w - 3 - ix, iy - 1, h - 3 - iy].into_iter().min().unwrap_or(0);
+        let room = [ix - 1, w - 3 - ix, iy - 1, h - 3 - iy]
+            .into_iter()
+            .min()
+            .unwrap_or(0);
         let wanted_margin = max_move.max(0.5).ceil() as i64 + 1;
         // Keep the full window if possible and give up move room first (down to
         // MIN_MOVE_MARGIN), then shrink the window.
@@ -232,12 +283,39 @@ impl Refiner {
         }
         let margin = wanted_margin.min(room - r);
         let max_move = max_move.max(0.5).min((margin - 1) as f64);
+        let ri = r;
         let r = r as usize;
-        self.prepare(img, ix, iy, margin, r, sigma);
+        self.build_offsets(r);
+        let vx = (ix - margin - ri - 1, ix + margin + ri + 2);
+        let vy = (iy - margin - ri - 1, iy + margin + ri + 2);
+        let view = match src {
+            Source::Smoothed { data, width, .. } => View {
+                data,
+                stride: width,
+                ox: 0,
+                oy: 0,
+                vx,
+                vy,
+            },
+            Source::Raw(img) => {
+                self.smooth_patch(img, vx, vy, sigma);
+                let k = (self.kernel.len() / 2) as i64;
+                View {
+                    data: &self.smooth,
+                    stride: (vx.1 - vx.0 + 1 + 2 * k) as usize,
+                    ox: vx.0 - k,
+                    oy: vy.0 - k,
+                    vx,
+                    vy,
+                }
+            }
+        };
+        let lattice = &mut self.lattice;
+        let offsets = &self.offsets;
 
         let mut c = [init[0], init[1]];
         let mut g = [0.0f64; 2];
-        let Some(mut cur) = self.eval(c, g, r) else {
+        let Some(mut cur) = eval(&view, lattice, offsets, c, g, r) else {
             return fallback(RefineStatus::NotConverged, r);
         };
         if !(cur.contrast >= MIN_CONTRAST) || !cornerness_ok(&cur.a) {
@@ -252,34 +330,35 @@ impl Refiner {
             }
             let Some(step) = solve4(&m, &cur.b) else {
                 lambda *= 10.0;
-                if lambda > 1e6 {
+                if lambda > MAX_DAMPING {
                     break;
                 }
                 continue;
             };
+            let dc = step[0].hypot(step[1]);
+            if dc < STEP_TOLERANCE {
+                // The next step would not move the corner measurably.
+                converged = true;
+                break;
+            }
             let c_new = [c[0] - step[0], c[1] - step[1]];
             let g_new = [g[0] - step[2], g[1] - step[3]];
             let moved = (c_new[0] - init[0]).hypot(c_new[1] - init[1]);
             let trial = if moved <= max_move {
-                self.eval(c_new, g_new, r)
+                eval(&view, lattice, offsets, c_new, g_new, r)
             } else {
                 None
             };
             match trial {
                 Some(e) if e.cost <= cur.cost => {
-                    let dc = step[0].hypot(step[1]);
                     c = c_new;
                     g = g_new;
                     cur = e;
-                    lambda = (lambda * 0.1).max(1e-9);
-                    if dc < STEP_TOLERANCE {
-                        converged = true;
-                        break;
-                    }
+                    lambda = (lambda * 0.1).max(MIN_DAMPING);
                 }
                 _ => {
                     lambda *= 10.0;
-                    if lambda > 1e6 {
+                    if lambda > MAX_DAMPING {
                         // No step lowers the cost: the current point is a minimum to the
                         // precision of the arithmetic.
                         converged = true;
@@ -293,8 +372,7 @@ impl Refiner {
         if !converged || moved > PINNED_FRACTION * max_move {
             return fallback(RefineStatus::NotConverged, r);
         }
-        // Cornerness and contrast (CORNER-4): the c-block of JᵀWJ is 4× the window's
-        // structure tensor at the optimum.
+        // Cornerness and contrast at the optimum (CORNER-4).
         if !(cur.contrast >= MIN_CONTRAST) || !cornerness_ok(&cur.a) {
             return fallback(RefineStatus::LowContrast, r);
         }
@@ -332,153 +410,166 @@ impl Refiner {
         }
     }
 
-    /// Extracts and smooths the region the fit may read, and the offset table for `r`.
-    fn prepare(&mut self, img: &ImageF32, ix: i64, iy: i64, margin: i64, r: usize, sigma: f32) {
+    /// The half-disc of offsets for half-window `r` with biweight weights and their lattice
+    /// indices (lattice side `2r + 3`, centre at `(r + 1, r + 1)`).
+    fn build_offsets(&mut self, r: usize) {
+        if self.offsets_r == r && !self.offsets.is_empty() {
+            return;
+        }
+        self.offsets.clear();
+        let ri = r as i64;
+        let side = 2 * ri + 3;
+        let o = ri + 1;
+        let scale = 1.0 / ((r + 1) * (r + 1)) as f64;
+        for uy in 0..=ri {
+            for ux in -ri..=ri {
+                if uy == 0 && ux <= 0 {
+                    continue;
+                }
+                let d2 = (ux * ux + uy * uy) as f64;
+                if d2 > (ri * ri) as f64 {
+                    continue;
+                }
+                let t = 1.0 - d2 * scale;
+                self.offsets.push(Offset {
+                    plus: ((uy + o) * side + ux + o) as usize,
+                    minus: ((o - uy) * side + o - ux) as usize,
+                    ux: ux as f64,
+                    uy: uy as f64,
+                    w: t * t,
+                });
+            }
+        }
+        self.offsets_r = r;
+    }
+
+    /// Copies the raw samples the fit may read (plus the kernel's reach, replicated at the
+    /// image border, non-finite samples as 0) and smooths them into `self.smooth`.
+    fn smooth_patch(&mut self, img: &ImageF32, vx: (i64, i64), vy: (i64, i64), sigma: f32) {
         if self.kernel.is_empty() || self.kernel_sigma.to_bits() != sigma.to_bits() {
             gaussian_kernel(sigma, &mut self.kernel);
             self.kernel_sigma = sigma;
         }
         let k = (self.kernel.len() / 2) as i64;
-        let ri = r as i64;
-        self.vx = (ix - margin - ri - 1, ix + margin + ri + 2);
-        self.vy = (iy - margin - ri - 1, iy + margin + ri + 2);
-        self.ox = self.vx.0 - k;
-        self.oy = self.vy.0 - k;
-        self.rw = (self.vx.1 - self.vx.0 + 1 + 2 * k) as usize;
-        self.rh = (self.vy.1 - self.vy.0 + 1 + 2 * k) as usize;
+        let (ox, oy) = (vx.0 - k, vy.0 - k);
+        let rw = (vx.1 - vx.0 + 1 + 2 * k) as usize;
+        let rh = (vy.1 - vy.0 + 1 + 2 * k) as usize;
         let (w, h) = (img.width() as i64, img.height() as i64);
         self.raw.clear();
-        for yy in 0..self.rh as i64 {
-            let y = (self.oy + yy).clamp(0, h - 1) as usize;
+        for yy in 0..rh as i64 {
+            let y = (oy + yy).clamp(0, h - 1) as usize;
             let row = img.row(y).unwrap_or(&[]);
-            for xx in 0..self.rw as i64 {
-                let x = (self.ox + xx).clamp(0, w - 1) as usize;
+            for xx in 0..rw as i64 {
+                let x = (ox + xx).clamp(0, w - 1) as usize;
                 let v = row.get(x).copied().unwrap_or(0.0);
                 self.raw.push(if v.is_finite() { v } else { 0.0 });
             }
         }
         super::smooth::blur(
             &self.raw,
-            self.rw,
-            self.rh,
+            rw,
+            rh,
             &self.kernel,
             &mut self.tmp,
             &mut self.smooth,
         );
-        if self.offsets_r != r || self.offsets.is_empty() {
-            self.offsets.clear();
-            let ri = r as i32;
-            let scale = 1.0 / ((r + 1) * (r + 1)) as f64;
-            for uy in 0..=ri {
-                for ux in -ri..=ri {
-                    if uy == 0 && ux <= 0 {
-                        continue;
-                    }
-                    let d2 = f64::from(ux * ux + uy * uy);
-                    if d2 > f64::from(ri * ri) {
-                        continue;
-                    }
-                    let t = 1.0 - d2 * scale;
-                    self.offsets.push((ux, uy, t * t));
-                }
-            }
-            self.offsets_r = r;
-        }
     }
+}
 
-    /// Smoothed sample at integer image coordinates (inside the prepared region).
-    #[inline]
-    fn at(&self, x: i64, y: i64) -> f64 {
-        let (xx, yy) = (x - self.ox, y - self.oy);
-        if xx < 0 || yy < 0 || xx >= self.rw as i64 || yy >= self.rh as i64 {
-            return 0.0;
-        }
-        f64::from(
-            self.smooth
-                .get(yy as usize * self.rw + xx as usize)
-                .copied()
-                .unwrap_or(0.0),
-        )
+/// Residuals and normal equations at `(c, g)`; `None` if the window leaves the view.
+fn eval(
+    view: &View<'_>,
+    lattice: &mut Vec<f64>,
+    offsets: &[Offset],
+    c: [f64; 2],
+    g: [f64; 2],
+    r: usize,
+) -> Option<Eval> {
+    let (nx, ny) = (c[0].floor(), c[1].floor());
+    let (fx, fy) = (c[0] - nx, c[1] - ny);
+    let (nx, ny) = (nx as i64, ny as i64);
+    let ri = r as i64;
+    // Samples reach n − R − 1 .. n + R + 2 (the lattice ± 1 for the gradient, + 1 for the
+    // bilinear weights).
+    if nx - ri - 1 < view.vx.0
+        || nx + ri + 2 > view.vx.1
+        || ny - ri - 1 < view.vy.0
+        || ny + ri + 2 > view.vy.1
+    {
+        return None;
     }
-
-    /// Residuals and normal equations at `(c, g)`; `None` if the window leaves the region.
-    fn eval(&mut self, c: [f64; 2], g: [f64; 2], r: usize) -> Option<Eval> {
-        let (nx, ny) = (c[0].floor(), c[1].floor());
-        let (fx, fy) = (c[0] - nx, c[1] - ny);
-        let (nx, ny) = (nx as i64, ny as i64);
-        let ri = r as i64;
-        if nx - ri - 1 < self.vx.0
-            || nx + ri + 2 > self.vx.1
-            || ny - ri - 1 < self.vy.0
-            || ny + ri + 2 > self.vy.1
-        {
+    // Interpolated lattice B(n + d), |d| ≤ R + 1: one bilinear weight set for all.
+    let side = 2 * r + 3;
+    let (w00, w10, w01, w11) = (
+        (1.0 - fx) * (1.0 - fy),
+        fx * (1.0 - fy),
+        (1.0 - fx) * fy,
+        fx * fy,
+    );
+    lattice.resize(side * side, 0.0);
+    let x0 = (nx - ri - 1 - view.ox) as usize;
+    let y0 = (ny - ri - 1 - view.oy) as usize;
+    for (dy, out) in lattice.chunks_exact_mut(side).enumerate() {
+        let y = y0 + dy;
+        let (Some(row0), Some(row1)) = (
+            view.data
+                .get(y * view.stride + x0..y * view.stride + x0 + side + 1),
+            view.data
+                .get((y + 1) * view.stride + x0..(y + 1) * view.stride + x0 + side + 1),
+        ) else {
             return None;
+        };
+        for ((o, a), b) in out.iter_mut().zip(row0.windows(2)).zip(row1.windows(2)) {
+            *o = w00 * f64::from(a[0])
+                + w10 * f64::from(a[1])
+                + w01 * f64::from(b[0])
+                + w11 * f64::from(b[1]);
         }
-        // Interpolated lattice B(n + d), |d| ≤ R + 1.
-        let side = 2 * r + 3;
-        let (w00, w10, w01, w11) = ((1.0 - fx) * (1.0 - fy), fx * (1.0 - fy), (1.0 - fx) * fy, fx * fy);
-        let mut lattice = std::mem::take(&mut self.lattice);
-        lattice.clear();
-        for dy in -(ri + 1)..=ri + 1 {
-            let y = ny + dy;
-            for dx in -(ri + 1)..=ri + 1 {
-                let x = nx + dx;
-                lattice.push(
-                    w00 * self.at(x, y)
-                        + w10 * self.at(x + 1, y)
-                        + w01 * self.at(x, y + 1)
-                        + w11 * self.at(x + 1, y + 1),
-                );
-            }
-        }
-        let o = (r + 1) as i64;
-        let s = side as i64;
-        let b_at = |dx: i64, dy: i64| lattice.get(((dy + o) * s + dx + o) as usize).copied().unwrap_or(0.0);
-        let mut a = [[0.0f64; 4]; 4];
-        let mut bv = [0.0f64; 4];
-        let (mut cost, mut sum_w, mut s1, mut s2) = (0.0, 0.0, 0.0, 0.0);
-        for &(ux, uy, wt) in &self.offsets {
-            let (ux, uy) = (i64::from(ux), i64::from(uy));
-            let bp = b_at(ux, uy);
-            let bm = b_at(-ux, -uy);
-            let gpx = 0.5 * (b_at(ux + 1, uy) - b_at(ux - 1, uy));
-            let gpy = 0.5 * (b_at(ux, uy + 1) - b_at(ux, uy - 1));
-            let gmx = 0.5 * (b_at(-ux + 1, -uy) - b_at(-ux - 1, -uy));
-            let gmy = 0.5 * (b_at(-ux, -uy + 1) - b_at(-ux, -uy - 1));
-            let (fux, fuy) = (ux as f64, uy as f64);
-            let res = bp - bm - 2.0 * (g[0] * fux + g[1] * fuy);
-            let j = [gpx - gmx, gpy - gmy, -2.0 * fux, -2.0 * fuy];
-            for p in 0..4 {
-                let wj = wt * j[p];
-                bv[p] += wj * res;
-                for q in p..4 {
-                    a[p][q] += wj * j[q];
-                }
-            }
-            cost += wt * res * res;
-            sum_w += wt;
-            s1 += wt * (bp + bm);
-            s2 += wt * (bp * bp + bm * bm);
-        }
-        self.lattice = lattice;
+    }
+    let at = |k: usize| lattice.get(k).copied().unwrap_or(0.0);
+    let mut a = [[0.0f64; 4]; 4];
+    let mut bv = [0.0f64; 4];
+    let (mut cost, mut sum_w, mut s1, mut s2) = (0.0, 0.0, 0.0, 0.0);
+    for o in offsets {
+        let (p, m) = (o.plus, o.minus);
+        let bp = at(p);
+        let bm = at(m);
+        let gpx = 0.5 * (at(p + 1) - at(p - 1));
+        let gpy = 0.5 * (at(p + side) - at(p - side));
+        let gmx = 0.5 * (at(m + 1) - at(m - 1));
+        let gmy = 0.5 * (at(m + side) - at(m - side));
+        let res = bp - bm - 2.0 * (g[0] * o.ux + g[1] * o.uy);
+        let j = [gpx - gmx, gpy - gmy, -2.0 * o.ux, -2.0 * o.uy];
+        let wt = o.w;
         for p in 0..4 {
-            for q in 0..p {
-                a[p][q] = a[q][p];
+            let wj = wt * j[p];
+            bv[p] += wj * res;
+            for q in p..4 {
+                a[p][q] += wj * j[q];
             }
         }
-        if !(sum_w > 0.0) || !cost.is_finite() {
-            return None;
-        }
-        let mean = s1 / (2.0 * sum_w);
-        let var = (s2 / (2.0 * sum_w) - mean * mean).max(0.0);
-        Some(Eval {
-            cost,
-            sum_w,
-            a,
-            b: bv,
-            contrast: 2.0 * var.sqrt(),
-        })
+        cost += wt * res * res;
+        sum_w += wt;
+        s1 += wt * (bp + bm);
+        s2 += wt * (bp * bp + bm * bm);
     }
+    for p in 0..4 {
+        for q in 0..p {
+            a[p][q] = a[q][p];
+        }
+    }
+    if !(sum_w > 0.0) || !cost.is_finite() {
+        return None;
+    }
+    let mean = s1 / (2.0 * sum_w);
+    let var = (s2 / (2.0 * sum_w) - mean * mean).max(0.0);
+    Some(Eval {
+        cost,
+        sum_w,
+        a,
+        b: bv,
+        contrast: 2.0 * var.sqrt(),
+    })
 }
 
 /// The CORNER-4 test on the position block of `JᵀWJ` (4× the structure tensor at a
@@ -585,7 +676,9 @@ mod tests {
             [0.5, 0.0, 0.1, 1.0],
         ];
         let x = [1.0, -2.0, 0.5, 3.0];
-        let b: Vec<f64> = (0..4).map(|i| (0..4).map(|k| m[i][k] * x[k]).sum()).collect();
+        let b: Vec<f64> = (0..4)
+            .map(|i| (0..4).map(|k| m[i][k] * x[k]).sum())
+            .collect();
         let s = solve4(&m, &[b[0], b[1], b[2], b[3]]).unwrap();
         for i in 0..4 {
             assert!((s[i] - x[i]).abs() < 1e-12);
@@ -595,30 +688,31 @@ mod tests {
 
     #[test]
     fn symmetric_x_junction_is_found() {
-        // An ideal axis-aligned junction centred at (20.3, 19.6), area-sampled 8×8.
+        // An ideal axis-aligned junction centred at (20.3, 19.6), exactly area-sampled: the
+        // integral of sign(x − cx)·sign(y − cy) over a pixel is (2 fx − 1)(2 fy − 1) with f the
+        // pixel's fraction beyond the edge.
         let (cx, cy) = (20.3, 19.6);
         let img = ImageF32::from_fn(40, 40, |x, y| {
-            let mut acc = 0.0;
-            for sy in 0..8 {
-                for sx in 0..8 {
-                    let px = x as f64 - 0.5 + (sx as f64 + 0.5) / 8.0 - cx;
-                    let py = y as f64 - 0.5 + (sy as f64 + 0.5) / 8.0 - cy;
-                    acc += if (px > 0.0) == (py > 0.0) { 0.8 } else { 0.2 };
-                }
-            }
-            (acc / 64.0) as f32
+            let fx = (x as f64 + 0.5 - cx).clamp(0.0, 1.0);
+            let fy = (y as f64 + 0.5 - cy).clamp(0.0, 1.0);
+            (0.5 + 0.3 * (2.0 * fx - 1.0) * (2.0 * fy - 1.0)) as f32
         });
         let mut r = Refiner::default();
-        let out = r.refine(&img, [21.0, 19.0], 6, 3.0, 1.0);
+        // Axis-aligned sharp edges are the worst case of the bilinear lattice: measured
+        // (+0.015, −0.010) px at σ = 1.5, R = 6; the bound leaves room for the phase.
+        let out = r.refine(Source::Raw(&img), [21.0, 19.0], 6, 3.0, 1.5);
         assert_eq!(out.status, RefineStatus::Converged);
-        assert!((out.pos[0] - cx).abs() < 0.01 && (out.pos[1] - cy).abs() < 0.01, "{out:?}");
+        assert!(
+            (out.pos[0] - cx).abs() < 0.02 && (out.pos[1] - cy).abs() < 0.02,
+            "{out:?}"
+        );
         // A flat image is refused without NaN.
         let flat = ImageF32::filled(40, 40, 0.5);
-        let out = r.refine(&flat, [20.0, 20.0], 6, 3.0, 1.0);
+        let out = r.refine(Source::Raw(&flat), [20.0, 20.0], 6, 3.0, 1.5);
         assert!(!out.status.is_refined());
         assert!(out.pos.iter().all(|v| v.is_finite()));
         // A corner at the border is flagged, not read out of bounds.
-        let out = r.refine(&img, [0.2, 39.4], 6, 3.0, 1.0);
+        let out = r.refine(Source::Raw(&img), [0.2, 39.4], 6, 3.0, 1.5);
         assert_eq!(out.status, RefineStatus::NearBorder);
     }
 }

@@ -15,37 +15,76 @@
 /// Computes ρ for the `w × h` smoothed image `s` into `out` (resized to `w·h`) and returns the
 /// largest value (0 for images smaller than 3×3).
 pub(crate) fn saddle_response(s: &[f32], w: usize, h: usize, out: &mut Vec<f32>) -> f32 {
-    out.clear();
     out.resize(w * h, 0.0);
     if w < 3 || h < 3 || s.len() != w * h {
+        out.fill(0.0);
         return 0.0;
     }
+    // Interior pixels are overwritten below; the one-pixel border is 0.
+    for y in [0, h - 1] {
+        if let Some(row) = out.get_mut(y * w..(y + 1) * w) {
+            row.fill(0.0);
+        }
+    }
+    for y in 1..h - 1 {
+        for x in [y * w, y * w + w - 1] {
+            if let Some(v) = out.get_mut(x) {
+                *v = 0.0;
+            }
+        }
+    }
     let mut max = 0.0f32;
+    let n = w - 2;
     for y in 1..h - 1 {
         let (Some(up), Some(mid), Some(down), Some(o)) = (
             s.get((y - 1) * w..y * w),
             s.get(y * w..(y + 1) * w),
             s.get((y + 1) * w..(y + 2) * w),
-            out.get_mut(y * w..(y + 1) * w),
+            out.get_mut(y * w + 1..y * w + 1 + n),
         ) else {
             return max;
         };
-        let n = w - 2;
-        // Windows shifted by −1, 0, +1 columns.
-        let iter = o[1..=n]
-            .iter_mut()
-            .zip(up[..n].iter().zip(&up[2..]))
-            .zip(mid[..n].iter().zip(&mid[1..=n]).zip(&mid[2..]))
-            .zip(down[..n].iter().zip(&down[1..=n]).zip(&down[2..]))
-            .zip(&up[1..=n]);
-        for ((((o, (&ul, &ur)), ((&ml, &mc), &mr)), ((&dl, &dc), &dr)), &uc) in iter {
-            let sxx = ml - 2.0 * mc + mr;
-            let syy = uc - 2.0 * mc + dc;
-            let sxy = 0.25 * (dr - dl - ur + ul);
-            let r = sxy * sxy - sxx * syy;
-            *o = r;
-            max = max.max(r);
+        // Shifted rows of equal length n: −1, 0, +1 columns.
+        let (Some(ul), Some(uc), Some(ur)) = (up.get(..n), up.get(1..=n), up.get(2..)) else {
+            return max;
+        };
+        let (Some(ml), Some(mc), Some(mr)) = (mid.get(..n), mid.get(1..=n), mid.get(2..)) else {
+            return max;
+        };
+        let (Some(dl), Some(dc), Some(dr)) = (down.get(..n), down.get(1..=n), down.get(2..)) else {
+            return max;
+        };
+        for i in 0..n
+            .min(o.len())
+            .min(ul.len())
+            .min(uc.len())
+            .min(ur.len())
+            .min(ml.len())
+            .min(mc.len())
+            .min(mr.len())
+            .min(dl.len())
+            .min(dc.len())
+            .min(dr.len())
+        {
+            let sxx = ml[i] - 2.0 * mc[i] + mr[i];
+            let syy = uc[i] - 2.0 * mc[i] + dc[i];
+            let sxy = 0.25 * (dr[i] - dl[i] - ur[i] + ul[i]);
+            o[i] = sxy * sxy - sxx * syy;
         }
+    }
+    // Lane-wise maximum (vectorises; a NaN-free input gives NaN-free responses).
+    let mut lanes = [0.0f32; 8];
+    let mut chunks = out.chunks_exact(8);
+    for ch in &mut chunks {
+        for (m, &v) in lanes.iter_mut().zip(ch) {
+            *m = if v > *m { v } else { *m };
+        }
+    }
+    for &v in chunks.remainder() {
+        max = if v > max { v } else { max };
+    }
+    for &m in &lanes {
+        max = if m > max { m } else { max };
     }
     max
 }

@@ -16,7 +16,7 @@ pub(crate) fn gaussian_kernel(sigma: f32, out: &mut Vec<f32>) {
         out.push(1.0);
         return;
     }
-    let r = ((KERNEL_SIGMAS * sigma).ceil() as usize).max(1);
+    let r = ((KERNEL_SIGMAS * sigma).ceil() as usize).clamp(1, MAX_TAPS / 2);
     let inv = 1.0 / (2.0 * sigma * sigma);
     for i in 0..=2 * r {
         let d = i as f32 - r as f32;
@@ -40,11 +40,11 @@ pub(crate) fn blur(
     dst: &mut Vec<f32>,
 ) {
     let n = w * h;
-    tmp.clear();
+    // Both buffers are overwritten entirely below: resize without clearing.
     tmp.resize(n, 0.0);
-    dst.clear();
     dst.resize(n, 0.0);
     if src.len() != n || n == 0 || kernel.is_empty() {
+        dst.fill(0.0);
         return;
     }
     let r = kernel.len() / 2;
@@ -57,15 +57,47 @@ pub(crate) fn blur(
         let Some(out) = dst.get_mut(y * w..(y + 1) * w) else {
             return;
         };
-        for (t, &k) in kernel.iter().enumerate() {
+        let mut rows: [&[f32]; MAX_TAPS] = [&[]; MAX_TAPS];
+        for (t, slot) in rows.iter_mut().enumerate().take(kernel.len()) {
             let yy = (y + t).saturating_sub(r).min(h - 1);
-            let Some(row) = tmp.get(yy * w..(yy + 1) * w) else {
-                return;
-            };
-            for (o, &v) in out.iter_mut().zip(row) {
-                *o += k * v;
+            *slot = tmp.get(yy * w..(yy + 1) * w).unwrap_or(&[]);
+        }
+        weighted_sum(&rows, kernel, out);
+    }
+}
+
+/// Longest kernel handled (σ ≤ 10 px); longer kernels are truncated to it.
+const MAX_TAPS: usize = 61;
+/// Outputs accumulated in registers at a time.
+const BLOCK: usize = 16;
+
+/// `out[x] = Σ_t kernel[t] · rows[t][x]`, accumulated in blocks of [`BLOCK`] outputs so the
+/// partial sums stay in registers (one store per output instead of one per tap). Missing
+/// samples count as 0.
+fn weighted_sum(rows: &[&[f32]; MAX_TAPS], kernel: &[f32], out: &mut [f32]) {
+    let taps = kernel.len().min(MAX_TAPS);
+    let n = out.len();
+    let mut x = 0;
+    while x + BLOCK <= n {
+        let mut acc = [0.0f32; BLOCK];
+        for (row, &k) in rows.iter().zip(kernel).take(taps) {
+            if let Some(seg) = row.get(x..x + BLOCK) {
+                for (a, &v) in acc.iter_mut().zip(seg) {
+                    *a += k * v;
+                }
             }
         }
+        if let Some(o) = out.get_mut(x..x + BLOCK) {
+            o.copy_from_slice(&acc);
+        }
+        x += BLOCK;
+    }
+    for (xx, o) in out.iter_mut().enumerate().skip(x) {
+        let mut a = 0.0;
+        for (row, &k) in rows.iter().zip(kernel).take(taps) {
+            a += k * row.get(xx).copied().unwrap_or(0.0);
+        }
+        *o = a;
     }
 }
 
@@ -90,14 +122,11 @@ fn blur_row(src: &[f32], kernel: &[f32], r: usize, out: &mut [f32]) {
     }
     let inner = w - 2 * r;
     if let Some(mid) = out.get_mut(r..r + inner) {
-        mid.fill(0.0);
-        for (t, &k) in kernel.iter().enumerate() {
-            if let Some(s) = src.get(t..t + inner) {
-                for (o, &v) in mid.iter_mut().zip(s) {
-                    *o += k * v;
-                }
-            }
+        let mut rows: [&[f32]; MAX_TAPS] = [&[]; MAX_TAPS];
+        for (t, slot) in rows.iter_mut().enumerate().take(kernel.len()) {
+            *slot = src.get(t..t + inner).unwrap_or(&[]);
         }
+        weighted_sum(&rows, kernel, mid);
     }
     for x in (0..r).chain(w - r..w) {
         if let Some(o) = out.get_mut(x) {

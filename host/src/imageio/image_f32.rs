@@ -196,7 +196,6 @@ impl ImageF32 {
             None
         }
     }
-
 }
 
 impl Default for ImageF32 {

@@ -98,9 +98,16 @@ fn grey_from_dynamic(img: &DynamicImage) -> LoadedImage {
     const INV16: f32 = 1.0 / 65535.0;
     let luma = |r: f32, g: f32, b: f32| LUMA_R * r + LUMA_G * g + LUMA_B * b;
     let (data, bit_depth, channels): (Vec<f32>, u8, u8) = match img {
-        DynamicImage::ImageLuma8(b) => (b.as_raw().iter().map(|&v| f32::from(v) * INV8).collect(), 8, 1),
+        DynamicImage::ImageLuma8(b) => (
+            b.as_raw().iter().map(|&v| f32::from(v) * INV8).collect(),
+            8,
+            1,
+        ),
         DynamicImage::ImageLumaA8(b) => (
-            b.as_raw().chunks_exact(2).map(|p| f32::from(p[0]) * INV8).collect(),
+            b.as_raw()
+                .chunks_exact(2)
+                .map(|p| f32::from(p[0]) * INV8)
+                .collect(),
             8,
             2,
         ),
@@ -120,9 +127,16 @@ fn grey_from_dynamic(img: &DynamicImage) -> LoadedImage {
             8,
             4,
         ),
-        DynamicImage::ImageLuma16(b) => (b.as_raw().iter().map(|&v| f32::from(v) * INV16).collect(), 16, 1),
+        DynamicImage::ImageLuma16(b) => (
+            b.as_raw().iter().map(|&v| f32::from(v) * INV16).collect(),
+            16,
+            1,
+        ),
         DynamicImage::ImageLumaA16(b) => (
-            b.as_raw().chunks_exact(2).map(|p| f32::from(p[0]) * INV16).collect(),
+            b.as_raw()
+                .chunks_exact(2)
+                .map(|p| f32::from(p[0]) * INV16)
+                .collect(),
             16,
             2,
         ),
@@ -143,17 +157,27 @@ fn grey_from_dynamic(img: &DynamicImage) -> LoadedImage {
             4,
         ),
         DynamicImage::ImageRgb32F(b) => (
-            b.as_raw().chunks_exact(3).map(|p| luma(p[0], p[1], p[2])).collect(),
+            b.as_raw()
+                .chunks_exact(3)
+                .map(|p| luma(p[0], p[1], p[2]))
+                .collect(),
             32,
             3,
         ),
         DynamicImage::ImageRgba32F(b) => (
-            b.as_raw().chunks_exact(4).map(|p| luma(p[0], p[1], p[2])).collect(),
+            b.as_raw()
+                .chunks_exact(4)
+                .map(|p| luma(p[0], p[1], p[2]))
+                .collect(),
             32,
             4,
         ),
         // A layout added by a later version of the decoder: let it convert (Rec. 709 weights).
-        other => (other.to_luma32f().into_raw(), 32, other.color().channel_count()),
+        other => (
+            other.to_luma32f().into_raw(),
+            32,
+            other.color().channel_count(),
+        ),
     };
     let image = ImageF32::new(w, h, data).unwrap_or_default();
     LoadedImage {

@@ -70,7 +70,11 @@ fn encode_named(img: &ImageF32, depth: PngDepth, path: &Path) -> Result<Vec<u8>,
     let encoder = PngEncoder::new(Cursor::new(&mut out));
     let result = match depth {
         PngDepth::Eight => {
-            let buf: Vec<u8> = img.data().iter().map(|&v| quantise(v, 255.0) as u8).collect();
+            let buf: Vec<u8> = img
+                .data()
+                .iter()
+                .map(|&v| quantise(v, 255.0) as u8)
+                .collect();
             encoder.write_image(&buf, w, h, ExtendedColorType::L8)
         }
         PngDepth::Sixteen => {

@@ -7,7 +7,7 @@
 //! light margin, is mapped to the *undistorted* image by a homography `H` and then through a
 //! lens (none, a radial polynomial, or an equidistant fisheye). Each pixel is the exact area
 //! average over its square `[x − ½, x + ½] × [y − ½, y + ½]` (pixel centres on integers, as
-//! OpenCV), computed by 16×16 supersampling wherever an edge or a corner can touch the pixel
+//! OpenCV), computed by 16×16 stratified (jittered) supersampling wherever an edge or a corner can touch the pixel
 //! (pixels whose four corners see one colour and that are > 1.5 px from every square corner
 //! are uniform and take that colour directly). Then, in order: Gaussian blur, gain and offset,
 //! an additive highlight blob, Gaussian noise, clipping to the code range (saturation), and
@@ -178,7 +178,11 @@ impl Scene {
                 if theta >= 1.5 {
                     return None;
                 }
-                if rd < 1e-12 { 1.0 } else { f * theta.tan() / rd }
+                if rd < 1e-12 {
+                    1.0
+                } else {
+                    f * theta.tan() / rd
+                }
             }
         };
         Some([self.centre[0] + dx * s, self.centre[1] + dy * s])
@@ -249,7 +253,13 @@ impl Scene {
         let (u, v) = (x / w, y / w);
         let (c, r) = (self.cols as f64, self.rows as f64);
         let m = self.margin;
-        if u < -1.0 - m || v < -1.0 - m || u > c + m || v > r + m || !u.is_finite() || !v.is_finite() {
+        if u < -1.0 - m
+            || v < -1.0 - m
+            || u > c + m
+            || v > r + m
+            || !u.is_finite()
+            || !v.is_finite()
+        {
             return self.background;
         }
         if u < -1.0 || v < -1.0 || u > c || v > r {
@@ -293,7 +303,12 @@ impl Scene {
                 mark(self.project(u as f64, v as f64));
             }
         }
-        for (u, v) in [(-1.0 - m, -1.0 - m), (c as f64 + m, -1.0 - m), (-1.0 - m, r as f64 + m), (c as f64 + m, r as f64 + m)] {
+        for (u, v) in [
+            (-1.0 - m, -1.0 - m),
+            (c as f64 + m, -1.0 - m),
+            (-1.0 - m, r as f64 + m),
+            (c as f64 + m, r as f64 + m),
+        ] {
             mark(self.project(u, v));
         }
         let n = self.supersample.max(1);
@@ -301,16 +316,26 @@ impl Scene {
         for y in 0..h {
             for x in 0..w {
                 let k = y * (w + 1) + x;
-                let cs = [corner[k], corner[k + 1], corner[k + w + 1], corner[k + w + 2]];
+                let cs = [
+                    corner[k],
+                    corner[k + 1],
+                    corner[k + w + 1],
+                    corner[k + w + 2],
+                ];
                 let uniform = cs.iter().all(|&v| v == cs[0]) && !near[y * w + x];
                 img[y * w + x] = if uniform {
                     cs[0]
                 } else {
+                    // Stratified jittered samples: one per cell of an n × n grid, at a
+                    // pseudo-random place in its cell, so that edges aligned with the pixel
+                    // grid are not quantised to 1/n px (a regular grid would bias them by up
+                    // to 1/(2n) px, the same way in every row).
+                    let mut rng = SplitMix(((y * w + x) as u64) ^ 0x5DEE_CE66_D1CE_4E5B);
                     let mut acc = 0.0;
                     for sy in 0..n {
                         for sx in 0..n {
-                            let px = x as f64 - 0.5 + (sx as f64 + 0.5) / n as f64;
-                            let py = y as f64 - 0.5 + (sy as f64 + 0.5) / n as f64;
+                            let px = x as f64 - 0.5 + (sx as f64 + rng.uniform()) / n as f64;
+                            let py = y as f64 - 0.5 + (sy as f64 + rng.uniform()) / n as f64;
                             acc += self.radiance(&hinv, [px, py]);
                         }
                     }
@@ -351,7 +376,9 @@ impl Scene {
 /// Separable Gaussian blur (radius 4σ, replicated borders).
 pub fn gaussian_blur(src: &[f64], w: usize, h: usize, sigma: f64) -> Vec<f64> {
     let r = (4.0 * sigma).ceil() as i64;
-    let k: Vec<f64> = (-r..=r).map(|d| (-(d * d) as f64 / (2.0 * sigma * sigma)).exp()).collect();
+    let k: Vec<f64> = (-r..=r)
+        .map(|d| (-(d * d) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
     let s: f64 = k.iter().sum();
     let k: Vec<f64> = k.iter().map(|v| v / s).collect();
     let mut tmp = vec![0.0; w * h];
@@ -455,6 +482,9 @@ pub fn error_stats(errs: &[[f64; 2]]) -> (f64, f64, f64, [f64; 2]) {
     let rms = (lens.iter().map(|l| l * l).sum::<f64>() / n).sqrt();
     let mean = lens.iter().sum::<f64>() / n;
     let max = lens.iter().copied().fold(0.0, f64::max);
-    let bias = [errs.iter().map(|e| e[0]).sum::<f64>() / n, errs.iter().map(|e| e[1]).sum::<f64>() / n];
+    let bias = [
+        errs.iter().map(|e| e[0]).sum::<f64>() / n,
+        errs.iter().map(|e| e[1]).sum::<f64>() / n,
+    ];
     (rms, mean, max, bias)
 }
