@@ -301,3 +301,105 @@ fn axis_aligned_boards() {
         "{rms} {mean} {max} {bias}"
     );
 }
+
+/// The readings of a `cols × rows` truth grid that have `cols` corners per row: (order of
+/// truth indices, first cell dark?, mirrored?).
+fn readings(cols: usize, rows: usize, truth: &[[f64; 2]]) -> Vec<(Vec<usize>, bool, bool)> {
+    let mut out = Vec::new();
+    for transpose in [false, true] {
+        // Truth grid is rows × cols; a reading with `cols` per row needs equal dims after the
+        // transpose.
+        let (gr, gc) = if transpose {
+            (cols, rows)
+        } else {
+            (rows, cols)
+        };
+        if gr != rows || gc != cols {
+            continue;
+        }
+        for fr in [false, true] {
+            for fc in [false, true] {
+                let map = |r: usize, c: usize| {
+                    let (a, b) = if transpose { (c, r) } else { (r, c) };
+                    let a = if fr { rows - 1 - a } else { a };
+                    let b = if fc { cols - 1 - b } else { b };
+                    a * cols + b
+                };
+                let order: Vec<usize> = (0..rows)
+                    .flat_map(|r| (0..cols).map(move |c| (r, c)))
+                    .map(|(r, c)| map(r, c))
+                    .collect();
+                let (k00, k11) = (map(0, 0), map(1, 1));
+                let (i0, j0) = ((k00 / cols).min(k11 / cols), (k00 % cols).min(k11 % cols));
+                let dark = (i0 + j0) % 2 == 0;
+                let (p0, p1, p2) = (truth[map(0, 0)], truth[map(0, 1)], truth[map(1, 0)]);
+                let cross = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
+                out.push((order, dark, cross < 0.0));
+            }
+        }
+    }
+    out
+}
+
+/// Rules 1–4 of the documented order, checked against the truth for symmetric and asymmetric
+/// boards in several orientations: the detected order is the reading that is not mirrored,
+/// has a dark first cell, and (among those left) puts corner 0 nearest to pixel (0, 0).
+#[test]
+fn ordering_rules_on_symmetric_and_asymmetric_boards() {
+    for (cols, rows) in [(9usize, 6usize), (8, 6), (7, 7), (8, 8), (6, 9)] {
+        for roll in [0.3f64, 1.9, 3.4, 4.9] {
+            let hm = camera_homography(
+                cols,
+                rows,
+                700.0,
+                [319.5, 239.5],
+                20.0,
+                0.15,
+                -0.2,
+                roll,
+                [0.0, 0.0],
+            );
+            let s = Scene::new(640, 480, cols, rows, hm);
+            let r = s.render();
+            let found = Detector::default()
+                .detect(&r.image, BoardSize::new(cols, rows).unwrap())
+                .unwrap_or_else(|e| panic!("{cols}x{rows} roll {roll}: {e}"));
+            let got: Vec<[f64; 2]> = found.corners.iter().map(|c| c.position).collect();
+            let all = readings(cols, rows, &r.truth);
+            let matching: Vec<&(Vec<usize>, bool, bool)> = all
+                .iter()
+                .filter(|(order, _, _)| {
+                    order
+                        .iter()
+                        .zip(&got)
+                        .all(|(&k, p)| (r.truth[k][0] - p[0]).hypot(r.truth[k][1] - p[1]) < 0.2)
+                })
+                .collect();
+            assert_eq!(
+                matching.len(),
+                1,
+                "{cols}x{rows} roll {roll}: not a reading of the grid"
+            );
+            let (order, dark, mirrored) = matching[0];
+            assert!(!mirrored, "{cols}x{rows} roll {roll}: mirrored");
+            assert!(*dark, "{cols}x{rows} roll {roll}: first cell not dark");
+            let d0 = |o: &Vec<usize>| r.truth[o[0]][0].hypot(r.truth[o[0]][1]);
+            for (o, dk, m) in &all {
+                if *dk && !*m {
+                    assert!(
+                        d0(order) <= d0(o) + 1e-9,
+                        "{cols}x{rows} roll {roll}: not the nearest corner 0"
+                    );
+                }
+            }
+            if (cols + rows) % 2 == 1 {
+                // Colour alone decides: the reading is the truth's own order.
+                assert_eq!(
+                    order,
+                    &(0..cols * rows).collect::<Vec<_>>(),
+                    "{cols}x{rows} roll {roll}"
+                );
+            }
+        }
+    }
+}

@@ -6,7 +6,8 @@ use std::str::FromStr;
 /// The inner-corner count of a checkerboard: `cols` (W) corners in each row, `rows` (H) rows.
 ///
 /// A board of W×H inner corners has (W + 1) × (H + 1) squares. Both counts are at least
-/// [`BoardSize::MIN_CORNERS_PER_SIDE`], and W·H is at most [`BoardSize::MAX_CORNERS`].
+/// [`BoardSize::MIN_CORNERS_PER_SIDE`] and at most [`BoardSize::MAX_CORNERS_PER_SIDE`], and W·H
+/// is at most [`BoardSize::MAX_CORNERS`].
 ///
 /// ```
 /// use obscura::detect::BoardSize;
@@ -35,6 +36,9 @@ pub struct BoardSizeError {
 impl BoardSize {
     /// Fewest inner corners along either side: 2 (one full square between two rows of corners).
     pub const MIN_CORNERS_PER_SIDE: usize = 2;
+    /// Most inner corners along either side: 200 (the detector's grid is a dense square array
+    /// of about (2·200)² cells).
+    pub const MAX_CORNERS_PER_SIDE: usize = 200;
     /// Most inner corners in total: 10 000 (a 100×100 board), far beyond any printed target;
     /// keeps the detector's per-board work and memory bounded.
     pub const MAX_CORNERS: usize = 10_000;
@@ -42,13 +46,14 @@ impl BoardSize {
     /// A board of `cols` (W) × `rows` (H) inner corners.
     ///
     /// # Errors
-    /// [`BoardSizeError`] if a side has fewer than [`Self::MIN_CORNERS_PER_SIDE`] corners or the
-    /// total exceeds [`Self::MAX_CORNERS`].
+    /// [`BoardSizeError`] if a side has fewer than [`Self::MIN_CORNERS_PER_SIDE`] or more than
+    /// [`Self::MAX_CORNERS_PER_SIDE`] corners, or the total exceeds [`Self::MAX_CORNERS`].
     ///
     /// ```
     /// use obscura::detect::BoardSize;
     /// assert_eq!(BoardSize::new(9, 6).unwrap().corner_count(), 54);
     /// assert!(BoardSize::new(9, 1).is_err());
+    /// assert!(BoardSize::new(201, 2).is_err());
     /// ```
     pub fn new(cols: usize, rows: usize) -> Result<Self, BoardSizeError> {
         let err = |problem| BoardSizeError {
@@ -57,6 +62,9 @@ impl BoardSize {
         };
         if cols < Self::MIN_CORNERS_PER_SIDE || rows < Self::MIN_CORNERS_PER_SIDE {
             return Err(err("each side needs at least 2 inner corners"));
+        }
+        if cols > Self::MAX_CORNERS_PER_SIDE || rows > Self::MAX_CORNERS_PER_SIDE {
+            return Err(err("a side has more than 200 inner corners"));
         }
         match cols.checked_mul(rows) {
             Some(n) if n <= Self::MAX_CORNERS => Ok(Self { cols, rows }),

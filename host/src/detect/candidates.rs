@@ -165,6 +165,7 @@ pub(crate) struct Buckets {
     ny: usize,
     start: Vec<usize>,
     items: Vec<usize>,
+    fill: Vec<usize>,
 }
 
 impl Buckets {
@@ -189,7 +190,9 @@ impl Buckets {
         }
         self.items.clear();
         self.items.resize(cands.len(), 0);
-        let mut fill: Vec<usize> = self.start.clone();
+        let mut fill = std::mem::take(&mut self.fill);
+        fill.clear();
+        fill.extend_from_slice(&self.start);
         for (idx, c) in cands.iter().enumerate() {
             let b = self.bucket_of(c.p);
             if let Some(f) = fill.get_mut(b) {
@@ -199,6 +202,7 @@ impl Buckets {
                 *f += 1;
             }
         }
+        self.fill = fill;
     }
 
     fn cell(&self, v: f32, n: usize) -> usize {

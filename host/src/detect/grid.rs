@@ -253,6 +253,7 @@ pub(crate) struct Assembler {
     taken: Vec<bool>,
     grid: Grid,
     preds: Vec<([f32; 2], f32)>,
+    failed: Vec<bool>,
 }
 
 /// `true` if a rows × cols extent fits inside the board in either orientation.
@@ -329,7 +330,7 @@ impl Assembler {
             }
             let (rows, cols) = self.grid.dims();
             if fits(board, rows, cols) && self.grid.count >= 4 {
-                self.complete(cands, board, probe);
+                self.complete(board, probe);
             }
             let (rows, cols) = self.grid.dims();
             if matches(board, rows, cols) && self.grid.count == board.corner_count() {
@@ -448,12 +449,14 @@ impl Assembler {
     }
 
     /// Fills holes and missing rows by probing predicted positions, within the board's size.
-    fn complete(&mut self, cands: &[Candidate], board: BoardSize, probe: &mut Probe<'_>) {
+    fn complete(&mut self, board: BoardSize, probe: &mut Probe<'_>) {
         let mut budget = 3 * board.corner_count();
         let mut preds = std::mem::take(&mut self.preds);
         // Cells already probed without success are not retried (the grid only grows, but a
         // failed probe rarely succeeds with a slightly different prediction).
-        let mut failed: Vec<(i32, i32)> = Vec::new();
+        let mut failed = std::mem::take(&mut self.failed);
+        failed.clear();
+        failed.resize(self.grid.cells.len(), false);
         loop {
             let mut added = 0;
             for linear in [false, true] {
@@ -465,8 +468,12 @@ impl Assembler {
                 );
                 for i in i0..=i1 {
                     for j in j0..=j1 {
-                        if budget == 0 || self.grid.get(i, j).is_some() || failed.contains(&(i, j))
-                        {
+                        let tried = self
+                            .grid
+                            .index(i, j)
+                            .and_then(|k| failed.get(k).copied())
+                            .unwrap_or(true);
+                        if budget == 0 || tried || self.grid.get(i, j).is_some() {
                             continue;
                         }
                         let (r, c) = self.grid.dims_with(i, j);
@@ -490,7 +497,13 @@ impl Assembler {
                                 self.grid.set(i, j, Cell { p: q, cand: None });
                                 added += 1;
                             }
-                            None => failed.push((i, j)),
+                            None => {
+                                if let Some(f) =
+                                    self.grid.index(i, j).and_then(|k| failed.get_mut(k))
+                                {
+                                    *f = true;
+                                }
+                            }
                         }
                     }
                 }
@@ -503,7 +516,7 @@ impl Assembler {
             }
         }
         self.preds = preds;
-        let _ = cands;
+        self.failed = failed;
     }
 }
 

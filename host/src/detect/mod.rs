@@ -41,7 +41,7 @@
 //!
 //! # Pipeline
 //! One job per module:
-//! * [`smooth`](self) — Gaussian smoothing (σ = [`DetectorSettings::detect_sigma`]) and, for
+//! * `smooth` — Gaussian smoothing (σ = [`DetectorSettings::detect_sigma`]) and, for
 //!   images larger than [`DetectorSettings::max_detect_side`], 2× box downsampling for the
 //!   *search* (refinement always runs at full resolution);
 //! * `response` — the saddle response `ρ = −det H` of the smoothed image;
