@@ -43,7 +43,8 @@
 //! One job per module:
 //! * `smooth` — Gaussian smoothing (σ = [`DetectorSettings::detect_sigma`]) and, for
 //!   images larger than [`DetectorSettings::max_detect_side`], 2× box downsampling for the
-//!   *search* (refinement always runs at full resolution);
+//!   *search*; images larger than [`DetectorSettings::coarse_search_side`] are searched one
+//!   level coarser first (refinement always runs at full resolution);
 //! * `response` — the saddle response `ρ = −det H` of the smoothed image;
 //! * `candidates` — its local maxima, strongest first, with their Hessians;
 //! * `grid` — seed cell, growth by local prediction with checker-polarity tests, and
@@ -171,6 +172,10 @@ pub struct DetectorSettings {
     pub detect_sigma: f32,
     /// Images whose longer side exceeds this are searched at half resolution (repeatedly).
     pub max_detect_side: usize,
+    /// Images whose longer side (after `max_detect_side`) exceeds this are first searched one
+    /// level coarser, and at the finer level only if that fails: 4× less search work on large
+    /// images with large squares, the same result otherwise.
+    pub coarse_search_side: usize,
     /// The sub-pixel fit.
     pub refine: RefineSettings,
 }
@@ -180,6 +185,7 @@ impl Default for DetectorSettings {
         Self {
             detect_sigma: 1.5,
             max_detect_side: 2048,
+            coarse_search_side: 1024,
             refine: RefineSettings::default(),
         }
     }
@@ -258,24 +264,60 @@ impl Detector {
         if w0 < MIN_IMAGE_SIDE || h0 < MIN_IMAGE_SIDE {
             return Err(NotFound::NoBoard);
         }
-        // Search level: halve until the longer side fits.
-        self.level_buf.clear();
-        self.level_buf.extend(
-            image
-                .data()
-                .iter()
-                .map(|&v| if v.is_finite() { v } else { 0.0 }),
-        );
-        let (mut w, mut h) = (w0, h0);
-        let mut scale = 1usize;
-        while w.max(h) > self.settings.max_detect_side.max(MIN_IMAGE_SIDE)
-            && w / 2 >= MIN_IMAGE_SIDE
-            && h / 2 >= MIN_IMAGE_SIDE
+        // The finest search level: halve until the longer side fits `max_detect_side`.
+        let halvable = |(w, h): (usize, usize)| w / 2 >= MIN_IMAGE_SIDE && h / 2 >= MIN_IMAGE_SIDE;
+        let (mut dims, mut finest) = ((w0, h0), 0usize);
+        while dims.0.max(dims.1) > self.settings.max_detect_side.max(MIN_IMAGE_SIDE)
+            && halvable(dims)
         {
-            let dims = smooth::downsample2(&self.level_buf, w, h, &mut self.level_tmp);
-            std::mem::swap(&mut self.level_buf, &mut self.level_tmp);
-            (w, h) = dims;
-            scale *= 2;
+            dims = (dims.0 / 2, dims.1 / 2);
+            finest += 1;
+        }
+        // Large images are first searched one level coarser (4× fewer pixels), falling back
+        // to the finest level if that does not find the whole board (small squares).
+        let coarse = if dims.0.max(dims.1) > self.settings.coarse_search_side && halvable(dims) {
+            finest + 1
+        } else {
+            finest
+        };
+        let mut result = Err(NotFound::NoBoard);
+        for levels in (finest..=coarse).rev() {
+            result = self.detect_at(image, board, levels);
+            // A grid whose corners cannot be refined will not refine better from a finer search.
+            if matches!(result, Ok(_) | Err(NotFound::LowQuality { .. })) {
+                break;
+            }
+        }
+        result
+    }
+
+    /// Searches `levels` halvings down and refines at full resolution.
+    fn detect_at(
+        &mut self,
+        image: &ImageF32,
+        board: BoardSize,
+        levels: usize,
+    ) -> Result<BoardCorners, NotFound> {
+        // The search image: the input with non-finite samples as 0, halved `levels` times.
+        let (mut w, mut h) = (image.width(), image.height());
+        let mut scale = 1usize;
+        if levels == 0 {
+            self.level_buf.clear();
+            self.level_buf.extend(
+                image
+                    .data()
+                    .iter()
+                    .map(|&v| if v.is_finite() { v } else { 0.0 }),
+            );
+        } else {
+            (w, h) = smooth::downsample2(image.data(), w, h, &mut self.level_buf);
+            scale = 2;
+            for _ in 1..levels {
+                let dims = smooth::downsample2(&self.level_buf, w, h, &mut self.level_tmp);
+                std::mem::swap(&mut self.level_buf, &mut self.level_tmp);
+                (w, h) = dims;
+                scale *= 2;
+            }
         }
         smooth::gaussian_kernel(self.settings.detect_sigma, &mut self.kernel);
         smooth::blur(
@@ -471,7 +513,8 @@ fn refine_all(
 /// Refines one corner near `initial` (px) of a board whose corners are `spacing` px apart
 /// (the smallest distance to a neighbouring corner): the window is
 /// `min(window_fraction · spacing, max_half_window)` and the move limit
-/// `max_move_fraction · spacing` (see [`RefineSettings`] and the `refine` module's method).
+/// `min(max_move_fraction · spacing, 5 px)` (the image is smoothed in a patch around the
+/// corner; see [`RefineSettings`] and the `refine` module's method).
 ///
 /// ```
 /// use obscura::detect::{RefineSettings, RefineStatus, refine_corner};

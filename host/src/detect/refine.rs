@@ -69,6 +69,9 @@ const STEP_TOLERANCE: f64 = 1e-4;
 /// A converged position farther than this fraction of the move limit from the start is
 /// treated as pinned against the limit (the true minimum lies beyond): not converged.
 const PINNED_FRACTION: f64 = 0.95;
+/// Largest move margin (px) around the start for a [`Source::Raw`] image, whose patch is
+/// smoothed per corner: the move limit is then at most this − 1 px.
+const RAW_MOVE_MARGIN: i64 = 6;
 /// Least room (px) left for the centre to move when a window near the border is shrunk.
 const MIN_MOVE_MARGIN: i64 = 2;
 /// Initial Levenberg–Marquardt damping relative to the diagonal.
@@ -274,7 +277,11 @@ impl Refiner {
             .into_iter()
             .min()
             .unwrap_or(0);
-        let wanted_margin = max_move.max(0.5).ceil() as i64 + 1;
+        let mut wanted_margin = max_move.max(0.5).ceil() as i64 + 1;
+        if matches!(src, Source::Raw(_)) {
+            // Each raw corner costs a patch smoothing that grows with the margin.
+            wanted_margin = wanted_margin.min(RAW_MOVE_MARGIN);
+        }
         // Keep the full window if possible and give up move room first (down to
         // MIN_MOVE_MARGIN), then shrink the window.
         let r = (half_window as i64).min(room - MIN_MOVE_MARGIN);

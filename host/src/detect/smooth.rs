@@ -3,12 +3,13 @@
 //! Borders replicate the edge sample. The passes are written as slice `axpy`s over whole rows
 //! so the compiler vectorises them; no allocation happens once the buffers have grown.
 
-/// Kernel half-width in units of σ: the Gaussian beyond 3σ holds 0.27 % of the mass, below
-/// half an 8-bit code value for any contrast.
-const KERNEL_SIGMAS: f32 = 3.0;
+/// Kernel half-width in units of σ. The Gaussian beyond 2.5σ holds 1.2 % of the mass; the
+/// truncated kernel is renormalised and stays symmetric, which is all the detector and the
+/// point-symmetry fit need (σ = 1.5 gives 9 taps instead of 11).
+const KERNEL_SIGMAS: f32 = 2.5;
 
 /// Fills `out` with a normalised Gaussian kernel of standard deviation `sigma` (px), of length
-/// `2r + 1` with `r = max(1, ceil(3σ))`. A non-finite or non-positive σ gives the identity
+/// `2r + 1` with `r = max(1, ceil(2.5σ))`. A non-finite or non-positive σ gives the identity
 /// kernel `[1]`.
 pub(crate) fn gaussian_kernel(sigma: f32, out: &mut Vec<f32>) {
     out.clear();
@@ -136,7 +137,8 @@ fn blur_row(src: &[f32], kernel: &[f32], r: usize, out: &mut [f32]) {
 }
 
 /// Halves a `w × h` image by averaging 2×2 blocks into `dst` (`⌊w/2⌋ × ⌊h/2⌋`). Output pixel
-/// `(x, y)` is centred on input coordinate `(2x + 0.5, 2y + 0.5)`.
+/// `(x, y)` is centred on input coordinate `(2x + 0.5, 2y + 0.5)`. Non-finite samples count
+/// as 0.
 pub(crate) fn downsample2(src: &[f32], w: usize, h: usize, dst: &mut Vec<f32>) -> (usize, usize) {
     let (w2, h2) = (w / 2, h / 2);
     dst.clear();
@@ -151,8 +153,9 @@ pub(crate) fn downsample2(src: &[f32], w: usize, h: usize, dst: &mut Vec<f32>) -
         ) else {
             return (w2, h2);
         };
+        let fin = |v: f32| if v.is_finite() { v } else { 0.0 };
         for ((o, pa), pb) in out.iter_mut().zip(a.chunks_exact(2)).zip(b.chunks_exact(2)) {
-            *o = 0.25 * (pa[0] + pa[1] + pb[0] + pb[1]);
+            *o = 0.25 * (fin(pa[0]) + fin(pa[1]) + fin(pb[0]) + fin(pb[1]));
         }
     }
     (w2, h2)
@@ -166,7 +169,7 @@ mod tests {
     fn blur_preserves_constants_and_mass() {
         let mut k = Vec::new();
         gaussian_kernel(1.5, &mut k);
-        assert_eq!(k.len(), 11);
+        assert_eq!(k.len(), 9);
         assert!((k.iter().sum::<f32>() - 1.0).abs() < 1e-6);
         let (w, h) = (7, 5);
         let src = vec![0.75; w * h];
@@ -179,7 +182,7 @@ mod tests {
         src[15 * w + 15] = 1.0;
         blur(&src, w, h, &k, &mut t, &mut d);
         assert!((d.iter().sum::<f32>() - 1.0).abs() < 1e-5);
-        assert!((d[15 * w + 17] - k[5] * k[7]).abs() < 1e-7);
+        assert!((d[15 * w + 17] - k[4] * k[6]).abs() < 1e-7);
     }
 
     #[test]
