@@ -173,3 +173,47 @@ fn order_and_positions_invariant_under_180_degree_rotation() {
         }
     }
 }
+
+/// The photos halved (2×2 box, squares ≈ 10–16 px): still found, in the same order, within
+/// 0.25 px (of the half-size image) of the full-size corners mapped down. At this size the
+/// board's dark frame beyond its thin white margin makes the outer squares' edge points look
+/// like X-junctions; the grid must not take them for a row.
+#[test]
+fn half_size_photos_found_in_the_same_order() {
+    let mut det = Detector::default();
+    for (name, img, full) in detect_all() {
+        let (w, h) = (img.width() / 2, img.height() / 2);
+        let px = |x: usize, y: usize| img.get(x, y).unwrap();
+        let half = ImageF32::from_fn(w, h, |x, y| {
+            0.25 * (px(2 * x, 2 * y)
+                + px(2 * x + 1, 2 * y)
+                + px(2 * x, 2 * y + 1)
+                + px(2 * x + 1, 2 * y + 1))
+        });
+        let b = det
+            .detect(&half, board())
+            .unwrap_or_else(|e| panic!("{name} halved: {e}"));
+        for (k, (c, f)) in b.corners.iter().zip(&full.corners).enumerate() {
+            // Half-size pixel x covers full-size 2x, 2x + 1: centre 2x + 0.5.
+            let down = [(f.position[0] - 0.5) / 2.0, (f.position[1] - 0.5) / 2.0];
+            let e = (c.position[0] - down[0]).hypot(c.position[1] - down[1]);
+            assert!(e < 0.25, "{name} halved: corner {k} off by {e} px");
+        }
+    }
+}
+
+/// Asking for a board one row or column smaller than the one in view is a wrong size, not a
+/// subset of it.
+#[test]
+fn one_line_smaller_board_is_wrong_size() {
+    let mut det = Detector::default();
+    for (name, img, _) in detect_all() {
+        for (w, h) in [(8, 6), (9, 5)] {
+            let r = det.detect(&img, BoardSize::new(w, h).unwrap());
+            assert!(
+                matches!(r, Err(obscura::detect::NotFound::WrongBoardSize { .. })),
+                "{name} as {w}x{h}: {r:?}"
+            );
+        }
+    }
+}

@@ -263,6 +263,16 @@ pub(crate) fn ring_is_x_junction(
     p: [f32; 2],
     spacing: f32,
 ) -> bool {
+    ring_asymmetry(sample, p, spacing).is_some()
+}
+
+/// The ring's point asymmetry `mean |S(θ) − S(θ + π)| / range` if it looks like an
+/// X-junction (four alternating sectors, asymmetry ≤ `RING_MAX_ASYMMETRY`), else `None`.
+pub(crate) fn ring_asymmetry(
+    sample: &dyn Fn([f32; 2]) -> f32,
+    p: [f32; 2],
+    spacing: f32,
+) -> Option<f32> {
     let r = (RING_FRACTION * spacing).max(RING_MIN_RADIUS);
     let mut v = [0.0f32; RING_SAMPLES];
     for (k, s) in v.iter_mut().enumerate() {
@@ -276,7 +286,7 @@ pub(crate) fn ring_is_x_junction(
         });
     let range = hi - lo;
     if !(range > 0.0) {
-        return false;
+        return None;
     }
     let half = RING_SAMPLES / 2;
     let asym: f32 = v
@@ -287,7 +297,7 @@ pub(crate) fn ring_is_x_junction(
         .sum::<f32>()
         / (half as f32 * range);
     if !(asym <= RING_MAX_ASYMMETRY) {
-        return false;
+        return None;
     }
     let mean = v.iter().sum::<f32>() / RING_SAMPLES as f32;
     let mut signs = v
@@ -295,9 +305,7 @@ pub(crate) fn ring_is_x_junction(
         .map(|&x| x - mean)
         .filter(|d| d.abs() > RING_HYSTERESIS * range)
         .map(|d| d > 0.0);
-    let Some(first) = signs.next() else {
-        return false;
-    };
+    let first = signs.next()?;
     let (mut prev, mut changes) = (first, 0);
     for s in signs {
         if s != prev {
@@ -308,5 +316,5 @@ pub(crate) fn ring_is_x_junction(
     if prev != first {
         changes += 1;
     }
-    changes == 4
+    (changes == 4).then_some(asym)
 }

@@ -11,7 +11,11 @@
 //!    otherwise by extrapolating two (linear) or three (quadratic) cells along a row or column
 //!    — and takes the nearest unused candidate within 0.3 × the local spacing whose polarity
 //!    is right. Nothing assumes straight rows, so strongly curved (fisheye) boards grow too.
-//! 3. **Completion.** Where no candidate was found (a weak corner under glare, a corner lost
+//! 3. **Trimming.** A grid one or two lines larger than the board loses an end line whose
+//!    ring asymmetry is clearly worse than the grid's typical corner (a false line of edge
+//!    points, seen on small boards with a dark frame); a board that is really larger keeps
+//!    good lines at both ends and is reported as the wrong size.
+//! 4. **Completion.** Where no candidate was found (a weak corner under glare, a corner lost
 //!    to thresholding) the predicted position is *probed*: refined directly, and accepted if
 //!    the refinement converges with a symmetric window, moves less than 0.35 × the spacing, and
 //!    the result is a saddle of the right polarity.
@@ -24,7 +28,7 @@
 //! skipping a corner.
 
 use super::BoardSize;
-use super::candidates::{Buckets, Candidate, ring_is_x_junction};
+use super::candidates::{Buckets, Candidate, ring_asymmetry, ring_is_x_junction};
 
 /// Neighbours of a seed examined for its cell.
 const SEED_NEIGHBOURS: usize = 8;
@@ -45,6 +49,14 @@ const MIN_SPACING: f32 = 3.0;
 /// are within ≈ 0.1 spacing under perspective and curvature, and the next corner is ≥ 0.7
 /// spacing away from the prediction even at 4:1 foreshortening.
 const MATCH_FRACTION: f32 = 0.3;
+
+/// At most this many end lines are trimmed from a grid larger than the board.
+const MAX_TRIMMED_LINES: usize = 2;
+/// An end line is trimmed when its mean ring asymmetry exceeds this multiple of the grid's
+/// median…
+const TRIM_RELATIVE: f32 = 2.0;
+/// …and this absolute value (real corners score ≈ 0.02–0.06 on photos).
+const TRIM_MIN_ASYMMETRY: f32 = 0.08;
 
 /// One grid cell's content.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,6 +127,42 @@ impl Grid {
             self.jmin = self.jmin.min(j);
             self.jmax = self.jmax.max(j);
         }
+    }
+
+    /// Empties row `i` (`row = true`) or column `i` and recomputes the extent.
+    fn remove_line(&mut self, row: bool, i: i32) {
+        for k in -self.half..=self.half {
+            let (a, b) = if row { (i, k) } else { (k, i) };
+            if let Some(slot) = self.index(a, b).and_then(|x| self.cells.get_mut(x)) {
+                if slot.take().is_some() {
+                    self.count -= 1;
+                }
+            }
+        }
+        self.imin = i32::MAX;
+        self.imax = i32::MIN;
+        self.jmin = i32::MAX;
+        self.jmax = i32::MIN;
+        for a in -self.half..=self.half {
+            for b in -self.half..=self.half {
+                if self.get(a, b).is_some() {
+                    self.imin = self.imin.min(a);
+                    self.imax = self.imax.max(a);
+                    self.jmin = self.jmin.min(b);
+                    self.jmax = self.jmax.max(b);
+                }
+            }
+        }
+    }
+
+    /// Distance from (i, j) to its nearest filled row/column neighbour.
+    fn spacing_at(&self, i: i32, j: i32) -> Option<f32> {
+        let p = self.pos(i, j)?;
+        [(0, 1), (0, -1), (1, 0), (-1, 0)]
+            .into_iter()
+            .filter_map(|(di, dj)| self.pos(i + di, j + dj))
+            .map(|q| norm(sub(q, p)))
+            .reduce(f32::min)
     }
 
     /// (rows, cols) of the filled extent.
@@ -323,6 +371,7 @@ impl Assembler {
                 }
             }
             self.grow(cands, buckets, cap, sample);
+            self.trim(board, sample);
             for cell in self.grid.cells.iter().flatten() {
                 if let Some(t) = cell.cand.and_then(|k| self.taken.get_mut(k)) {
                     *t = true;
@@ -347,6 +396,71 @@ impl Assembler {
             }
         }
         best
+    }
+
+    /// A grid one or two lines larger than the board often has a false line along the board's
+    /// edge (the outer squares against a dark frame beyond a thin white margin look like
+    /// X-junctions when squares are small). Drop an end line whose ring asymmetry is clearly
+    /// worse than the grid's typical corner; a board that is really larger keeps good lines
+    /// at both ends and stays too large.
+    fn trim(&mut self, board: BoardSize, sample: &dyn Fn([f32; 2]) -> f32) {
+        for _ in 0..MAX_TRIMMED_LINES {
+            let (rows, cols) = self.grid.dims();
+            if fits(board, rows, cols) {
+                return;
+            }
+            let excess = |tr: usize, tc: usize| rows.saturating_sub(tr) + cols.saturating_sub(tc);
+            let (tr, tc) =
+                if excess(board.rows(), board.cols()) <= excess(board.cols(), board.rows()) {
+                    (board.rows(), board.cols())
+                } else {
+                    (board.cols(), board.rows())
+                };
+            if excess(tr, tc) > MAX_TRIMMED_LINES {
+                return;
+            }
+            let quality = |i: i32, j: i32| {
+                let (Some(p), Some(s)) = (self.grid.pos(i, j), self.grid.spacing_at(i, j)) else {
+                    return None;
+                };
+                Some(ring_asymmetry(sample, p, s).unwrap_or(1.0))
+            };
+            let mut all: Vec<f32> = Vec::with_capacity(self.grid.count);
+            for i in self.grid.imin..=self.grid.imax {
+                for j in self.grid.jmin..=self.grid.jmax {
+                    all.extend(quality(i, j));
+                }
+            }
+            all.sort_by(f32::total_cmp);
+            let typical = all.get(all.len() / 2).copied().unwrap_or(0.0);
+            let line_mean = |row: bool, k: i32| {
+                let (lo, hi) = if row {
+                    (self.grid.jmin, self.grid.jmax)
+                } else {
+                    (self.grid.imin, self.grid.imax)
+                };
+                let v: Vec<f32> = (lo..=hi)
+                    .filter_map(|m| if row { quality(k, m) } else { quality(m, k) })
+                    .collect();
+                if v.is_empty() {
+                    0.0
+                } else {
+                    v.iter().sum::<f32>() / v.len() as f32
+                }
+            };
+            let row = rows > tr;
+            let (first, last) = if row {
+                (self.grid.imin, self.grid.imax)
+            } else {
+                (self.grid.jmin, self.grid.jmax)
+            };
+            let (qf, ql) = (line_mean(row, first), line_mean(row, last));
+            let (line, q) = if qf >= ql { (first, qf) } else { (last, ql) };
+            if !(q > TRIM_RELATIVE * typical && q > TRIM_MIN_ASYMMETRY) {
+                return;
+            }
+            self.grid.remove_line(row, line);
+        }
     }
 
     /// Grows the grid with candidates until nothing more matches.
