@@ -133,10 +133,10 @@ impl Grid {
     fn remove_line(&mut self, row: bool, i: i32) {
         for k in -self.half..=self.half {
             let (a, b) = if row { (i, k) } else { (k, i) };
-            if let Some(slot) = self.index(a, b).and_then(|x| self.cells.get_mut(x)) {
-                if slot.take().is_some() {
-                    self.count -= 1;
-                }
+            if let Some(slot) = self.index(a, b).and_then(|x| self.cells.get_mut(x))
+                && slot.take().is_some()
+            {
+                self.count -= 1;
             }
         }
         self.imin = i32::MAX;
