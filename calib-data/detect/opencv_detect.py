@@ -8,7 +8,8 @@ tutorial's; zeroZone (-1, -1)) on each image, on one thread, and prints or write
   {"cv2_version", "command", "board": [W, H], "flags", "criteria", "window_rule",
    "images": [{"image", "found", "image_size": [w, h], "win": half-window,
                "corners": [[x, y], ...]   (OpenCV's own order, W*H entries),
-               "find_ms", "subpix_ms"     (medians over --reps runs; omitted with --reps 0)}]}
+               "find_ms", "subpix_ms"     (medians over --reps runs; omitted with --reps 0),
+               "total_min_ms"             (fastest find + subpix run)}]}
 
 Window: cornerSubPix's winSize is a half-size (the window is 2*win+1 pixels wide). The
 tutorial's (11, 11) is too large for ~30 px squares (it can pull a corner onto its neighbour),
@@ -47,24 +48,27 @@ def detect(path, w, h, reps, fixed_win):
         return {"image": path, "found": False, "reason": "unreadable"}
     entry = {"image": path, "image_size": [int(img.shape[1]), int(img.shape[0])]}
     ok, corners = cv2.findChessboardCorners(img, (w, h), flags=FLAGS)
-    if not ok:
+    win = 0
+    if ok:
+        win = fixed_win or int(max(2, min(11, np.floor(WINDOW_FRACTION * min_spacing(corners, w, h)))))
+        refined = cv2.cornerSubPix(img, corners.copy(), (win, win), (-1, -1), CRITERIA)
+        entry.update(found=True, win=win, corners=refined.reshape(-1, 2).astype(float).tolist())
+    else:
         entry["found"] = False
-        return entry
-    win = fixed_win or int(max(2, min(11, np.floor(WINDOW_FRACTION * min_spacing(corners, w, h)))))
-    refined = cv2.cornerSubPix(img, corners.copy(), (win, win), (-1, -1), CRITERIA)
-    entry.update(found=True, win=win, corners=refined.reshape(-1, 2).astype(float).tolist())
     if reps > 0:
         tf, ts = [], []
         for _ in range(reps):
             t0 = time.perf_counter()
             cv2.findChessboardCorners(img, (w, h), flags=FLAGS)
             t1 = time.perf_counter()
-            cv2.cornerSubPix(img, corners.copy(), (win, win), (-1, -1), CRITERIA)
+            if ok:
+                cv2.cornerSubPix(img, corners.copy(), (win, win), (-1, -1), CRITERIA)
             t2 = time.perf_counter()
             tf.append(t1 - t0)
             ts.append(t2 - t1)
         entry["find_ms"] = 1e3 * float(np.median(tf))
         entry["subpix_ms"] = 1e3 * float(np.median(ts))
+        entry["total_min_ms"] = 1e3 * float(min(a + b for a, b in zip(tf, ts)))
     return entry
 
 

@@ -31,6 +31,7 @@ struct Case {
     truth: Option<Vec<[f64; 2]>>,
     ours: Option<Vec<[f64; 2]>>,
     ours_ms: f64,
+    ours_min_ms: f64,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -70,6 +71,7 @@ fn main() {
             truth: None,
             ours: None,
             ours_ms: 0.0,
+            ours_min_ms: 0.0,
         });
     }
     let mut synthetic: Vec<(String, Scene)> = Vec::new();
@@ -117,6 +119,7 @@ fn main() {
             truth: Some(r.truth),
             ours: None,
             ours_ms: 0.0,
+            ours_min_ms: 0.0,
         });
     }
 
@@ -132,6 +135,7 @@ fn main() {
             result = Some(r);
         }
         c.ours_ms = median(&mut times);
+        c.ours_min_ms = times.first().copied().unwrap_or(f64::NAN);
         c.ours = result
             .and_then(|r| r.ok())
             .map(|b| b.corners.iter().map(|k| k.position).collect());
@@ -155,21 +159,22 @@ fn main() {
             None
         }
     };
-    let cv_entry = |p: &Path| -> Option<(Vec<[f64; 2]>, f64)> {
+    let cv_entry = |p: &Path| -> Option<(Vec<[f64; 2]>, f64, f64)> {
         let images = cv.as_ref()?["images"].as_array()?;
         let e = images
             .iter()
             .find(|e| e["image"].as_str() == Some(&*p.display().to_string()))?;
         let ms = e["find_ms"].as_f64()? + e["subpix_ms"].as_f64()?;
+        let min_ms = e["total_min_ms"].as_f64()?;
         if e["found"] != true {
-            return Some((Vec::new(), ms));
+            return Some((Vec::new(), ms, min_ms));
         }
         let pts = e["corners"]
             .as_array()?
             .iter()
             .filter_map(|q| Some([q[0].as_f64()?, q[1].as_f64()?]))
             .collect();
-        Some((pts, ms))
+        Some((pts, ms, min_ms))
     };
 
     println!();
@@ -180,8 +185,18 @@ fn main() {
             .unwrap_or("n/a")
     );
     println!(
-        "{:<24} {:>4} {:>9} {:>9} {:>7} {:>12} {:>12} {:>10}",
-        "images", "n", "ours ms", "cv ms", "cv/ours", "ours RMS px", "cv RMS px", "found o/cv"
+        "{:<24} {:>4} {:>8} {:>8} {:>7} {:>8} {:>8} {:>7} {:>12} {:>12} {:>10}",
+        "images",
+        "n",
+        "ours ms",
+        "cv ms",
+        "cv/ours",
+        "ours min",
+        "cv min",
+        "ratio",
+        "ours RMS px",
+        "cv RMS px",
+        "found o/cv"
     );
     let mut groups: Vec<String> = Vec::new();
     for c in &cases {
@@ -195,6 +210,11 @@ fn main() {
         let mut cv_ms: Vec<f64> = sel
             .iter()
             .filter_map(|c| cv_entry(&c.path).map(|e| e.1))
+            .collect();
+        let mut ours_min: Vec<f64> = sel.iter().map(|c| c.ours_min_ms).collect();
+        let mut cv_min: Vec<f64> = sel
+            .iter()
+            .filter_map(|c| cv_entry(&c.path).map(|e| e.2))
             .collect();
         let (mut ours_err, mut cv_err, mut diff) = (Vec::new(), Vec::new(), Vec::new());
         let (mut found_o, mut found_cv) = (0, 0);
@@ -217,6 +237,8 @@ fn main() {
         }
         let om = median(&mut ours_ms);
         let cm = median(&mut cv_ms);
+        let omin = median(&mut ours_min);
+        let cmin = median(&mut cv_min);
         let rms = |e: &[[f64; 2]]| {
             if e.is_empty() {
                 f64::NAN
@@ -233,15 +255,19 @@ fn main() {
             (format!("diff {:.3}", rms(&diff)), String::from("-"))
         };
         println!(
-            "{g:<24} {:>4} {om:>9.2} {cm:>9.2} {:>7.1} {o_rms:>12} {c_rms:>12} {:>5}/{}",
+            "{g:<24} {:>4} {om:>8.2} {cm:>8.2} {:>7.1} {omin:>8.2} {cmin:>8.2} {:>7.1} {o_rms:>12} {c_rms:>12} {:>5}/{}",
             sel.len(),
             cm / om,
+            cmin / omin,
             found_o,
             found_cv
         );
     }
     println!(
-        "ms: median over images of the per-image median over repetitions ({reps} Obscura, {cv_reps} OpenCV)."
+        "ms: median over images of the per-image median over repetitions ({reps} Obscura, {cv_reps} OpenCV);"
+    );
+    println!(
+        "min: the same with the per-image fastest repetition (robust to other load on the machine)."
     );
     println!(
         "RMS: corner error against the exact truth; for the photos, RMS difference between the two detectors."
