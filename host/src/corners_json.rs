@@ -17,8 +17,9 @@
 //!                                         coordinate finite and in [−0.5, size − 0.5]
 //!       "corner_sigma": [σ, …],           W·H, per-axis std. dev. estimate (px), ≥ 0
 //!       "corner_residual": [q, …],        W·H, normalised symmetry residual, ≥ 0
-//!       "corner_status": ["ok", …]        W·H, one of ok | asymmetric | near_border |
-//!                                         low_contrast | not_converged
+//!       "corner_status": ["ok", …]        W·H, one of ok | asymmetric | saturated |
+//!                                         near_border | low_contrast | not_converged
+//!                                         (see obscura::detect::RefineStatus)
 //!     },
 //!     {                                   — no board:
 //!       "image": "…",

@@ -178,6 +178,23 @@ fn glare_highlight() {
     assert!(rms <= 0.05 && max <= 0.15, "{rms} {max}");
 }
 
+/// Strong glare: the light squares clip over a wide area and the contrast under the
+/// highlight drops to ≈ 25 DN. Still found; errors grow (≈ 0.3 px at worst, partly flagged
+/// `Saturated`) but never reach 0.5 px.
+#[test]
+fn strong_glare_no_error_beyond_half_a_pixel() {
+    let errs = condition(1, |s| {
+        let t = s.truth();
+        s.highlight = Some(Highlight {
+            centre: t[22],
+            radius: 200.0,
+            amplitude: 200.0,
+        });
+    });
+    let (rms, _, max, _) = report("strong glare", &errs);
+    assert!(rms <= 0.15 && max < 0.5, "{rms} {max}");
+}
+
 /// Low light: contrast ≈ 28 DN with 2 DN of noise.
 #[test]
 fn low_light() {

@@ -378,6 +378,7 @@ impl Detector {
                 data: smooth_img,
                 width: w,
                 height: h,
+                raw: image,
             }
         } else {
             Source::Raw(image)

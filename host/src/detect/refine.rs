@@ -72,6 +72,14 @@ const PINNED_FRACTION: f64 = 0.95;
 /// Largest move margin (px) around the start for a [`Source::Raw`] image, whose patch is
 /// smoothed per corner: the move limit is then at most this − 1 px.
 const RAW_MOVE_MARGIN: i64 = 6;
+/// Raw samples at or above this (full scale 1.0) are clipped: the top code value of 8-bit
+/// (254.5/255) and 16-bit images.
+const SATURATION_LEVEL: f32 = 1.0 - 0.5 / 255.0;
+/// Fraction of clipped samples in the window above which the saturation test applies.
+const SATURATED_FRACTION: f64 = 0.05;
+/// Illumination change across the window (2·|g|·R), relative to the contrast, above which a
+/// clipped window is flagged.
+const GRADIENT_FRACTION: f64 = 0.1;
 /// Least room (px) left for the centre to move when a window near the border is shrunk.
 const MIN_MOVE_MARGIN: i64 = 2;
 /// Initial Levenberg–Marquardt damping relative to the diagonal.
@@ -90,6 +98,10 @@ pub enum RefineStatus {
     /// Converged, but the window is not point-symmetric (residual above [`MAX_RESIDUAL`]):
     /// the position may be off; down-weight or drop it.
     Asymmetric,
+    /// Converged, but part of the window is clipped at full scale under an illumination
+    /// gradient (glare): clipping then breaks the symmetry in a way the residual does not
+    /// show. Measured errors up to ≈ 0.3 px; down-weight or drop it.
+    Saturated,
     /// Too close to the image border for a window of [`MIN_HALF_WINDOW`]: the position is the
     /// unrefined estimate.
     NearBorder,
@@ -100,11 +112,11 @@ pub enum RefineStatus {
 }
 
 impl RefineStatus {
-    /// `true` when the position was refined (`Converged` or `Asymmetric`).
+    /// `true` when the position was refined (`Converged`, `Asymmetric` or `Saturated`).
     #[must_use]
     #[inline]
     pub fn is_refined(self) -> bool {
-        matches!(self, Self::Converged | Self::Asymmetric)
+        matches!(self, Self::Converged | Self::Asymmetric | Self::Saturated)
     }
 
     /// The stable lower-case name used in `corners.json`.
@@ -113,6 +125,7 @@ impl RefineStatus {
         match self {
             Self::Converged => "ok",
             Self::Asymmetric => "asymmetric",
+            Self::Saturated => "saturated",
             Self::NearBorder => "near_border",
             Self::LowContrast => "low_contrast",
             Self::NotConverged => "not_converged",
@@ -125,6 +138,7 @@ impl RefineStatus {
         Some(match s {
             "ok" => Self::Converged,
             "asymmetric" => Self::Asymmetric,
+            "saturated" => Self::Saturated,
             "near_border" => Self::NearBorder,
             "low_contrast" => Self::LowContrast,
             "not_converged" => Self::NotConverged,
@@ -199,12 +213,21 @@ pub(crate) enum Source<'a> {
         width: usize,
         /// Height (px).
         height: usize,
+        /// The raw image it was smoothed from (for the saturation test).
+        raw: &'a ImageF32,
     },
     /// The raw image: the refiner smooths a patch around each corner.
     Raw(&'a ImageF32),
 }
 
 impl Source<'_> {
+    fn raw(&self) -> &ImageF32 {
+        match self {
+            Self::Smoothed { raw, .. } => raw,
+            Self::Raw(img) => img,
+        }
+    }
+
     fn dims(&self) -> (i64, i64) {
         match self {
             Self::Smoothed { width, height, .. } => (*width as i64, *height as i64),
@@ -409,10 +432,12 @@ impl Refiner {
             },
             contrast: cur.contrast,
             half_window: r,
-            status: if residual <= MAX_RESIDUAL {
-                RefineStatus::Converged
-            } else {
+            status: if residual > MAX_RESIDUAL {
                 RefineStatus::Asymmetric
+            } else if saturated_under_gradient(src.raw(), c, r, g, cur.contrast) {
+                RefineStatus::Saturated
+            } else {
+                RefineStatus::Converged
             },
         }
     }
@@ -577,6 +602,42 @@ fn eval(
         b: bv,
         contrast: 2.0 * var.sqrt(),
     })
+}
+
+/// `true` if more than [`SATURATED_FRACTION`] of the raw samples within `r` of `c` are at
+/// full scale while the fitted illumination gradient changes the brightness across the window
+/// by more than [`GRADIENT_FRACTION`] of the contrast. A clipped window without a gradient
+/// stays symmetric (HARD-CASES CORNER-2: accurate); with one (a highlight), the clipped part
+/// is lopsided and biases the centre.
+fn saturated_under_gradient(
+    raw: &ImageF32,
+    c: [f64; 2],
+    r: usize,
+    g: [f64; 2],
+    contrast: f64,
+) -> bool {
+    let ramp = 2.0 * g[0].hypot(g[1]) * r as f64;
+    if !(ramp > GRADIENT_FRACTION * contrast) {
+        return false;
+    }
+    let (cx, cy) = (c[0].round() as i64, c[1].round() as i64);
+    let ri = r as i64;
+    let (mut n, mut sat) = (0usize, 0usize);
+    for y in cy - ri..=cy + ri {
+        let Some(row) = usize::try_from(y).ok().and_then(|y| raw.row(y)) else {
+            continue;
+        };
+        for x in cx - ri..=cx + ri {
+            if (x - cx) * (x - cx) + (y - cy) * (y - cy) > ri * ri {
+                continue;
+            }
+            if let Some(&v) = usize::try_from(x).ok().and_then(|x| row.get(x)) {
+                n += 1;
+                sat += usize::from(v >= SATURATION_LEVEL);
+            }
+        }
+    }
+    n > 0 && sat as f64 > SATURATED_FRACTION * n as f64
 }
 
 /// The CORNER-4 test on the position block of `JᵀWJ` (4× the structure tensor at a
