@@ -13,8 +13,6 @@ use coefficients::{
     BOUND_ULP, FRAC_PI_2_C1, FRAC_PI_2_C2, FRAC_PI_2_C3, FRAC_PI_4, Q1, Q2, Q3, Q4,
     REDUCTION_LIMIT, S1, S2, S3, S4, TINY, TWELFTH, TWO_OVER_PI,
 };
-use core::fmt;
-use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// An `f32` whose square root and fused multiply-add use the FPU's instructions on hard-float
 /// ARM and whose sine and cosine are single-precision kernels with a proven error bound of
@@ -186,73 +184,7 @@ impl FpuF32 {
     pub const COS_POLY: [f32; 4] = [Q1, Q2, Q3, Q4];
 }
 
-impl fmt::Display for FpuF32 {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Display::fmt(&self.0, f)
-    }
-}
-
-impl From<f32> for FpuF32 {
-    #[inline]
-    fn from(x: f32) -> Self {
-        Self(x)
-    }
-}
-
-impl From<FpuF32> for f32 {
-    #[inline]
-    fn from(x: FpuF32) -> Self {
-        x.0
-    }
-}
-
-macro_rules! binop {
-    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
-        impl $tr for FpuF32 {
-            type Output = Self;
-            #[inline]
-            fn $f(self, rhs: Self) -> Self {
-                Self(self.0 $op rhs.0)
-            }
-        }
-        impl $tra for FpuF32 {
-            #[inline]
-            fn $fa(&mut self, rhs: Self) {
-                self.0 = self.0 $op rhs.0;
-            }
-        }
-    };
-}
-binop!(Add, add, AddAssign, add_assign, +);
-binop!(Sub, sub, SubAssign, sub_assign, -);
-binop!(Mul, mul, MulAssign, mul_assign, *);
-binop!(Div, div, DivAssign, div_assign, /);
-
-impl Neg for FpuF32 {
-    type Output = Self;
-    #[inline]
-    fn neg(self) -> Self {
-        Self(-self.0)
-    }
-}
-
-impl num_traits::Zero for FpuF32 {
-    #[inline]
-    fn zero() -> Self {
-        Self(0.0)
-    }
-    #[inline]
-    fn is_zero(&self) -> bool {
-        self.0 == 0.0
-    }
-}
-
-impl num_traits::One for FpuF32 {
-    #[inline]
-    fn one() -> Self {
-        Self(1.0)
-    }
-}
+super::newtype::f32_newtype_arithmetic!(FpuF32);
 
 /// √x, correctly rounded: `vsqrt.f32` on hard-float ARM.
 #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]

@@ -13,8 +13,6 @@
 //! algorithms that depend on a fused multiply-add lose their extra accuracy with this backend.
 
 use super::Real;
-use core::fmt;
-use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 use micromath::F32Ext;
 
 /// An `f32` computed with micromath's fast approximate functions.
@@ -30,73 +28,7 @@ use micromath::F32Ext;
 #[repr(transparent)]
 pub struct MicromathF32(pub f32);
 
-impl fmt::Display for MicromathF32 {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Display::fmt(&self.0, f)
-    }
-}
-
-impl From<f32> for MicromathF32 {
-    #[inline]
-    fn from(x: f32) -> Self {
-        Self(x)
-    }
-}
-
-impl From<MicromathF32> for f32 {
-    #[inline]
-    fn from(x: MicromathF32) -> Self {
-        x.0
-    }
-}
-
-macro_rules! binop {
-    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
-        impl $tr for MicromathF32 {
-            type Output = Self;
-            #[inline]
-            fn $f(self, rhs: Self) -> Self {
-                Self(self.0 $op rhs.0)
-            }
-        }
-        impl $tra for MicromathF32 {
-            #[inline]
-            fn $fa(&mut self, rhs: Self) {
-                self.0 = self.0 $op rhs.0;
-            }
-        }
-    };
-}
-binop!(Add, add, AddAssign, add_assign, +);
-binop!(Sub, sub, SubAssign, sub_assign, -);
-binop!(Mul, mul, MulAssign, mul_assign, *);
-binop!(Div, div, DivAssign, div_assign, /);
-
-impl Neg for MicromathF32 {
-    type Output = Self;
-    #[inline]
-    fn neg(self) -> Self {
-        Self(-self.0)
-    }
-}
-
-impl num_traits::Zero for MicromathF32 {
-    #[inline]
-    fn zero() -> Self {
-        Self(0.0)
-    }
-    #[inline]
-    fn is_zero(&self) -> bool {
-        self.0 == 0.0
-    }
-}
-
-impl num_traits::One for MicromathF32 {
-    #[inline]
-    fn one() -> Self {
-        Self(1.0)
-    }
-}
+super::newtype::f32_newtype_arithmetic!(MicromathF32);
 
 impl Real for MicromathF32 {
     const NAME: &'static str = "f32/micromath";

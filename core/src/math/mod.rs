@@ -29,6 +29,8 @@ mod fpu_backend;
 mod libm_backend;
 #[cfg(feature = "micromath")]
 mod micromath_backend;
+#[cfg(any(feature = "libm", feature = "micromath"))]
+mod newtype;
 
 #[cfg(feature = "libm")]
 pub use fpu_backend::FpuF32;
