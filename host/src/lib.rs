@@ -9,6 +9,7 @@
 //!   [`detect`] for the ordering rules.
 //! * Errors: `thiserror` enums per module; nothing in the library panics on bad input.
 
+pub mod calibrate;
 pub mod cli;
 pub mod corners_json;
 pub mod detect;

@@ -18,6 +18,9 @@ enum Command {
     /// Find the W×H inner corners of a checkerboard in each image and refine them to sub-pixel
     /// accuracy; write corners.json.
     Detect(obscura::cli::detect::DetectArgs),
+    /// Calibrate a camera from checkerboard images or corners.json: Zhang's method, then
+    /// Levenberg–Marquardt over intrinsics, distortion and all poses.
+    Calibrate(obscura::cli::calibrate::CalibrateArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -25,6 +28,9 @@ fn main() -> anyhow::Result<()> {
     match cli.command {
         Command::Detect(args) => {
             obscura::cli::detect::run(&args).context("obscura detect")?;
+        }
+        Command::Calibrate(args) => {
+            obscura::cli::calibrate::run(&args).context("obscura calibrate")?;
         }
     }
     Ok(())

@@ -1,4 +1,5 @@
 //! The command-line front ends, one module per subcommand. `main.rs` only parses arguments
 //! (with the `Args` structs here) and dispatches; each `run` returns a typed error.
 
+pub mod calibrate;
 pub mod detect;

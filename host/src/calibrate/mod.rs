@@ -1,0 +1,56 @@
+//! Camera calibration from checkerboard corners: `obscura calibrate`.
+//!
+//! ```text
+//! corners ──► homographies ──► Zhang's closed form ──► Levenberg–Marquardt ──► outliers
+//!  (views)      (normalised DLT)   K, then a pose per view   intrinsics + distortion   dropped,
+//!                                                            + all poses (Schur)       re-solved
+//!         ──► covariance (σ from the undamped Jacobian) ──► checks ──► Calibration
+//! ```
+//!
+//! One job per module:
+//! * [`observations`] — board points and per-view corners with weights;
+//! * [`lens`] — the fitted models (the core's distortion types) and their coefficient names;
+//! * [`params`] — the free-parameter layout and the fix options (OpenCV's flags);
+//! * [`zhang`] — homographies, closed-form K with its rank test, pose from a homography;
+//! * [`pose`] — camera_from_board poses with multiplicative rotation updates;
+//! * [`problem`] — residuals and the block normal equations (analytic Jacobians of the core);
+//! * [`schur`] — Jacobi scaling and the Schur-complement solve;
+//! * [`lm`] — Levenberg–Marquardt with its termination report;
+//! * [`covariance`] — parameter covariance and correlations;
+//! * [`robust`] — outlier detection (MAD);
+//! * [`degeneracy`] — parallel views, unobservable parameters, rank deficiency;
+//! * [`coverage`] — how much of the image the corners cover;
+//! * [`solve`] — the pipeline; [`result`] — what it returns;
+//! * [`output`], [`camera_json`], [`opencv_yaml`], [`mrcal_model`] — the output formats;
+//! * [`synthetic`] — seeded synthetic scenes for tests and benchmarks.
+//!
+//! Conventions: pixels as in the rest of the crate ((0, 0) is the centre of the top-left
+//! pixel), poses camera_from_board as OpenCV's rvec/tvec, distortion coefficients in OpenCV's
+//! order, cost = Σ‖e‖² in px², RMS = √(cost/N) over N corners (OpenCV's convention).
+
+pub mod camera_json;
+pub mod coverage;
+pub mod covariance;
+pub mod degeneracy;
+pub mod error;
+pub mod lens;
+pub mod lm;
+pub mod mrcal_model;
+pub mod observations;
+pub mod opencv_yaml;
+pub mod output;
+pub mod params;
+pub mod pose;
+pub mod problem;
+pub mod result;
+pub mod robust;
+pub mod schur;
+pub mod solve;
+pub mod synthetic;
+pub mod zhang;
+
+pub use error::CalibrateError;
+pub use observations::Observations;
+pub use params::{Fix, Fixes};
+pub use result::Calibration;
+pub use solve::{CalibrationOptions, Progress, calibrate, calibrate_with_progress};

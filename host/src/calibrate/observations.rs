@@ -1,0 +1,213 @@
+//! [`Observations`]: the board's points and, per view, the detected corners with their
+//! weights — everything the solver reads, independent of where the corners came from
+//! (`corners.json`, the detector run on images, or a synthetic scene).
+//!
+//! A W×H board with square `s` has the points (j·s, i·s, 0) for corner (row i, col j), corner
+//! index i·W + j (the detector's order, [`crate::detect`]). A view lists the corners it uses;
+//! each has a weight w ≥ 0 that multiplies its squared residual (1 for a plain least-squares
+//! fit like OpenCV's; 0 removes it).
+
+use obscura_core::linalg::Point3;
+
+use super::error::CalibrateError;
+use crate::corners_json::CornersFile;
+use crate::detect::{BoardSize, NotFound};
+
+/// One observed corner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerObservation {
+    /// Index of the corner on the board (i·W + j).
+    pub index: usize,
+    /// The point on the board (board frame, z = 0 on the board plane).
+    pub board_point: Point3<f64>,
+    /// The detected pixel `[x, y]`.
+    pub pixel: [f64; 2],
+    /// Weight of its squared residual (≥ 0; 1 for ordinary least squares).
+    pub weight: f64,
+}
+
+/// The corners of one image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct View {
+    /// The image (path as given), used in reports.
+    pub image: String,
+    /// The corners used.
+    pub corners: Vec<CornerObservation>,
+}
+
+impl View {
+    /// Number of corners with a positive weight.
+    #[must_use]
+    pub fn n_used(&self) -> usize {
+        self.corners.iter().filter(|c| c.weight > 0.0).count()
+    }
+}
+
+/// An image that was not used, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkippedImage {
+    /// The image.
+    pub image: String,
+    /// Why (the detector's reason, or the calibrator's).
+    pub reason: String,
+}
+
+/// Everything the solver reads.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Observations {
+    /// The board.
+    pub board: BoardSize,
+    /// Square size (board units; it scales only the translations).
+    pub square: f64,
+    /// `[width, height]` of the images in pixels.
+    pub image_size: [usize; 2],
+    /// The views.
+    pub views: Vec<View>,
+}
+
+/// The board point of corner `index` of a `board` with square `square`: (j·s, i·s, 0).
+#[must_use]
+pub fn board_point(board: BoardSize, square: f64, index: usize) -> Point3<f64> {
+    let w = board.cols().max(1);
+    let (i, j) = (index / w, index % w);
+    Point3::new(j as f64 * square, i as f64 * square, 0.0)
+}
+
+impl Observations {
+    /// An empty set for a board and image size.
+    ///
+    /// # Errors
+    /// [`CalibrateError::InvalidObservations`] for a square that is not positive and finite
+    /// or an empty image size.
+    pub fn new(
+        board: BoardSize,
+        square: f64,
+        image_size: [usize; 2],
+    ) -> Result<Self, CalibrateError> {
+        if !(square.is_finite() && square > 0.0) {
+            return Err(CalibrateError::InvalidObservations(format!(
+                "square size {square} must be positive and finite"
+            )));
+        }
+        if image_size[0] == 0 || image_size[1] == 0 {
+            return Err(CalibrateError::InvalidObservations(
+                "image size must be at least 1×1".into(),
+            ));
+        }
+        Ok(Self {
+            board,
+            square,
+            image_size,
+            views: Vec::new(),
+        })
+    }
+
+    /// Adds a view from the full board's pixels in board order (W·H of them), all with
+    /// weight 1.
+    ///
+    /// # Errors
+    /// [`CalibrateError::InvalidObservations`] for a wrong count or a non-finite pixel.
+    pub fn push_full_view(
+        &mut self,
+        image: impl Into<String>,
+        pixels: &[[f64; 2]],
+    ) -> Result<(), CalibrateError> {
+        let image = image.into();
+        let n = self.board.corner_count();
+        if pixels.len() != n {
+            return Err(CalibrateError::InvalidObservations(format!(
+                "{image}: {} corners, the {} board has {n}",
+                pixels.len(),
+                self.board
+            )));
+        }
+        if let Some(k) = pixels
+            .iter()
+            .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+        {
+            return Err(CalibrateError::InvalidObservations(format!(
+                "{image}: corner {k} is not finite"
+            )));
+        }
+        let corners = pixels
+            .iter()
+            .enumerate()
+            .map(|(index, &pixel)| CornerObservation {
+                index,
+                board_point: board_point(self.board, self.square, index),
+                pixel,
+                weight: 1.0,
+            })
+            .collect();
+        self.views.push(View { image, corners });
+        Ok(())
+    }
+
+    /// The observations of a `corners.json`: every image with a board becomes a view (all
+    /// corners, weight 1, including those the detector flagged); images without one are
+    /// returned with the detector's reason.
+    ///
+    /// # Errors
+    /// [`CalibrateError::InvalidObservations`] if no image has a size, or the found images
+    /// disagree in size.
+    pub fn from_corners_file(
+        file: &CornersFile,
+        square: f64,
+    ) -> Result<(Self, Vec<SkippedImage>), CalibrateError> {
+        let mut size: Option<[usize; 2]> = None;
+        for e in &file.images {
+            if let (Ok(_), Some(s)) = (&e.outcome, e.image_size) {
+                match size {
+                    None => size = Some(s),
+                    Some(t) if t != s => {
+                        return Err(CalibrateError::InvalidObservations(format!(
+                            "images differ in size: {}×{} and {}×{} ({}); one camera, one size",
+                            t[0], t[1], s[0], s[1], e.image
+                        )));
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+        let size = size
+            .or_else(|| file.images.iter().find_map(|e| e.image_size))
+            .unwrap_or([0, 0]);
+        if size == [0, 0] {
+            return Err(CalibrateError::InvalidObservations(
+                "no image has a size (no image could be read)".into(),
+            ));
+        }
+        let mut obs = Self::new(file.board, square, size)?;
+        let mut skipped = Vec::new();
+        for e in &file.images {
+            match &e.outcome {
+                Ok(b) => {
+                    let pixels: Vec<[f64; 2]> = b.corners.iter().map(|c| c.position).collect();
+                    obs.push_full_view(e.image.clone(), &pixels)?;
+                }
+                Err(reason) => skipped.push(SkippedImage {
+                    image: e.image.clone(),
+                    reason: describe_not_found(reason),
+                }),
+            }
+        }
+        Ok((obs, skipped))
+    }
+
+    /// Total number of corners with a positive weight.
+    #[must_use]
+    pub fn n_used(&self) -> usize {
+        self.views.iter().map(View::n_used).sum()
+    }
+
+    /// (row, col) of board corner `index`.
+    #[must_use]
+    pub fn row_col(&self, index: usize) -> (usize, usize) {
+        let w = self.board.cols().max(1);
+        (index / w, index % w)
+    }
+}
+
+fn describe_not_found(reason: &NotFound) -> String {
+    reason.to_string()
+}

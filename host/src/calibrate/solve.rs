@@ -1,0 +1,599 @@
+//! The calibration pipeline: usable views → Zhang's closed form → parallel-views check →
+//! unobservable coefficients fixed → Levenberg–Marquardt → outlier rounds → covariance and
+//! rank check (re-solving with an unobservable coefficient fixed) → warnings and the result.
+
+use obscura_core::camera::distortion::{
+    KannalaBrandt4, LensModel, OpenCv4, OpenCv5, OpenCv8, OpenCv12,
+};
+use obscura_core::linalg::Matrix3;
+
+use super::covariance::{CovarianceError, covariance};
+use super::coverage::coverage;
+use super::degeneracy::{
+    MIN_VIEWS, POOR_RELATIVE_STD, STRONG_CORRELATION, distortion_influence, normal_spread,
+    rank_deficiency, unobservable_coefficients,
+};
+use super::error::CalibrateError;
+use super::lens::CalibrationLens;
+use super::lm::{LmOptions, LmOutcome, LmProgress, LmReport, levenberg_marquardt};
+use super::observations::{Observations, SkippedImage};
+use super::params::{CX, CY, FX, FY, Fix, Fixes, Layout, N_PINHOLE, SKEW};
+use super::pose::Pose;
+use super::problem::{Problem, ProjectionFailure, State};
+use super::result::{Calibration, Outlier, SolverSummary, ViewResult};
+use super::robust::{RobustOptions, classify, robust_sigma, threshold};
+use super::schur::{Scaling, reduce_undamped};
+use super::zhang::{ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography};
+
+/// Fewest corners a view needs to be used (a homography needs 4; a pose 3; 6 leaves margin
+/// against a mis-detected one).
+pub const MIN_VIEW_CORNERS: usize = 6;
+
+/// Options of [`calibrate`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct CalibrationOptions {
+    /// The lens model.
+    pub model: LensModel,
+    /// What stays fixed.
+    pub fixes: Fixes,
+    /// The outlier stage.
+    pub robust: RobustOptions,
+    /// The iteration.
+    pub lm: LmOptions,
+    /// Fix distortion coefficients the data cannot observe (and warn), instead of estimating
+    /// them.
+    pub fix_unobservable: bool,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        Self {
+            model: LensModel::OpenCv5,
+            fixes: Fixes::default(),
+            robust: RobustOptions::default(),
+            lm: LmOptions::default(),
+            fix_unobservable: true,
+        }
+    }
+}
+
+impl CalibrationOptions {
+    /// Options for a like-for-like comparison with OpenCV's `calibrateCamera`: no outlier
+    /// rejection, nothing fixed automatically.
+    #[must_use]
+    pub fn plain_least_squares(model: LensModel) -> Self {
+        Self {
+            model,
+            robust: RobustOptions {
+                enabled: false,
+                ..RobustOptions::default()
+            },
+            fix_unobservable: false,
+            ..Self::default()
+        }
+    }
+}
+
+/// Progress of a calibration, for `--verbose`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Progress<'a> {
+    /// A stage begins.
+    Stage(&'a str),
+    /// One LM iteration.
+    Iteration(&'a LmProgress),
+}
+
+/// Calibrates a camera from `obs` (module docs).
+///
+/// # Errors
+/// [`CalibrateError`] naming the problem: too few views, too many unknowns, degenerate
+/// (parallel) views, unobservable core intrinsics, invalid options.
+///
+/// ```
+/// use obscura::calibrate::{calibrate, CalibrationOptions};
+/// use obscura::calibrate::synthetic::{Scene, SceneOptions};
+/// let scene = Scene::generate(&SceneOptions { views: 8, noise_px: 0.0, ..SceneOptions::default() }).unwrap();
+/// let cal = calibrate(&scene.observations, &CalibrationOptions::default()).unwrap();
+/// assert!((cal.fx() - scene.intrinsics[0]).abs() < 1e-6 * scene.intrinsics[0]);
+/// assert!(cal.rms_px < 1e-9);
+/// ```
+pub fn calibrate(
+    obs: &Observations,
+    options: &CalibrationOptions,
+) -> Result<Calibration, CalibrateError> {
+    calibrate_with_progress(obs, options, |_| {})
+}
+
+/// [`calibrate`] reporting progress.
+///
+/// # Errors
+/// As [`calibrate`].
+pub fn calibrate_with_progress(
+    obs: &Observations,
+    options: &CalibrationOptions,
+    progress: impl FnMut(Progress<'_>),
+) -> Result<Calibration, CalibrateError> {
+    match options.model {
+        LensModel::OpenCv4 => run::<OpenCv4<f64>, 4>(obs, options, progress),
+        LensModel::OpenCv5 => run::<OpenCv5<f64>, 5>(obs, options, progress),
+        LensModel::OpenCv8 => run::<OpenCv8<f64>, 8>(obs, options, progress),
+        LensModel::OpenCv12 => run::<OpenCv12<f64>, 12>(obs, options, progress),
+        LensModel::KannalaBrandt4 => run::<KannalaBrandt4<f64>, 4>(obs, options, progress),
+        other => Err(CalibrateError::UnsupportedModel {
+            model: other,
+            reason: "calibrate fits opencv4, opencv5, opencv8, opencv12 and kb4".into(),
+        }),
+    }
+}
+
+/// The views of `obs` usable for calibration, with their homographies, and the rest.
+fn usable_views(obs: &Observations) -> (Observations, Vec<Matrix3<f64>>, Vec<SkippedImage>) {
+    let mut work = obs.clone();
+    work.views.clear();
+    let mut hs = Vec::new();
+    let mut skipped = Vec::new();
+    for v in &obs.views {
+        let n = v.n_used();
+        if n < MIN_VIEW_CORNERS {
+            skipped.push(SkippedImage {
+                image: v.image.clone(),
+                reason: format!("only {n} corners (need {MIN_VIEW_CORNERS})"),
+            });
+            continue;
+        }
+        match view_homography(v) {
+            Ok(h) => {
+                hs.push(h);
+                work.views.push(v.clone());
+            }
+            Err(e) => skipped.push(SkippedImage {
+                image: v.image.clone(),
+                reason: format!("no homography from its corners: {e}"),
+            }),
+        }
+    }
+    (work, hs, skipped)
+}
+
+fn zhang_error(e: ZhangError) -> CalibrateError {
+    match e {
+        ZhangError::TooFewViews { found, min_views, .. } => CalibrateError::TooFewViews {
+            found,
+            needed: min_views.max(MIN_VIEWS),
+        },
+        ZhangError::DegenerateViews { .. } => CalibrateError::DegenerateViews {
+            detail: format!(
+                "{e} — fronto-parallel, or rotated only about the optical axis; tilt the board \
+                 by 20–45° in different directions"
+            ),
+        },
+        ZhangError::NotPositiveDefinite | ZhangError::IllConditioned { .. } => {
+            CalibrateError::DegenerateViews {
+                detail: format!(
+                    "{e}; the board tilts are too small for the noise: tilt the board by \
+                     20–45° in different directions"
+                ),
+            }
+        }
+        ZhangError::NotFinite | ZhangError::DegeneratePose => {
+            CalibrateError::Numerical(format!("Zhang's closed form: {e}"))
+        }
+    }
+}
+
+fn projection_error(obs: &Observations, f: ProjectionFailure) -> CalibrateError {
+    CalibrateError::InitialProjection {
+        view: f.view,
+        image: obs
+            .views
+            .get(f.view)
+            .map_or_else(String::new, |v| v.image.clone()),
+        corner: f.corner,
+        reason: f.error,
+    }
+}
+
+/// Sets weights: 0 for flagged corners, the input weight otherwise.
+fn set_weights(work: &mut Observations, base: &[Vec<f64>], flags: &[Vec<bool>]) {
+    for ((v, b), f) in work.views.iter_mut().zip(base).zip(flags) {
+        for ((c, &w), &out) in v.corners.iter_mut().zip(b).zip(f) {
+            c.weight = if out { 0.0 } else { w };
+        }
+    }
+}
+
+#[allow(clippy::too_many_lines)]
+fn run<L: CalibrationLens<N>, const N: usize>(
+    obs: &Observations,
+    options: &CalibrationOptions,
+    mut progress: impl FnMut(Progress<'_>),
+) -> Result<Calibration, CalibrateError> {
+    let mut layout = Layout::new(options.model, &options.fixes)?;
+    let mut warnings = Vec::new();
+    progress(Progress::Stage("homographies"));
+    let (mut work, hs, skipped) = usable_views(obs);
+    for s in &skipped {
+        warnings.push(format!("view {} not used: {}", s.image, s.reason));
+    }
+    if work.views.len() < MIN_VIEWS {
+        return Err(CalibrateError::TooFewViews {
+            found: work.views.len(),
+            needed: MIN_VIEWS,
+        });
+    }
+    let check_unknowns = |work: &Observations, layout: &Layout| {
+        let equations = 2 * work.n_used();
+        let unknowns = layout.n_free() + 6 * work.views.len();
+        if equations <= unknowns {
+            Err(CalibrateError::TooManyUnknowns {
+                unknowns,
+                intrinsics: layout.n_free(),
+                equations,
+            })
+        } else {
+            Ok(())
+        }
+    };
+    check_unknowns(&work, &layout)?;
+
+    // Zhang's closed form with the constraints that are known.
+    progress(Progress::Stage("closed form (Zhang)"));
+    let [w, h] = obs.image_size;
+    let centre = [(w as f64 - 1.0) * 0.5, (h as f64 - 1.0) * 0.5];
+    let zopts = ZhangOptions {
+        free_skew: options.fixes.skew_is_free(),
+        principal_point: options.fixes.has(Fix::PrincipalPoint).then_some(centre),
+        aspect: layout.aspect(),
+    };
+    let zhang = intrinsics(&hs, obs.image_size, &zopts).map_err(zhang_error)?;
+    let mut pin = zhang.pinhole;
+    if let Some(a) = layout.aspect() {
+        let f = (pin[FX] * pin[FY] / a).sqrt();
+        pin[FX] = f;
+        pin[FY] = a * f;
+    }
+    if options.fixes.has(Fix::PrincipalPoint) {
+        pin[CX] = centre[0];
+        pin[CY] = centre[1];
+    }
+    if !layout.is_free(SKEW) {
+        pin[SKEW] = 0.0;
+    }
+    let k0 = Matrix3::new(
+        pin[FX], pin[SKEW], pin[CX], 0.0, pin[FY], pin[CY], 0.0, 0.0, 1.0,
+    );
+    let mut poses = Vec::with_capacity(hs.len());
+    for (hk, v) in hs.iter().zip(&work.views) {
+        poses.push(pose_from_homography(&k0, hk).map_err(|e| {
+            CalibrateError::Numerical(format!("initial pose of {}: {e}", v.image))
+        })?);
+    }
+    let spread = normal_spread(&poses);
+    if let Some(detail) = spread.parallel_message() {
+        return Err(CalibrateError::DegenerateViews { detail });
+    }
+    let mut intr = pin.to_vec();
+    intr.resize(N_PINHOLE + N, 0.0);
+    let mut state = State {
+        intrinsics: intr,
+        poses,
+    };
+
+    // Coefficients the data cannot observe.
+    if options.fix_unobservable {
+        let problem = Problem::<L, N>::new(&work, layout.clone());
+        if let Some(influence) = distortion_influence(&problem, &state) {
+            for (raw, m) in unobservable_coefficients(&influence, layout.free()) {
+                warnings.push(format!(
+                    "{} is not observable from these corners (a unit change moves none by more \
+                     than {m:.1e} px): fixed at {}",
+                    layout.raw_name(raw),
+                    state.intrinsics.get(raw).copied().unwrap_or(0.0)
+                ));
+                layout = layout.with_fixed(raw);
+            }
+        }
+    }
+
+    let base: Vec<Vec<f64>> = work
+        .views
+        .iter()
+        .map(|v| v.corners.iter().map(|c| c.weight).collect())
+        .collect();
+    let mut runs = 0;
+    let mut total_iterations = 0;
+    let mut outlier_threshold = None;
+    let mut flags: Vec<Vec<bool>> = base.iter().map(|b| vec![false; b.len()]).collect();
+    let mut lm_run = |work: &Observations,
+                      layout: &Layout,
+                      state: State,
+                      progress: &mut dyn FnMut(Progress<'_>)|
+     -> Result<LmOutcome, CalibrateError> {
+        let problem = Problem::<L, N>::new(work, layout.clone());
+        let out = levenberg_marquardt(&problem, state, &options.lm, |p| {
+            progress(Progress::Iteration(p));
+        })
+        .map_err(|f| projection_error(work, f))?;
+        runs += 1;
+        total_iterations += out.report.iterations;
+        Ok(out)
+    };
+
+    let mut outcome;
+    let mut attempts = 0;
+    loop {
+        attempts += 1;
+        progress(Progress::Stage("Levenberg–Marquardt"));
+        check_unknowns(&work, &layout)?;
+        outcome = lm_run(&work, &layout, state.clone(), &mut progress)?;
+        // Outlier rounds.
+        if options.robust.enabled {
+            for _ in 0..options.robust.max_rounds {
+                let problem = Problem::<L, N>::new(&work, layout.clone());
+                let Ok(res) = problem.all_residuals(&outcome.state) else {
+                    break;
+                };
+                let sigma = robust_sigma(&res);
+                let tau = threshold(sigma, options.robust.threshold);
+                outlier_threshold = Some(tau);
+                let new_flags = classify(&res, tau);
+                if new_flags == flags {
+                    break;
+                }
+                flags = new_flags;
+                set_weights(&mut work, &base, &flags);
+                if let Some(v) = work.views.iter().find(|v| 2 * v.n_used() < v.corners.len()) {
+                    return Err(CalibrateError::InvalidObservations(format!(
+                        "view {} is inconsistent with the others: {} of its {} corners are \
+                         outliers (a mis-ordered or different board?); remove it",
+                        v.image,
+                        v.corners.len() - v.n_used(),
+                        v.corners.len()
+                    )));
+                }
+                check_unknowns(&work, &layout)?;
+                progress(Progress::Stage("re-solve without outliers"));
+                outcome = lm_run(&work, &layout, outcome.state.clone(), &mut progress)?;
+            }
+        }
+        // Rank check on the intrinsics.
+        let scaling = Scaling::new(&outcome.normal);
+        let deficiency = reduce_undamped(&outcome.normal, &scaling)
+            .ok()
+            .and_then(|r| rank_deficiency(&r.s));
+        if let Some(def) = deficiency {
+            let names: Vec<&str> = def
+                .parameters
+                .iter()
+                .filter_map(|(j, _)| layout.free().get(*j).map(|&raw| layout.raw_name(raw)))
+                .collect();
+            let coefficient = def
+                .parameters
+                .iter()
+                .filter_map(|(j, _)| layout.free().get(*j).copied())
+                .find(|&raw| raw >= N_PINHOLE);
+            match coefficient {
+                Some(raw) if attempts <= N + 1 => {
+                    warnings.push(format!(
+                        "the intrinsics are rank deficient (eigenvalue ratio {:.1e}) along {}: \
+                         {} fixed at 0 and the problem solved again",
+                        def.ratio,
+                        names.join(", "),
+                        layout.raw_name(raw)
+                    ));
+                    layout = layout.with_fixed(raw);
+                    state = outcome.state.clone();
+                    if let Some(v) = state.intrinsics.get_mut(raw) {
+                        *v = 0.0;
+                    }
+                    continue;
+                }
+                _ => {
+                    return Err(CalibrateError::Unobservable {
+                        detail: format!(
+                            "the data do not determine {} (eigenvalue ratio {:.1e}); tilt the \
+                             board more and vary its distance",
+                            if names.is_empty() {
+                                "the intrinsics".to_owned()
+                            } else {
+                                names.join(", ")
+                            },
+                            def.ratio
+                        ),
+                    });
+                }
+            }
+        }
+        break;
+    }
+    let lm: LmReport = outcome.report;
+    if !lm.status.converged() {
+        warnings.push(format!(
+            "Levenberg–Marquardt stopped at its iteration cap ({}) before converging",
+            lm.iterations
+        ));
+    }
+    let cov = covariance(&outcome.normal).map_err(|e| match e {
+        CovarianceError::TooFewResiduals {
+            residuals,
+            parameters,
+        } => CalibrateError::TooManyUnknowns {
+            unknowns: parameters,
+            intrinsics: layout.n_free(),
+            equations: residuals,
+        },
+        CovarianceError::SingularPose(k) => CalibrateError::Unobservable {
+            detail: format!(
+                "the pose of view {} is not determined by its corners",
+                work.views.get(k).map_or("?", |v| v.image.as_str())
+            ),
+        },
+        CovarianceError::Singular => CalibrateError::Unobservable {
+            detail: "the normal equations are singular on the intrinsics".into(),
+        },
+    })?;
+
+    let state = outcome.state;
+    let problem = Problem::<L, N>::new(&work, layout.clone());
+    let residuals = problem
+        .all_residuals(&state)
+        .map_err(|f| projection_error(&work, f))?;
+
+    // Standard deviations of the raw parameters.
+    let n_raw = layout.n_raw();
+    let mut stddev = vec![0.0; n_raw];
+    for (j, &raw) in layout.free().iter().enumerate() {
+        if let Some(s) = stddev.get_mut(raw) {
+            *s = cov.intrinsic_std(j);
+        }
+    }
+    if let Some(a) = layout.aspect() {
+        stddev[FY] = a * stddev[FX];
+    }
+    let fx_index = layout.free().iter().position(|&r| r == FX);
+    let mut max_corr = 0.0_f64;
+    if let Some(j) = fx_index {
+        for k in 0..work.views.len() {
+            max_corr = max_corr.max(cov.corr_with_tz(j, k).abs());
+        }
+    }
+
+    // Views, outliers.
+    let mut views = Vec::with_capacity(work.views.len());
+    let mut outliers = Vec::new();
+    let (mut total_sq, mut total_n) = (0.0, 0usize);
+    for (k, ((v, pose), res)) in work
+        .views
+        .iter()
+        .zip(&state.poses)
+        .zip(&residuals)
+        .enumerate()
+    {
+        let (mut sq, mut n, mut n_out) = (0.0, 0usize, 0usize);
+        for (c, e) in v.corners.iter().zip(res) {
+            let d2 = e[0] * e[0] + e[1] * e[1];
+            if c.weight > 0.0 {
+                sq += c.weight * d2;
+                n += 1;
+            } else if flags
+                .get(k)
+                .and_then(|f| f.get(outliers_index(v, c.index)))
+                .copied()
+                .unwrap_or(false)
+            {
+                n_out += 1;
+                let (row, col) = obs.row_col(c.index);
+                outliers.push(Outlier {
+                    view: k,
+                    image: v.image.clone(),
+                    corner: c.index,
+                    row,
+                    col,
+                    residual_px: d2.sqrt(),
+                });
+            }
+        }
+        total_sq += sq;
+        total_n += n;
+        views.push(ViewResult {
+            image: v.image.clone(),
+            rvec: pose_rvec(pose),
+            tvec: [pose.translation.x, pose.translation.y, pose.translation.z],
+            stddev: cov.rvec_tvec_std(k, pose),
+            rms_px: if n > 0 { (sq / n as f64).sqrt() } else { 0.0 },
+            n_corners: n,
+            n_outliers: n_out,
+        });
+    }
+    if !outliers.is_empty() {
+        warnings.push(format!(
+            "{} outlier corner(s) dropped (residual > {:.3} px)",
+            outliers.len(),
+            outlier_threshold.unwrap_or(0.0)
+        ));
+    }
+    let rms_px = if total_n > 0 {
+        (total_sq / total_n as f64).sqrt()
+    } else {
+        0.0
+    };
+
+    // Poor determination and coupling.
+    for (raw, name) in [(FX, "fx"), (FY, "fy")] {
+        let (v, s) = (state.intrinsics[raw], stddev[raw]);
+        if s > POOR_RELATIVE_STD * v {
+            warnings.push(format!(
+                "{name} is poorly determined: σ = {s:.3} px ({:.1} %); tilt the board more and \
+                 vary its distance",
+                100.0 * s / v
+            ));
+        }
+    }
+    if max_corr >= STRONG_CORRELATION {
+        warnings.push(format!(
+            "focal length and distance are coupled: |corr(fx, t_z)| = {max_corr:.6} (a long \
+             lens or little variation of distance and tilt); fx is only as good as its σ"
+        ));
+    }
+    let cover = coverage(
+        obs.image_size,
+        work.views
+            .iter()
+            .flat_map(|v| v.corners.iter())
+            .filter(|c| c.weight > 0.0)
+            .map(|c| c.pixel),
+    );
+    if let Some(wmsg) = cover.warning() {
+        warnings.push(wmsg);
+    }
+    let all_finite = state.intrinsics.iter().all(|x| x.is_finite())
+        && stddev.iter().all(|x| x.is_finite())
+        && rms_px.is_finite();
+    if !all_finite {
+        return Err(CalibrateError::Numerical(
+            "a parameter or its standard deviation is not finite".into(),
+        ));
+    }
+    let names = (0..n_raw).map(|i| layout.raw_name(i)).collect();
+    let n_parameters = layout.n_free() + 6 * work.views.len();
+    Ok(Calibration {
+        model: options.model,
+        image_size: obs.image_size,
+        names,
+        intrinsics: state.intrinsics.clone(),
+        stddev,
+        free: layout.free_names(),
+        rms_px,
+        sigma_px: cov.sigma2.sqrt(),
+        n_corners: total_n,
+        n_parameters,
+        views,
+        outliers,
+        skipped,
+        warnings,
+        covariance: cov,
+        max_corr_fx_tz: max_corr,
+        coverage: cover,
+        solver: SolverSummary {
+            zhang,
+            lm,
+            runs,
+            total_iterations,
+            normal_spread: spread,
+            outlier_threshold_px: outlier_threshold,
+        },
+    })
+}
+
+/// Position of corner `index` in the view's list.
+fn outliers_index(v: &super::observations::View, index: usize) -> usize {
+    v.corners
+        .iter()
+        .position(|c| c.index == index)
+        .unwrap_or(usize::MAX)
+}
+
+fn pose_rvec(p: &Pose) -> [f64; 3] {
+    let r = p.rvec();
+    [r.x, r.y, r.z]
+}

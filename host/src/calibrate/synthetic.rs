@@ -1,0 +1,290 @@
+//! Synthetic calibration scenes: a known camera looking at a board in known poses, the
+//! corners projected through the core and perturbed by seeded Gaussian noise. Used by the
+//! tests, the benchmark and the examples; reproducible bit for bit from the seed.
+//!
+//! Views are spread over the image: view k aims the board centre at a point of a grid over
+//! the central 60 % of the image, at a random distance, tilted by a random angle about a random
+//! axis in the image plane and spun slightly about its normal. A view whose corners would leave
+//! the image (or the lens model's valid region) is drawn again, a little further away.
+
+use obscura_core::Rotation3;
+use obscura_core::camera::distortion::{LensModel, UndistortOptions};
+use obscura_core::linalg::{Point2, Vector3};
+
+use super::error::CalibrateError;
+use super::lens::CalibrationLens;
+use super::observations::{Observations, board_point};
+use super::pose::Pose;
+use super::problem::Problem;
+use crate::detect::BoardSize;
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a small, fast, well-mixed 64-bit generator.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    #[must_use]
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1) (53 random bits).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [a, b).
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.uniform()
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
+
+/// What to generate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneOptions {
+    /// The lens model.
+    pub model: LensModel,
+    /// The raw intrinsics `[fx, fy, cx, cy, skew, d…]`; `None` for [`default_intrinsics`].
+    pub intrinsics: Option<Vec<f64>>,
+    /// `[width, height]`.
+    pub image_size: [usize; 2],
+    /// The board.
+    pub board: BoardSize,
+    /// Square size (m).
+    pub square: f64,
+    /// Number of views.
+    pub views: usize,
+    /// Per-coordinate Gaussian noise (px).
+    pub noise_px: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Range of distances of the board centre (m).
+    pub distance: [f64; 2],
+    /// Range of tilts (degrees).
+    pub tilt_deg: [f64; 2],
+    /// Largest spin about the board normal (degrees).
+    pub spin_deg: f64,
+    /// Margin kept from the image border (px).
+    pub margin_px: f64,
+}
+
+impl Default for SceneOptions {
+    /// 1280×960, f ≈ 800, moderate barrel distortion, 20 views of a 9×6 board with 40 mm
+    /// squares at 0.45–0.9 m, tilted 15–40°, 0.2 px noise.
+    fn default() -> Self {
+        Self {
+            model: LensModel::OpenCv5,
+            intrinsics: None,
+            image_size: [1280, 960],
+            board: BoardSize::new(9, 6).unwrap_or_else(|_| unreachable_board()),
+            square: 0.04,
+            views: 20,
+            noise_px: 0.2,
+            seed: 1,
+            distance: [0.45, 0.9],
+            tilt_deg: [15.0, 40.0],
+            spin_deg: 15.0,
+            margin_px: 8.0,
+        }
+    }
+}
+
+/// 9×6 is always a valid board; this is never called.
+#[cold]
+fn unreachable_board() -> BoardSize {
+    // BoardSize::new(9, 6) cannot fail; keep a total function anyway.
+    BoardSize::new(2, 2).unwrap_or_else(|_| unreachable_board())
+}
+
+/// The default camera of a model at 1280×960: f ≈ 800 (fx 800, fy 805) and moderate barrel
+/// distortion for the OpenCV models (k1 = −0.25, k2 = 0.08, p1 = 1e-3, p2 = −5e-4, k3 = −0.01;
+/// k4…s4 small), a mild fisheye (f = 500) for kb4.
+#[must_use]
+pub fn default_intrinsics(model: LensModel) -> Vec<f64> {
+    let pin = [800.0, 805.0, 641.3, 478.6, 0.0];
+    let dist: &[f64] = match model {
+        LensModel::OpenCv4 => &[-0.25, 0.08, 1e-3, -5e-4],
+        LensModel::OpenCv5 => &[-0.25, 0.08, 1e-3, -5e-4, -0.01],
+        LensModel::OpenCv8 => &[-0.25, 0.08, 1e-3, -5e-4, -0.01, 0.02, -0.01, 0.005],
+        LensModel::OpenCv12 => &[
+            -0.25, 0.08, 1e-3, -5e-4, -0.01, 0.02, -0.01, 0.005, 1e-3, -2e-4, 5e-4, 1e-4,
+        ],
+        LensModel::KannalaBrandt4 => {
+            return vec![500.0, 502.0, 641.3, 478.6, 0.0, 0.05, -0.01, 0.002, -3e-4];
+        }
+        _ => &[],
+    };
+    pin.iter().chain(dist).copied().collect()
+}
+
+/// A generated scene with its truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The noisy observations.
+    pub observations: Observations,
+    /// The true raw intrinsics.
+    pub intrinsics: Vec<f64>,
+    /// The true poses.
+    pub poses: Vec<Pose>,
+    /// The noise-free pixels of each view (board order).
+    pub clean: Vec<Vec<[f64; 2]>>,
+}
+
+/// Attempts per view before giving up.
+const MAX_ATTEMPTS: usize = 200;
+
+impl Scene {
+    /// Generates the scene (module docs).
+    ///
+    /// # Errors
+    /// [`CalibrateError::InvalidOption`] for an unsupported model, wrong intrinsics or a view
+    /// that cannot be placed inside the image.
+    pub fn generate(options: &SceneOptions) -> Result<Self, CalibrateError> {
+        use obscura_core::camera::distortion::{KannalaBrandt4, OpenCv4, OpenCv5, OpenCv8, OpenCv12};
+        match options.model {
+            LensModel::OpenCv4 => generate::<OpenCv4<f64>, 4>(options),
+            LensModel::OpenCv5 => generate::<OpenCv5<f64>, 5>(options),
+            LensModel::OpenCv8 => generate::<OpenCv8<f64>, 8>(options),
+            LensModel::OpenCv12 => generate::<OpenCv12<f64>, 12>(options),
+            LensModel::KannalaBrandt4 => generate::<KannalaBrandt4<f64>, 4>(options),
+            m => Err(CalibrateError::InvalidOption(format!(
+                "no synthetic scenes for {m}"
+            ))),
+        }
+    }
+
+    /// The scene's observations projected through `poses` instead (same camera and noise
+    /// seed), e.g. to place one view at a chosen pose.
+    #[must_use]
+    pub fn view_pixels(&self, view: usize) -> Option<&[[f64; 2]]> {
+        self.clean.get(view).map(Vec::as_slice)
+    }
+}
+
+fn generate<L: CalibrationLens<N>, const N: usize>(
+    o: &SceneOptions,
+) -> Result<Scene, CalibrateError> {
+    let intrinsics = o
+        .intrinsics
+        .clone()
+        .unwrap_or_else(|| default_intrinsics(o.model));
+    let mut obs = Observations::new(o.board, o.square, o.image_size)?;
+    let layout = super::params::Layout::new(o.model, &super::params::Fixes::default())?;
+    if intrinsics.len() != layout.n_raw() {
+        return Err(CalibrateError::InvalidOption(format!(
+            "{} intrinsics given, {} has {}",
+            intrinsics.len(),
+            o.model,
+            layout.n_raw()
+        )));
+    }
+    let problem = Problem::<L, N>::new(&obs, layout);
+    let camera = problem
+        .camera(&intrinsics)
+        .map_err(|e| CalibrateError::InvalidOption(format!("camera: {e}")))?;
+    let mut rng = Rng::new(o.seed);
+    let [w, h] = o.image_size.map(|v| v as f64);
+    let n_corners = o.board.corner_count();
+    let centre_b = board_point(
+        o.board,
+        o.square,
+        (o.board.rows() - 1) * o.board.cols() + o.board.cols() - 1,
+    )
+    .coords
+        * 0.5;
+    // Grid of aim points over the central 60 % of the image.
+    let cols = ((o.views as f64 * w / h).sqrt().ceil() as usize).max(1);
+    let rows = o.views.div_ceil(cols).max(1);
+    let mut poses = Vec::with_capacity(o.views);
+    let mut clean = Vec::with_capacity(o.views);
+    for k in 0..o.views {
+        let (gi, gj) = (k / cols, k % cols);
+        let fx = if cols > 1 { gj as f64 / (cols - 1) as f64 } else { 0.5 };
+        let fy = if rows > 1 { gi as f64 / (rows - 1) as f64 } else { 0.5 };
+        let mut placed = None;
+        let mut stretch = 1.0;
+        for _ in 0..MAX_ATTEMPTS {
+            let aim = Point2::new(
+                w * (0.2 + 0.6 * fx) + rng.range(-0.03, 0.03) * w - 0.5,
+                h * (0.2 + 0.6 * fy) + rng.range(-0.03, 0.03) * h - 0.5,
+            );
+            let dist = rng.range(o.distance[0], o.distance[1]) * stretch;
+            let phi = rng.range(0.0, std::f64::consts::TAU);
+            let tilt = rng.range(o.tilt_deg[0], o.tilt_deg[1]).to_radians();
+            let spin = rng.range(-o.spin_deg, o.spin_deg).to_radians();
+            let r_tilt = Rotation3::exp(&(Vector3::new(phi.cos(), phi.sin(), 0.0) * tilt));
+            let r_spin = Rotation3::exp(&Vector3::new(0.0, 0.0, spin));
+            let rotation = r_tilt.compose(&r_spin);
+            let Ok(ray) = camera.unproject(&aim, &UndistortOptions::default()) else {
+                stretch *= 1.05;
+                continue;
+            };
+            let translation = ray * (dist / ray.z) - rotation.rotate(&centre_b);
+            let pose = Pose {
+                rotation,
+                translation,
+            };
+            let mut pixels = Vec::with_capacity(n_corners);
+            let mut inside = true;
+            for i in 0..n_corners {
+                let p = pose.transform(&board_point(o.board, o.square, i));
+                match camera.project(&p) {
+                    Ok(px)
+                        if px.x >= o.margin_px - 0.5
+                            && px.y >= o.margin_px - 0.5
+                            && px.x <= w - 0.5 - o.margin_px
+                            && px.y <= h - 0.5 - o.margin_px =>
+                    {
+                        pixels.push([px.x, px.y]);
+                    }
+                    _ => {
+                        inside = false;
+                        break;
+                    }
+                }
+            }
+            if inside {
+                placed = Some((pose, pixels));
+                break;
+            }
+            stretch *= 1.05;
+        }
+        let Some((pose, pixels)) = placed else {
+            return Err(CalibrateError::InvalidOption(format!(
+                "view {k} cannot be placed inside the image"
+            )));
+        };
+        poses.push(pose);
+        clean.push(pixels);
+    }
+    for (k, px) in clean.iter().enumerate() {
+        let noisy: Vec<[f64; 2]> = px
+            .iter()
+            .map(|p| [p[0] + o.noise_px * rng.normal(), p[1] + o.noise_px * rng.normal()])
+            .collect();
+        obs.push_full_view(format!("view{k:02}"), &noisy)?;
+    }
+    Ok(Scene {
+        observations: obs,
+        intrinsics,
+        poses,
+        clean,
+    })
+}

@@ -1,0 +1,294 @@
+//! `obscura calibrate (IMAGES... | --corners corners.json) --board WxH --square S [--model M]
+//! [--fix ...] [--json] [--out camera.json] [--opencv-yaml F] [--mrcal F]`.
+//!
+//! From images, the board is detected first (one line per image on standard error: found, or
+//! the reason it was not; unusable images are skipped). The camera is then calibrated
+//! ([`crate::calibrate`]) and reported: a human-readable summary on standard output, or with
+//! `--json` the JSON document of [`crate::calibrate::output`]. Warnings go to standard error
+//! as well. `--out` writes Obscura's camera file, `--opencv-yaml` OpenCV `FileStorage` YAML,
+//! `--mrcal` a mrcal `.cameramodel`. Too few usable views is an error (exit status ≠ 0) that
+//! says how many are needed and how many were found.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use crate::calibrate::camera_json::{self, CameraFile};
+use crate::calibrate::lens::parse_model;
+use crate::calibrate::lm::LmOptions;
+use crate::calibrate::robust::RobustOptions;
+use crate::calibrate::{
+    CalibrateError, CalibrationOptions, Fix, Fixes, Observations, Progress, calibrate_with_progress,
+    mrcal_model, opencv_yaml, output,
+};
+use crate::cli::detect::{describe, detect_file};
+use crate::corners_json::{CornersFile, CornersJsonError, ImageEntry, read_corners, to_json};
+use crate::detect::{BoardSize, Detector, DetectorSettings};
+
+/// Arguments of `obscura calibrate`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct CalibrateArgs {
+    /// Images to detect the board in (PNG or JPEG); or use --corners.
+    #[arg(value_name = "IMAGES", required_unless_present = "corners", conflicts_with = "corners")]
+    pub images: Vec<PathBuf>,
+    /// A corners.json written by `obscura detect`, instead of images.
+    #[arg(long, value_name = "FILE")]
+    pub corners: Option<PathBuf>,
+    /// Inner corners of the board, W (per row) x H (rows), e.g. 9x6 (required with images;
+    /// with --corners it must match the file's).
+    #[arg(long, value_name = "WxH")]
+    pub board: Option<BoardSize>,
+    /// Size of a board square (any unit; it scales the translations only).
+    #[arg(long, value_name = "S")]
+    pub square: f64,
+    /// Lens model: opencv4, opencv5, opencv8, opencv12 or kb4.
+    #[arg(long, value_name = "MODEL", default_value = "opencv5")]
+    pub model: String,
+    /// Parameters to keep fixed (comma-separated or repeated): aspect, principal-point,
+    /// zero-tangential, k1..k6, s1..s4, skew.
+    #[arg(long, value_name = "PARAM", value_delimiter = ',')]
+    pub fix: Vec<String>,
+    /// fy/fx with --fix aspect (OpenCV takes it from the input camera matrix: 1).
+    #[arg(long, value_name = "A", default_value_t = 1.0)]
+    pub aspect_ratio: f64,
+    /// Estimate the skew (fixed at 0 by default; OpenCV has none).
+    #[arg(long)]
+    pub free_skew: bool,
+    /// Keep every corner (no outlier rejection), as OpenCV's calibrateCamera.
+    #[arg(long)]
+    pub keep_outliers: bool,
+    /// Estimate distortion coefficients even when the corners cannot observe them.
+    #[arg(long)]
+    pub keep_unobservable: bool,
+    /// Levenberg–Marquardt iteration cap.
+    #[arg(long, value_name = "N", default_value_t = crate::calibrate::lm::DEFAULT_MAX_ITERATIONS)]
+    pub max_iterations: usize,
+    /// Print the result as JSON on standard output.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the camera in Obscura's JSON.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write the camera as OpenCV FileStorage YAML.
+    #[arg(long, value_name = "FILE")]
+    pub opencv_yaml: Option<PathBuf>,
+    /// Write the camera as a mrcal .cameramodel.
+    #[arg(long, value_name = "FILE")]
+    pub mrcal: Option<PathBuf>,
+    /// With images: also write the detected corners (corners.json).
+    #[arg(long, value_name = "FILE")]
+    pub save_corners: Option<PathBuf>,
+    /// Images processed in parallel during detection (default: the number of CPUs).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Print each solver iteration.
+    #[arg(short, long)]
+    pub verbose: bool,
+    /// Print nothing on standard error but errors.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Why `calibrate` failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CalibrateCommandError {
+    /// The corners file could not be read.
+    #[error(transparent)]
+    Corners(#[from] CornersJsonError),
+    /// The calibration failed.
+    #[error(transparent)]
+    Calibrate(#[from] CalibrateError),
+    /// Arguments that do not fit together.
+    #[error("{0}")]
+    Arguments(String),
+    /// An output could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file, or `-` for standard output.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start {jobs} worker threads: {message}")]
+    Threads {
+        /// Threads requested.
+        jobs: usize,
+        /// The thread pool's message.
+        message: String,
+    },
+}
+
+fn write_file(path: &Path, text: &str) -> Result<(), CalibrateCommandError> {
+    std::fs::write(path, text).map_err(|source| CalibrateCommandError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn detect_images(
+    args: &CalibrateArgs,
+    board: BoardSize,
+) -> Result<CornersFile, CalibrateCommandError> {
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| CalibrateCommandError::Threads {
+            jobs,
+            message: e.to_string(),
+        })?;
+    let n = args.images.len();
+    let done = AtomicUsize::new(0);
+    let images: Vec<ImageEntry> = pool.install(|| {
+        args.images
+            .par_iter()
+            .map_init(
+                || Detector::new(DetectorSettings::default()),
+                |det, path| {
+                    let entry = detect_file(det, path, board);
+                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    if !args.quiet {
+                        eprintln!("[{k}/{n}] {}", describe(&entry));
+                    }
+                    entry
+                },
+            )
+            .collect()
+    });
+    Ok(CornersFile { board, images })
+}
+
+/// The calibration options of the arguments.
+///
+/// # Errors
+/// [`CalibrateError::InvalidOption`] for an unknown model or fix.
+pub fn options(args: &CalibrateArgs) -> Result<CalibrationOptions, CalibrateError> {
+    let model = parse_model(&args.model)?;
+    let fixes = args
+        .fix
+        .iter()
+        .map(|f| f.parse::<Fix>())
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(CalibrationOptions {
+        model,
+        fixes: Fixes {
+            fixes,
+            aspect_ratio: args.aspect_ratio,
+            free_skew: args.free_skew,
+        },
+        robust: RobustOptions {
+            enabled: !args.keep_outliers,
+            ..RobustOptions::default()
+        },
+        lm: LmOptions {
+            max_iterations: args.max_iterations,
+            ..LmOptions::default()
+        },
+        fix_unobservable: !args.keep_unobservable,
+    })
+}
+
+/// Runs `obscura calibrate`; returns the calibration.
+///
+/// # Errors
+/// [`CalibrateCommandError`].
+pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, CalibrateCommandError> {
+    let opts = options(args)?;
+    if args.mrcal.is_some() && opts.model.mrcal_name().is_none() {
+        return Err(CalibrateError::UnsupportedModel {
+            model: opts.model,
+            reason: "--mrcal: mrcal has no Kannala-Brandt (fisheye) model".into(),
+        }
+        .into());
+    }
+    let file = match (&args.corners, args.board) {
+        (Some(path), board) => {
+            let f = read_corners(path)?;
+            if let Some(b) = board
+                && b != f.board
+            {
+                return Err(CalibrateCommandError::Arguments(format!(
+                    "--board {b} does not match the board {} of {}",
+                    f.board,
+                    path.display()
+                )));
+            }
+            f
+        }
+        (None, Some(board)) => {
+            let f = detect_images(args, board)?;
+            if let Some(p) = &args.save_corners {
+                write_file(p, &to_json(&f))?;
+            }
+            f
+        }
+        (None, None) => {
+            return Err(CalibrateCommandError::Arguments(
+                "--board WxH is required when calibrating from images".into(),
+            ));
+        }
+    };
+    let (obs, skipped) = Observations::from_corners_file(&file, args.square)?;
+    if !args.quiet {
+        for s in &skipped {
+            eprintln!("calibrate: skipping {}: {}", s.image, s.reason);
+        }
+        eprintln!(
+            "calibrate: {} of {} images have a board; model {}",
+            obs.views.len(),
+            file.images.len(),
+            opts.model
+        );
+    }
+    let verbose = args.verbose && !args.quiet;
+    let cal = calibrate_with_progress(&obs, &opts, |p| {
+        if verbose {
+            match p {
+                Progress::Stage(s) => eprintln!("calibrate: {s}"),
+                Progress::Iteration(it) => eprintln!(
+                    "  iteration {:3}: cost {:.9e} px², λ {:.1e}, {}",
+                    it.iteration,
+                    it.cost,
+                    it.lambda,
+                    if it.accepted { "accepted" } else { "rejected" }
+                ),
+            }
+        }
+    })?;
+    let camera = CameraFile::from_calibration(&cal);
+    if let Some(p) = &args.out {
+        write_file(p, &camera_json::to_json(&camera))?;
+    }
+    if let Some(p) = &args.opencv_yaml {
+        write_file(p, &opencv_yaml::to_yaml(&camera))?;
+    }
+    if let Some(p) = &args.mrcal {
+        write_file(p, &mrcal_model::to_cameramodel(&camera)?)?;
+    }
+    let text = if args.json {
+        output::to_json(&cal)
+    } else {
+        output::to_text(&cal)
+    };
+    std::io::stdout()
+        .lock()
+        .write_all(text.as_bytes())
+        .map_err(|source| CalibrateCommandError::Write {
+            path: PathBuf::from("-"),
+            source,
+        })?;
+    if args.json && !args.quiet {
+        for w in &cal.warnings {
+            eprintln!("calibrate: warning: {w}");
+        }
+    }
+    Ok(cal)
+}
