@@ -25,9 +25,10 @@ use super::robust::{RobustOptions, classify, robust_sigma, threshold};
 use super::schur::{Scaling, reduce_undamped};
 use super::zhang::{ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography};
 
-/// Fewest corners a view needs to be used (a homography needs 4; a pose 3; 6 leaves margin
-/// against a mis-detected one).
-pub const MIN_VIEW_CORNERS: usize = 6;
+/// Fewest corners a view needs to be used: the four of a homography (the pose and the view's
+/// share of the intrinsics then rest on the other views; the unknowns check decides whether
+/// the whole set is enough).
+pub const MIN_VIEW_CORNERS: usize = 4;
 
 /// Options of [`calibrate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -170,8 +171,9 @@ fn zhang_error(e: ZhangError) -> CalibrateError {
         ZhangError::NotPositiveDefinite | ZhangError::IllConditioned { .. } => {
             CalibrateError::DegenerateViews {
                 detail: format!(
-                    "{e}; the board tilts are too small for the noise: tilt the board by \
-                     20–45° in different directions"
+                    "{e}: the boards are (nearly) parallel to each other — fronto-parallel, or \
+                     rotated only about the optical axis — or tilted too little for the noise \
+                     and distortion; tilt the board by 20–45° in different directions"
                 ),
             }
         }
@@ -274,7 +276,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     }
     let mut intr = pin.to_vec();
     intr.resize(N_PINHOLE + N, 0.0);
-    let mut state = State {
+    let state = State {
         intrinsics: intr,
         poses,
     };
@@ -367,12 +369,26 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 .iter()
                 .filter_map(|(j, _)| layout.free().get(*j).map(|&raw| layout.raw_name(raw)))
                 .collect();
+            // Of the coefficients carrying the direction, drop the highest-order one (last in
+            // OpenCV's order: thin prism, then rational, then k3 …), which moves the model
+            // towards a simpler one.
             let coefficient = def
                 .parameters
                 .iter()
                 .filter_map(|(j, _)| layout.free().get(*j).copied())
-                .find(|&raw| raw >= N_PINHOLE);
+                .filter(|&raw| raw >= N_PINHOLE)
+                .max();
             match coefficient {
+                Some(raw) if !options.fix_unobservable => {
+                    warnings.push(format!(
+                        "the intrinsics are rank deficient (eigenvalue ratio {:.1e}) along {}: \
+                         these coefficients are not determined separately (fix one, e.g. --fix \
+                         {})",
+                        def.ratio,
+                        names.join(", "),
+                        layout.raw_name(raw)
+                    ));
+                }
                 Some(raw) if attempts <= N + 1 => {
                     warnings.push(format!(
                         "the intrinsics are rank deficient (eigenvalue ratio {:.1e}) along {}: \
@@ -381,11 +397,9 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                         names.join(", "),
                         layout.raw_name(raw)
                     ));
+                    // Restart from the closed form (distortion 0): the other coefficients
+                    // may have compensated each other along the dropped direction.
                     layout = layout.with_fixed(raw);
-                    state = outcome.state.clone();
-                    if let Some(v) = state.intrinsics.get_mut(raw) {
-                        *v = 0.0;
-                    }
                     continue;
                 }
                 _ => {

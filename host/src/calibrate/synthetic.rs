@@ -3,7 +3,7 @@
 //! tests, the benchmark and the examples; reproducible bit for bit from the seed.
 //!
 //! Views are spread over the image: view k aims the board centre at a point of a grid over
-//! the central 60 % of the image, at a random distance, tilted by a random angle about a random
+//! the central 60 % of the image ([`SceneOptions::aim_fraction`]), at a random distance, tilted by a random angle about a random
 //! axis in the image plane and spun slightly about its normal. A view whose corners would leave
 //! the image (or the lens model's valid region) is drawn again, a little further away.
 
@@ -83,6 +83,10 @@ pub struct SceneOptions {
     pub spin_deg: f64,
     /// Margin kept from the image border (px).
     pub margin_px: f64,
+    /// Fraction of the image (centred) over which the board centres are aimed.
+    pub aim_fraction: f64,
+    /// Explicit poses (camera_from_board) instead of random ones; `views` is then ignored.
+    pub poses: Option<Vec<Pose>>,
 }
 
 impl Default for SceneOptions {
@@ -102,6 +106,8 @@ impl Default for SceneOptions {
             tilt_deg: [15.0, 40.0],
             spin_deg: 15.0,
             margin_px: 8.0,
+            aim_fraction: 0.6,
+            poses: None,
         }
     }
 }
@@ -170,8 +176,7 @@ impl Scene {
         }
     }
 
-    /// The scene's observations projected through `poses` instead (same camera and noise
-    /// seed), e.g. to place one view at a chosen pose.
+    /// The noise-free pixels of a view (board order).
     #[must_use]
     pub fn view_pixels(&self, view: usize) -> Option<&[[f64; 2]]> {
         self.clean.get(view).map(Vec::as_slice)
@@ -212,9 +217,40 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
     // Grid of aim points over the central 60 % of the image.
     let cols = ((o.views as f64 * w / h).sqrt().ceil() as usize).max(1);
     let rows = o.views.div_ceil(cols).max(1);
+    let project_all = |pose: &Pose| -> Option<Vec<[f64; 2]>> {
+        let mut pixels = Vec::with_capacity(n_corners);
+        for i in 0..n_corners {
+            let p = pose.transform(&board_point(o.board, o.square, i));
+            match camera.project(&p) {
+                Ok(px)
+                    if px.x >= o.margin_px - 0.5
+                        && px.y >= o.margin_px - 0.5
+                        && px.x <= w - 0.5 - o.margin_px
+                        && px.y <= h - 0.5 - o.margin_px =>
+                {
+                    pixels.push([px.x, px.y]);
+                }
+                _ => return None,
+            }
+        }
+        Some(pixels)
+    };
     let mut poses = Vec::with_capacity(o.views);
     let mut clean = Vec::with_capacity(o.views);
-    for k in 0..o.views {
+    if let Some(given) = &o.poses {
+        for (k, pose) in given.iter().enumerate() {
+            let Some(px) = project_all(pose) else {
+                return Err(CalibrateError::InvalidOption(format!(
+                    "view {k}: the given pose does not put the board inside the image"
+                )));
+            };
+            poses.push(*pose);
+            clean.push(px);
+        }
+    }
+    let n_random = if o.poses.is_some() { 0 } else { o.views };
+    let (lo, span) = (0.5 - 0.5 * o.aim_fraction, o.aim_fraction);
+    for k in 0..n_random {
         let (gi, gj) = (k / cols, k % cols);
         let fx = if cols > 1 { gj as f64 / (cols - 1) as f64 } else { 0.5 };
         let fy = if rows > 1 { gi as f64 / (rows - 1) as f64 } else { 0.5 };
@@ -222,8 +258,8 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
         let mut stretch = 1.0;
         for _ in 0..MAX_ATTEMPTS {
             let aim = Point2::new(
-                w * (0.2 + 0.6 * fx) + rng.range(-0.03, 0.03) * w - 0.5,
-                h * (0.2 + 0.6 * fy) + rng.range(-0.03, 0.03) * h - 0.5,
+                w * (lo + span * fx) + rng.range(-0.03, 0.03) * w * span - 0.5,
+                h * (lo + span * fy) + rng.range(-0.03, 0.03) * h * span - 0.5,
             );
             let dist = rng.range(o.distance[0], o.distance[1]) * stretch;
             let phi = rng.range(0.0, std::f64::consts::TAU);
@@ -241,26 +277,7 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
                 rotation,
                 translation,
             };
-            let mut pixels = Vec::with_capacity(n_corners);
-            let mut inside = true;
-            for i in 0..n_corners {
-                let p = pose.transform(&board_point(o.board, o.square, i));
-                match camera.project(&p) {
-                    Ok(px)
-                        if px.x >= o.margin_px - 0.5
-                            && px.y >= o.margin_px - 0.5
-                            && px.x <= w - 0.5 - o.margin_px
-                            && px.y <= h - 0.5 - o.margin_px =>
-                    {
-                        pixels.push([px.x, px.y]);
-                    }
-                    _ => {
-                        inside = false;
-                        break;
-                    }
-                }
-            }
-            if inside {
+            if let Some(pixels) = project_all(&pose) {
                 placed = Some((pose, pixels));
                 break;
             }

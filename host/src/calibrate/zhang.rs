@@ -77,7 +77,7 @@ pub enum ZhangError {
         rank: usize,
     },
     /// B is not positive definite (noise on nearly degenerate views).
-    #[error("the closed-form B = K⁻ᵀK⁻¹ is not positive definite (views too nearly parallel)")]
+    #[error("the closed-form B = K⁻ᵀK⁻¹ is not positive definite")]
     NotPositiveDefinite,
     /// A K came out, but an implausible one.
     #[error("the closed-form intrinsics are implausible (aspect ratio fy/fx = {aspect:.3})")]
