@@ -21,6 +21,11 @@ Models and flags:
   CALIB_FIX_ASPECT_RATIO (ratio 1: no input camera matrix), CALIB_ZERO_TANGENT_DIST,
   CALIB_FIX_K1..K6, CALIB_FIX_S1_S2_S3_S4.
 
+Timing: --reps N repeats the call and reports the median CPU time (time.process_time, one
+thread: cv2.setNumThreads(1)) as cpu_ms; --plain times calibrateCamera instead of
+calibrateCameraExtended; --criteria default uses OpenCV's default termination (30 iterations).
+host/benches/calibrate.rs runs it beside Obscura's solver.
+
 Output JSON: {"cv2_version", "command", "corners", "square", "model", "flags", "flag_names",
   "criteria", "image_size", "n_views", "n_points", "corner_dtype", "rms_px",
   "camera_matrix" (3x3), "distortion" (the model's coefficients), "rvecs", "tvecs",
@@ -82,16 +87,23 @@ def main():
     ap.add_argument("--model", default="opencv5", choices=sorted(N_COEFFS))
     ap.add_argument("--fix", default="")
     ap.add_argument("--reps", type=int, default=1, help="repetitions for cpu_ms (median)")
+    ap.add_argument("--criteria", default="tight", choices=["tight", "default"],
+                    help="tight: (COUNT+EPS, 200, 1e-15); default: OpenCV's (COUNT+EPS, 30, DBL_EPSILON)")
+    ap.add_argument("--plain", action="store_true",
+                    help="time calibrateCamera instead of calibrateCameraExtended (no standard deviations)")
     ap.add_argument("--out")
     a = ap.parse_args()
     cv2.setNumThreads(1)
     objs, imgs, names, size = load(a.corners, a.square)
     flags, flag_names = 0, []
     fixes = [f for f in a.fix.split(",") if f]
-    crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 200, 1e-15)
+    if a.criteria == "tight":
+        crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 200, 1e-15)
+    else:
+        crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 30, np.finfo(np.float64).eps)
     out = {"cv2_version": cv2.__version__, "command": " ".join(["/usr/bin/python3"] + sys.argv),
            "corners": a.corners, "square": a.square, "model": a.model,
-           "criteria": "COUNT+EPS, 200, 1e-15", "image_size": list(size), "n_views": len(objs),
+           "criteria": "COUNT+EPS, %d, %g" % (crit[1], crit[2]), "image_size": list(size), "n_views": len(objs),
            "n_points": int(sum(len(o) for o in objs)), "corner_dtype": "float32", "images": names}
     times = []
     if a.model == "kb4":
@@ -131,9 +143,14 @@ def main():
             flag_names.append(name)
         for _ in range(max(1, a.reps)):
             t0 = time.process_time()
-            rms, K, D, rvecs, tvecs, std_i, std_e, per_view = cv2.calibrateCameraExtended(
-                objs, imgs, size, None, None, flags=flags, criteria=crit)
+            if a.plain:
+                cv2.calibrateCamera(objs, imgs, size, None, None, flags=flags, criteria=crit)
+            else:
+                cv2.calibrateCameraExtended(objs, imgs, size, None, None, flags=flags,
+                                            criteria=crit)
             times.append((time.process_time() - t0) * 1e3)
+        rms, K, D, rvecs, tvecs, std_i, std_e, per_view = cv2.calibrateCameraExtended(
+            objs, imgs, size, None, None, flags=flags, criteria=crit)
         out.update(rms_px=float(rms), std_intrinsics=std_i.ravel().tolist(),
                    std_extrinsics=std_e.reshape(-1, 6).tolist())
         per_view = per_view.ravel().tolist()

@@ -23,7 +23,11 @@ fn temp_dir() -> std::path::PathBuf {
 #[test]
 fn from_corners_with_every_output() {
     let dir = temp_dir();
-    let (cam, yaml, mrcal) = (dir.join("cam.json"), dir.join("cam.yaml"), dir.join("cam.cameramodel"));
+    let (cam, yaml, mrcal) = (
+        dir.join("cam.json"),
+        dir.join("cam.yaml"),
+        dir.join("cam.cameramodel"),
+    );
     let out = obscura()
         .args(["calibrate", "--corners"])
         .arg(fixture("right_corners.json"))
@@ -35,9 +39,26 @@ fn from_corners_with_every_output() {
         .arg(&mrcal)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["model", "image_size", "fx", "fy", "cx", "cy", "skew", "distortion", "stddev", "rms_px", "views", "outliers"] {
+    for key in [
+        "model",
+        "image_size",
+        "fx",
+        "fy",
+        "cx",
+        "cy",
+        "skew",
+        "distortion",
+        "stddev",
+        "rms_px",
+        "views",
+        "outliers",
+    ] {
         assert!(doc.get(key).is_some(), "missing {key}");
     }
     assert_eq!(doc["views"].as_array().unwrap().len(), 13);
@@ -45,10 +66,20 @@ fn from_corners_with_every_output() {
     // Square 25: translations in the board's unit.
     let tz = doc["views"][0]["tvec"][2].as_f64().unwrap();
     assert!((tz / 25.0 - 15.91).abs() < 0.05, "{tz}");
-    let camera = obscura::calibrate::camera_json::parse_camera(&std::fs::read_to_string(&cam).unwrap()).unwrap();
+    let camera =
+        obscura::calibrate::camera_json::parse_camera(&std::fs::read_to_string(&cam).unwrap())
+            .unwrap();
     assert_eq!(camera.pinhole[0], doc["fx"].as_f64().unwrap());
-    assert!(std::fs::read_to_string(&yaml).unwrap().starts_with("%YAML:1.0"));
-    assert!(std::fs::read_to_string(&mrcal).unwrap().contains("LENSMODEL_OPENCV5"));
+    assert!(
+        std::fs::read_to_string(&yaml)
+            .unwrap()
+            .starts_with("%YAML:1.0")
+    );
+    assert!(
+        std::fs::read_to_string(&mrcal)
+            .unwrap()
+            .contains("LENSMODEL_OPENCV5")
+    );
 }
 
 #[test]
@@ -63,17 +94,35 @@ fn from_images_reports_each_image_and_skips_unusable_ones() {
         .collect();
     photos.sort();
     let out = obscura()
-        .args(["calibrate", "--board", "9x6", "--square", "1", "--keep-outliers", "--json", "--verbose"])
+        .args([
+            "calibrate",
+            "--board",
+            "9x6",
+            "--square",
+            "1",
+            "--keep-outliers",
+            "--json",
+            "--verbose",
+        ])
         .args(&photos)
         .arg(&broken)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    let found = stderr.lines().filter(|l| l.contains("found 54 corners")).count();
+    let found = stderr
+        .lines()
+        .filter(|l| l.contains("found 54 corners"))
+        .count();
     assert_eq!(found, 13, "{stderr}");
-    assert!(stderr.contains("broken.png: not found: unreadable"), "{stderr}");
-    assert!(stderr.contains("iteration"), "verbose prints iterations: {stderr}");
+    assert!(
+        stderr.contains("broken.png: not found: unreadable"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("iteration"),
+        "verbose prints iterations: {stderr}"
+    );
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(doc["views"].as_array().unwrap().len(), 13);
     // The same detector as the committed corners: the same camera.
@@ -98,11 +147,18 @@ fn too_few_views_exits_with_a_message() {
     v["images"].as_array_mut().unwrap().truncate(2);
     let path = dir.join("two.json");
     std::fs::write(&path, serde_json::to_string(&v).unwrap()).unwrap();
-    let out = obscura().args(["calibrate", "--square", "1", "--corners"]).arg(&path).output().unwrap();
+    let out = obscura()
+        .args(["calibrate", "--square", "1", "--corners"])
+        .arg(&path)
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     eprintln!("{stderr}");
-    assert!(stderr.contains("found 2") && stderr.contains("at least 3"), "{stderr}");
+    assert!(
+        stderr.contains("found 2") && stderr.contains("at least 3"),
+        "{stderr}"
+    );
 }
 
 #[test]

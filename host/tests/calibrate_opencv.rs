@@ -7,9 +7,9 @@ mod calibrate_common;
 use calibrate_common::{floats, json, observations_f32, rel};
 use obscura::calibrate::lens::parse_model;
 use obscura::calibrate::{Calibration, CalibrationOptions, Fix, calibrate};
+use obscura_core::Pinhole;
 use obscura_core::camera::distortion::{AnyDistortion, UndistortOptions};
 use obscura_core::linalg::Point2;
-use obscura_core::Pinhole;
 use serde_json::Value;
 
 /// The parameters OpenCV returned: (fx, fy, cx, cy, distortion).
@@ -86,7 +86,11 @@ fn check(name: &str, cal: &Calibration, f: &Value, tol: f64) -> f64 {
     {
         let r = rel(*a, *b);
         let scale = b.abs().max(*sd);
-        let r_scaled = if scale > 0.0 { (a - b).abs() / scale } else { (a - b).abs() };
+        let r_scaled = if scale > 0.0 {
+            (a - b).abs() / scale
+        } else {
+            (a - b).abs()
+        };
         eprintln!(
             "{name}: {k:>4} obscura {a:.12e} opencv {b:.12e} rel {r:.2e} (rel to max(|v|, σ) \
              {r_scaled:.2e})"
@@ -95,7 +99,11 @@ fn check(name: &str, cal: &Calibration, f: &Value, tol: f64) -> f64 {
     }
     let rms = f["rms_px"].as_f64().unwrap();
     eprintln!("{name}: RMS obscura {:.12} opencv {rms:.12}", cal.rms_px);
-    assert!(rel(cal.rms_px, rms) < 1e-9, "{name}: RMS {} vs {rms}", cal.rms_px);
+    assert!(
+        rel(cal.rms_px, rms) < 1e-9,
+        "{name}: RMS {} vs {rms}",
+        cal.rms_px
+    );
     let (mut pose_worst, rv, tv) = (0.0_f64, &f["rvecs"], &f["tvecs"]);
     for (k, v) in cal.views.iter().enumerate() {
         let (r, t) = (floats(&rv[k]), floats(&tv[k]));
@@ -131,7 +139,10 @@ fn opencv5_default_flags() {
     for (k, name) in opencv_order.iter().enumerate() {
         let ours = cal.stddev_of(name).unwrap();
         let r = rel(ours * ratio, std[k]);
-        eprintln!("stddev {name}: obscura {ours:.6e} × {ratio:.6} vs opencv 4.6 {:.6e}: rel {r:.1e}", std[k]);
+        eprintln!(
+            "stddev {name}: obscura {ours:.6e} × {ratio:.6} vs opencv 4.6 {:.6e}: rel {r:.1e}",
+            std[k]
+        );
         assert!(r < 1e-4, "stddev {name}");
     }
 }
@@ -180,7 +191,10 @@ fn opencv8_agrees_in_pixels() {
         cal.distortion(),
         floats(&f["distortion"])
     );
-    assert!(cal.rms_px <= rms * (1.0 + 1e-9), "obscura's optimum is not worse");
+    assert!(
+        cal.rms_px <= rms * (1.0 + 1e-9),
+        "obscura's optimum is not worse"
+    );
 }
 
 #[test]
@@ -215,7 +229,11 @@ fn opencv_corners_same_answer_and_explained_differences() {
     let predicted = problem.apply(&state_a, &step);
     let mut worst: f64 = 0.0;
     for (i, name) in cal_a.names.iter().enumerate() {
-        let (a, b, p) = (cal_a.intrinsics[i], cal_b.intrinsics[i], predicted.intrinsics[i]);
+        let (a, b, p) = (
+            cal_a.intrinsics[i],
+            cal_b.intrinsics[i],
+            predicted.intrinsics[i],
+        );
         let sd = cal_a.stddev[i];
         if sd == 0.0 {
             continue;
@@ -230,7 +248,10 @@ fn opencv_corners_same_answer_and_explained_differences() {
         worst = worst.max(unexplained.abs());
     }
     // Second-order terms leave ≈ 0.016 σ; the changes themselves are up to 1.6 σ.
-    assert!(worst < 0.05, "changes not explained by the corner differences: {worst:.3} σ");
+    assert!(
+        worst < 0.05,
+        "changes not explained by the corner differences: {worst:.3} σ"
+    );
 }
 
 #[test]

@@ -12,8 +12,21 @@ use obscura_core::camera::distortion::LensModel;
 use serde_json::Value;
 
 fn calibration(model: LensModel) -> obscura::calibrate::Calibration {
-    let s = Scene::generate(&SceneOptions { model, views: 10, noise_px: 0.2, ..SceneOptions::default() }).unwrap();
-    calibrate(&s.observations, &CalibrationOptions { model, ..CalibrationOptions::default() }).unwrap()
+    let s = Scene::generate(&SceneOptions {
+        model,
+        views: 10,
+        noise_px: 0.2,
+        ..SceneOptions::default()
+    })
+    .unwrap();
+    calibrate(
+        &s.observations,
+        &CalibrationOptions {
+            model,
+            ..CalibrationOptions::default()
+        },
+    )
+    .unwrap()
 }
 
 #[test]
@@ -22,12 +35,21 @@ fn json_document_has_the_required_fields() {
     let doc: Value = serde_json::from_str(&output::to_json(&cal)).unwrap();
     assert_eq!(doc["model"], "opencv5");
     assert_eq!(doc["image_size"], serde_json::json!([1280, 960]));
-    for (k, v) in [("fx", cal.fx()), ("fy", cal.fy()), ("cx", cal.cx()), ("cy", cal.cy()), ("skew", cal.skew())] {
+    for (k, v) in [
+        ("fx", cal.fx()),
+        ("fy", cal.fy()),
+        ("cx", cal.cx()),
+        ("cy", cal.cy()),
+        ("skew", cal.skew()),
+    ] {
         assert_eq!(doc[k].as_f64(), Some(v), "{k}");
         assert!(doc["stddev"][k].as_f64().is_some(), "stddev.{k}");
     }
     assert_eq!(floats(&doc["distortion"]), cal.distortion());
-    assert_eq!(floats(&doc["stddev"]["distortion"]), cal.distortion_stddev());
+    assert_eq!(
+        floats(&doc["stddev"]["distortion"]),
+        cal.distortion_stddev()
+    );
     assert_eq!(doc["rms_px"].as_f64(), Some(cal.rms_px));
     let views = doc["views"].as_array().unwrap();
     assert_eq!(views.len(), 10);
@@ -49,7 +71,11 @@ fn json_document_has_the_required_fields() {
 
 #[test]
 fn camera_file_round_trips_and_rejects_bad_input() {
-    for model in [LensModel::OpenCv5, LensModel::OpenCv12, LensModel::KannalaBrandt4] {
+    for model in [
+        LensModel::OpenCv5,
+        LensModel::OpenCv12,
+        LensModel::KannalaBrandt4,
+    ] {
         let cal = calibration(model);
         let cam = CameraFile::from_calibration(&cal);
         let text = to_json(&cam);
@@ -81,7 +107,11 @@ fn temp(name: &str) -> std::path::PathBuf {
 #[test]
 fn opencv_yaml_loads_in_cv2_filestorage() {
     assert!(python_has("cv2"), "/usr/bin/python3 with cv2 is required");
-    for model in [LensModel::OpenCv5, LensModel::OpenCv8, LensModel::KannalaBrandt4] {
+    for model in [
+        LensModel::OpenCv5,
+        LensModel::OpenCv8,
+        LensModel::KannalaBrandt4,
+    ] {
         let cal = calibration(model);
         let cam = CameraFile::from_calibration(&cal);
         let path = temp(&format!("{model}.yaml"));
@@ -93,8 +123,15 @@ fn opencv_yaml_loads_in_cv2_filestorage() {
              'w': int(fs.getNode('image_width').real()), 'model': fs.getNode('distortion_model').string()}}))",
             path.display().to_string()
         );
-        let out = std::process::Command::new("/usr/bin/python3").args(["-c", &script]).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = std::process::Command::new("/usr/bin/python3")
+            .args(["-c", &script])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let v: Value = serde_json::from_slice(&out.stdout).unwrap();
         let k = &v["k"];
         assert_eq!(k[0][0].as_f64(), Some(cal.fx()));
@@ -102,23 +139,42 @@ fn opencv_yaml_loads_in_cv2_filestorage() {
         assert_eq!(k[0][2].as_f64(), Some(cal.cx()));
         assert_eq!(k[1][2].as_f64(), Some(cal.cy()));
         assert_eq!(k[2][2].as_f64(), Some(1.0));
-        assert_eq!(floats(&v["d"]), cal.distortion(), "{model}: coefficients read back exactly");
+        assert_eq!(
+            floats(&v["d"]),
+            cal.distortion(),
+            "{model}: coefficients read back exactly"
+        );
         assert_eq!(v["w"], 1280);
         let fisheye = model == LensModel::KannalaBrandt4;
         assert_eq!(v["model"], if fisheye { "fisheye" } else { "opencv" });
         let n = cal.distortion().len() as u64;
-        assert_eq!(v["shape"], if fisheye { serde_json::json!([n, 1]) } else { serde_json::json!([1, n]) });
+        assert_eq!(
+            v["shape"],
+            if fisheye {
+                serde_json::json!([n, 1])
+            } else {
+                serde_json::json!([1, n])
+            }
+        );
     }
 }
 
 #[test]
 fn mrcal_cameramodel_loads_in_mrcal() {
     let kb = CameraFile::from_calibration(&calibration(LensModel::KannalaBrandt4));
-    assert!(mrcal_model::to_cameramodel(&kb).is_err(), "mrcal has no kb4");
+    assert!(
+        mrcal_model::to_cameramodel(&kb).is_err(),
+        "mrcal has no kb4"
+    );
     if !python_has("mrcal") {
         eprintln!("mrcal is not installed for /usr/bin/python3: only the text is checked");
     }
-    for model in [LensModel::OpenCv4, LensModel::OpenCv5, LensModel::OpenCv8, LensModel::OpenCv12] {
+    for model in [
+        LensModel::OpenCv4,
+        LensModel::OpenCv5,
+        LensModel::OpenCv8,
+        LensModel::OpenCv12,
+    ] {
         let cal = calibration(model);
         let cam = CameraFile::from_calibration(&cal);
         let text = mrcal_model::to_cameramodel(&cam).unwrap();
@@ -134,8 +190,15 @@ fn mrcal_cameramodel_loads_in_mrcal() {
              'imagersize': list(map(int, m.imagersize()))}}))",
             path.display().to_string()
         );
-        let out = std::process::Command::new("/usr/bin/python3").args(["-c", &script]).output().unwrap();
-        assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
+        let out = std::process::Command::new("/usr/bin/python3")
+            .args(["-c", &script])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{model}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let v: Value = serde_json::from_slice(&out.stdout).unwrap();
         eprintln!("mrcal loaded {}: {}", v["lensmodel"], v["intrinsics"]);
         assert_eq!(v["lensmodel"], model.mrcal_name().unwrap());

@@ -52,7 +52,10 @@ fn default_scene_within_three_sigma() {
         }
     }
     let e = expected_rms(0.2, &cal);
-    eprintln!("RMS {:.5} px, expected {e:.5} px; warnings {:?}", cal.rms_px, cal.warnings);
+    eprintln!(
+        "RMS {:.5} px, expected {e:.5} px; warnings {:?}",
+        cal.rms_px, cal.warnings
+    );
     assert!((cal.rms_px / e - 1.0).abs() < 0.06);
     assert!(cal.outliers.is_empty() && cal.warnings.is_empty());
     assert!(cal.solver.lm.status.converged());
@@ -77,7 +80,9 @@ fn sigma_is_calibrated_over_seeds() {
         let ratio = cal.rms_px / expected_rms(noise, &cal);
         eprintln!(
             "seed {seed:2} noise {noise:.3}: RMS/expected {ratio:.4}, z {:?}",
-            z.iter().map(|(_, v)| (v * 100.0).round() / 100.0).collect::<Vec<_>>()
+            z.iter()
+                .map(|(_, v)| (v * 100.0).round() / 100.0)
+                .collect::<Vec<_>>()
         );
         assert!((ratio - 1.0).abs() < 0.06, "RMS ratio {ratio}");
         ratio_sum += ratio;
@@ -96,7 +101,10 @@ fn sigma_is_calibrated_over_seeds() {
         all.len(),
         ratio_sum / n
     );
-    assert!((0.75..=1.25).contains(&rms_z), "σ not calibrated: RMS(z) = {rms_z}");
+    assert!(
+        (0.75..=1.25).contains(&rms_z),
+        "σ not calibrated: RMS(z) = {rms_z}"
+    );
     assert!(beyond as f64 <= 0.02 * all.len() as f64);
     assert!((ratio_sum / n - 1.0).abs() < 0.02);
 }
@@ -170,7 +178,13 @@ fn fix_options() {
         (&[Fix::ZeroTangential], &[7, 8]),
         (&[Fix::K(3)], &[9]),
         (
-            &[Fix::Aspect, Fix::PrincipalPoint, Fix::ZeroTangential, Fix::K(2), Fix::K(3)],
+            &[
+                Fix::Aspect,
+                Fix::PrincipalPoint,
+                Fix::ZeroTangential,
+                Fix::K(2),
+                Fix::K(3),
+            ],
             &[2, 3, 6, 7, 8, 9],
         ),
     ];
@@ -184,7 +198,11 @@ fn fix_options() {
         };
         let cal = calibrate(&s.observations, &options).unwrap();
         for &i in held {
-            assert_eq!(cal.stddev[i], 0.0, "{fixes:?}: {} is not fixed", cal.names[i]);
+            assert_eq!(
+                cal.stddev[i], 0.0,
+                "{fixes:?}: {} is not fixed",
+                cal.names[i]
+            );
             assert!(!cal.free.contains(&cal.names[i]));
         }
         if fixes.contains(&Fix::Aspect) {
@@ -225,7 +243,12 @@ fn free_skew() {
     assert_eq!(fixed.skew(), 0.0);
     options.fixes.free_skew = true;
     let cal = calibrate(&s.observations, &options).unwrap();
-    eprintln!("skew {} (truth 0.8), RMS {:.2e} (skew fixed: {:.2e})", cal.skew(), cal.rms_px, fixed.rms_px);
+    eprintln!(
+        "skew {} (truth 0.8), RMS {:.2e} (skew fixed: {:.2e})",
+        cal.skew(),
+        cal.rms_px,
+        fixed.rms_px
+    );
     assert!((cal.skew() - 0.8).abs() < 1e-7 && cal.rms_px < 1e-8 && fixed.rms_px > 1e-3);
 }
 

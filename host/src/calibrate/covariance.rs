@@ -102,8 +102,12 @@ pub fn covariance(normal: &NormalEquations) -> Result<Covariance, CovarianceErro
     for ((vi, y), dp) in reduced.v_inv.iter().zip(&reduced.y).zip(&scaling.poses) {
         let c = -(&s_inv * y); // n×6, scaled
         let kk = vi + y.transpose() * &s_inv * y; // 6×6 (dynamic)
-        poses.push(Matrix6::from_fn(|p, q| sigma2 * kk[(p, q)] / (dp[p] * dp[q])));
-        cross.push(DMatrix::from_fn(n, 6, |a, q| sigma2 * c[(a, q)] / (di[a] * dp[q])));
+        poses.push(Matrix6::from_fn(|p, q| {
+            sigma2 * kk[(p, q)] / (dp[p] * dp[q])
+        }));
+        cross.push(DMatrix::from_fn(n, 6, |a, q| {
+            sigma2 * c[(a, q)] / (di[a] * dp[q])
+        }));
     }
     Ok(Covariance {
         sigma2,

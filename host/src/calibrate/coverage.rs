@@ -108,7 +108,9 @@ impl Coverage {
                 self.empty_zones.join(", ")
             ));
         }
-        s.push_str(": the distortion there is extrapolated; add views with the board in those parts");
+        s.push_str(
+            ": the distortion there is extrapolated; add views with the board in those parts",
+        );
         Some(s)
     }
 }

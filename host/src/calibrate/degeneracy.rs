@@ -152,7 +152,9 @@ pub fn rank_deficiency(s: &DMatrix<f64>) -> Option<RankDeficiency> {
     if n == 0 || !s.iter().all(|x| x.is_finite()) {
         return None;
     }
-    let d = s.diagonal().map(|x| if x > 0.0 { 1.0 / x.sqrt() } else { 1.0 });
+    let d = s
+        .diagonal()
+        .map(|x| if x > 0.0 { 1.0 / x.sqrt() } else { 1.0 });
     let unit = DMatrix::from_fn(n, n, |a, b| s[(a, b)] * d[a] * d[b]);
     let eig = SymmetricEigen::new(unit);
     let (mut imin, mut vmin, mut vmax) = (0, f64::INFINITY, 0.0_f64);

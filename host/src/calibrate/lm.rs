@@ -182,7 +182,12 @@ pub struct LmOutcome {
 
 /// −gᵀδ + λ‖Dδ‖²: the decrease predicted by the linear model for the step δ solving the
 /// damped system.
-fn predicted_decrease(normal: &NormalEquations, scaling: &Scaling, step: &Step, lambda: f64) -> f64 {
+fn predicted_decrease(
+    normal: &NormalEquations,
+    scaling: &Scaling,
+    step: &Step,
+    lambda: f64,
+) -> f64 {
     let mut gd = normal.g.dot(&step.intrinsics);
     let mut dd = step
         .intrinsics
@@ -192,7 +197,11 @@ fn predicted_decrease(normal: &NormalEquations, scaling: &Scaling, step: &Step, 
         .sum::<f64>();
     for ((b, s), dp) in normal.views.iter().zip(&step.poses).zip(&scaling.poses) {
         gd += b.g.dot(s);
-        dd += s.iter().zip(dp.iter()).map(|(x, d)| (x * d) * (x * d)).sum::<f64>();
+        dd += s
+            .iter()
+            .zip(dp.iter())
+            .map(|(x, d)| (x * d) * (x * d))
+            .sum::<f64>();
     }
     -gd + lambda * dd
 }
@@ -214,7 +223,11 @@ fn scaled_step_max(scaling: &Scaling, step: &Step) -> f64 {
         .map(|(x, d)| (x * d).abs())
         .fold(0.0, f64::max);
     for (s, dp) in step.poses.iter().zip(&scaling.poses) {
-        m = s.iter().zip(dp.iter()).map(|(x, d)| (x * d).abs()).fold(m, f64::max);
+        m = s
+            .iter()
+            .zip(dp.iter())
+            .map(|(x, d)| (x * d).abs())
+            .fold(m, f64::max);
     }
     m
 }
@@ -255,7 +268,15 @@ pub fn levenberg_marquardt<P: BlockLeastSquares>(
         }
     };
     if normal.cost <= normal.floor {
-        return Ok(finish(LmStatus::ZeroResidual, state, normal, 0, 0, 0, lambda));
+        return Ok(finish(
+            LmStatus::ZeroResidual,
+            state,
+            normal,
+            0,
+            0,
+            0,
+            lambda,
+        ));
     }
     while iterations < options.max_iterations {
         iterations += 1;

@@ -29,8 +29,8 @@
 //! order, cost = Σ‖e‖² in px², RMS = √(cost/N) over N corners (OpenCV's convention).
 
 pub mod camera_json;
-pub mod coverage;
 pub mod covariance;
+pub mod coverage;
 pub mod degeneracy;
 pub mod error;
 pub mod lens;

@@ -60,7 +60,9 @@ pub fn to_cameramodel(c: &CameraFile) -> Result<String, CalibrateError> {
         });
     }
     if !c.pinhole.iter().chain(&c.distortion).all(|v| v.is_finite()) {
-        return Err(CalibrateError::Numerical("camera parameters not finite".into()));
+        return Err(CalibrateError::Numerical(
+            "camera parameters not finite".into(),
+        ));
     }
     let intrinsics: Vec<String> = [fx, fy, cx, cy]
         .iter()

@@ -12,7 +12,7 @@
 //!       ⎣ W_nᵀ       V_n  ⎦     g = Jᵀe (the half-gradient of the cost Σ‖e‖²).
 //! ```
 //!
-//! Pose columns come from the core's ∂u/∂P_c: ∂u/∂δ = ∂u/∂P_c·(−R[P]ₓ) (row-wise −(aR)×P), and
+//! Pose columns come from the core's ∂u/∂P_c: ∂u/∂δ = ∂u/∂P_c·(−R·\[P\]ₓ) (row-wise −(Rᵀa)×P), and
 //! ∂u/∂t = ∂u/∂P_c; intrinsic columns from ∂u/∂(fx, fy, cx, cy, s) and ∂u/∂k through the layout.
 
 use std::marker::PhantomData;
@@ -186,7 +186,9 @@ impl<'a, L: CalibrationLens<N>, const N: usize> Problem<'a, L, N> {
             .map(|(k, (view, pose))| {
                 view.corners
                     .iter()
-                    .map(|c| Self::residual(&camera, pose, c).map_err(|e| Self::failure(k, c.index, e)))
+                    .map(|c| {
+                        Self::residual(&camera, pose, c).map_err(|e| Self::failure(k, c.index, e))
+                    })
                     .collect()
             })
             .collect()
@@ -203,7 +205,8 @@ impl<'a, L: CalibrationLens<N>, const N: usize> Problem<'a, L, N> {
         let mut cost = 0.0;
         for (k, (view, pose)) in self.obs.views.iter().zip(&state.poses).enumerate() {
             for c in view.corners.iter().filter(|c| c.weight > 0.0) {
-                let e = Self::residual(&camera, pose, c).map_err(|e| Self::failure(k, c.index, e))?;
+                let e =
+                    Self::residual(&camera, pose, c).map_err(|e| Self::failure(k, c.index, e))?;
                 cost += c.weight * (e[0] * e[0] + e[1] * e[1]);
             }
         }
@@ -238,14 +241,15 @@ impl<'a, L: CalibrationLens<N>, const N: usize> Problem<'a, L, N> {
                     .project_with_jacobians::<N>(&pc)
                     .map_err(|e| Self::failure(k, c.index, e))?;
                 let sw = c.weight.sqrt();
-                let e = [
-                    sw * (j.pixel.x - c.pixel[0]),
-                    sw * (j.pixel.y - c.pixel[1]),
-                ];
+                let e = [sw * (j.pixel.x - c.pixel[0]), sw * (j.pixel.y - c.pixel[1])];
                 let mut jp = [[0.0_f64; 6]; 2];
                 for row in 0..2 {
                     // a = (∂u/∂P_c)_row · R; ∂u/∂δ = −a × P; ∂u/∂t = (∂u/∂P_c)_row.
-                    let d = Vector3::new(j.d_point[(row, 0)], j.d_point[(row, 1)], j.d_point[(row, 2)]);
+                    let d = Vector3::new(
+                        j.d_point[(row, 0)],
+                        j.d_point[(row, 1)],
+                        j.d_point[(row, 2)],
+                    );
                     let a = r.transpose() * d;
                     let dr = -a.cross(&c.board_point.coords);
                     jp[row] = [
@@ -266,29 +270,26 @@ impl<'a, L: CalibrationLens<N>, const N: usize> Problem<'a, L, N> {
                     }
                     self.layout.jacobian_row(&pin, &dist, &mut ji[row]);
                 }
-                for row in 0..2 {
-                    let (jr, pr, er) = (&ji[row][..n], &jp[row], e[row]);
-                    for a in 0..n {
-                        let ja = jr[a];
-                        if ja != 0.0 {
-                            let ua = &mut u[a * n..(a + 1) * n];
-                            for b in a..n {
-                                ua[b] += ja * jr[b];
-                            }
-                            let wa = &mut w[a * 6..(a + 1) * 6];
-                            for q in 0..6 {
-                                wa[q] += ja * pr[q];
-                            }
-                        }
-                        g[a] += ja * er;
+                // Both rows at once: U += J₀ᵀJ₀ + J₁ᵀJ₁ (upper triangle), W += J_θᵀJ_k, V, g.
+                let (j0, j1) = (&ji[0][..n], &ji[1][..n]);
+                let (p0, p1) = (&jp[0], &jp[1]);
+                for (a, (&a0, &a1)) in j0.iter().zip(j1).enumerate() {
+                    let row_u = &mut u[a * n + a..(a + 1) * n];
+                    for ((ub, &b0), &b1) in row_u.iter_mut().zip(&j0[a..]).zip(&j1[a..]) {
+                        *ub += a0 * b0 + a1 * b1;
                     }
-                    for p in 0..6 {
-                        let jpp = pr[p];
-                        for q in p..6 {
-                            v[p][q] += jpp * pr[q];
-                        }
-                        gk[p] += jpp * er;
+                    let row_w = &mut w[a * 6..(a + 1) * 6];
+                    for ((wq, &q0), &q1) in row_w.iter_mut().zip(p0).zip(p1) {
+                        *wq += a0 * q0 + a1 * q1;
                     }
+                    g[a] += a0 * e[0] + a1 * e[1];
+                }
+                for p in 0..6 {
+                    let (c0, c1) = (p0[p], p1[p]);
+                    for q in p..6 {
+                        v[p][q] += c0 * p0[q] + c1 * p1[q];
+                    }
+                    gk[p] += c0 * e[0] + c1 * e[1];
                 }
                 view_cost += e[0] * e[0] + e[1] * e[1];
                 residual_vector.extend_from_slice(&e);
@@ -308,13 +309,13 @@ impl<'a, L: CalibrationLens<N>, const N: usize> Problem<'a, L, N> {
                 count,
             });
         }
-        let u = DMatrix::from_fn(n, n, |a, b| {
-            if a <= b {
-                u[a * n + b]
-            } else {
-                u[b * n + a]
-            }
-        });
+        let u = DMatrix::from_fn(
+            n,
+            n,
+            |a, b| {
+                if a <= b { u[a * n + b] } else { u[b * n + a] }
+            },
+        );
         Ok(NormalEquations {
             u,
             g: DVector::from_vec(g),

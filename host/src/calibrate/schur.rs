@@ -180,7 +180,10 @@ pub struct Reduced {
 /// # Errors
 /// [`SolveFailure::PoseBlock`] when a view's pose is not determined by its corners (its
 /// V_k is singular); [`SolveFailure::NotFinite`].
-pub fn reduce_undamped(normal: &NormalEquations, scaling: &Scaling) -> Result<Reduced, SolveFailure> {
+pub fn reduce_undamped(
+    normal: &NormalEquations,
+    scaling: &Scaling,
+) -> Result<Reduced, SolveFailure> {
     let n = normal.u.nrows();
     let di = &scaling.intrinsics;
     let mut s = DMatrix::from_fn(n, n, |a, b| normal.u[(a, b)] / (di[a] * di[b]));

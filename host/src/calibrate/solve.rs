@@ -23,12 +23,19 @@ use super::problem::{Problem, ProjectionFailure, State};
 use super::result::{Calibration, Outlier, SolverSummary, ViewResult};
 use super::robust::{RobustOptions, classify, robust_sigma, threshold};
 use super::schur::{Scaling, reduce_undamped};
-use super::zhang::{ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography};
+use super::zhang::{
+    ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography_fit,
+};
 
 /// Fewest corners a view needs to be used: the four of a homography (the pose and the view's
 /// share of the intrinsics then rest on the other views; the unknowns check decides whether
 /// the whole set is enough).
 pub const MIN_VIEW_CORNERS: usize = 4;
+
+/// A view whose homography leaves an RMS residual above this fraction of the board's extent
+/// in the image is not an image of the board (scrambled corners, another pattern): lens
+/// distortion leaves a few per cent at most (≈ 3 % for a 16 % barrel at the image corners).
+pub const MAX_HOMOGRAPHY_RESIDUAL: f64 = 0.2;
 
 /// Options of [`calibrate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -142,8 +149,16 @@ fn usable_views(obs: &Observations) -> (Observations, Vec<Matrix3<f64>>, Vec<Ski
             });
             continue;
         }
-        match view_homography(v) {
-            Ok(h) => {
+        match view_homography_fit(v) {
+            Ok((_, rel)) if !(rel <= MAX_HOMOGRAPHY_RESIDUAL) => skipped.push(SkippedImage {
+                image: v.image.clone(),
+                reason: format!(
+                    "its corners are not an image of the board: no homography fits them (RMS \
+                     residual {:.0} % of the board's extent; a scrambled or different board?)",
+                    100.0 * rel
+                ),
+            }),
+            Ok((h, _)) => {
                 hs.push(h);
                 work.views.push(v.clone());
             }
@@ -158,7 +173,9 @@ fn usable_views(obs: &Observations) -> (Observations, Vec<Matrix3<f64>>, Vec<Ski
 
 fn zhang_error(e: ZhangError) -> CalibrateError {
     match e {
-        ZhangError::TooFewViews { found, min_views, .. } => CalibrateError::TooFewViews {
+        ZhangError::TooFewViews {
+            found, min_views, ..
+        } => CalibrateError::TooFewViews {
             found,
             needed: min_views.max(MIN_VIEWS),
         },
@@ -213,7 +230,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     let mut layout = Layout::new(options.model, &options.fixes)?;
     let mut warnings = Vec::new();
     progress(Progress::Stage("homographies"));
-    let (mut work, hs, skipped) = usable_views(obs);
+    let (mut work, hs, mut skipped) = usable_views(obs);
     for s in &skipped {
         warnings.push(format!("view {} not used: {}", s.image, s.reason));
     }
@@ -266,9 +283,44 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     );
     let mut poses = Vec::with_capacity(hs.len());
     for (hk, v) in hs.iter().zip(&work.views) {
-        poses.push(pose_from_homography(&k0, hk).map_err(|e| {
-            CalibrateError::Numerical(format!("initial pose of {}: {e}", v.image))
-        })?);
+        poses.push(
+            pose_from_homography(&k0, hk).map_err(|e| {
+                CalibrateError::Numerical(format!("initial pose of {}: {e}", v.image))
+            })?,
+        );
+    }
+    // Every used corner must be in front of the camera at its initial pose.
+    let mut k = 0;
+    while k < work.views.len() {
+        let behind = match (work.views.get(k), poses.get(k)) {
+            (Some(v), Some(p)) => v
+                .corners
+                .iter()
+                .filter(|c| c.weight > 0.0)
+                .any(|c| !(p.transform(&c.board_point).z > 0.0)),
+            _ => false,
+        };
+        if behind {
+            let v = work.views.remove(k);
+            poses.remove(k);
+            let reason =
+                "its corners do not fit a view of the board (the initial pose puts some behind \
+                 the camera)"
+                    .to_owned();
+            warnings.push(format!("view {} not used: {reason}", v.image));
+            skipped.push(SkippedImage {
+                image: v.image,
+                reason,
+            });
+        } else {
+            k += 1;
+        }
+    }
+    if work.views.len() < MIN_VIEWS {
+        return Err(CalibrateError::TooFewViews {
+            found: work.views.len(),
+            needed: MIN_VIEWS,
+        });
     }
     let spread = normal_spread(&poses);
     if let Some(detail) = spread.parallel_message() {
@@ -276,7 +328,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     }
     let mut intr = pin.to_vec();
     intr.resize(N_PINHOLE + N, 0.0);
-    let state = State {
+    let mut state = State {
         intrinsics: intr,
         poses,
     };
@@ -297,7 +349,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         }
     }
 
-    let base: Vec<Vec<f64>> = work
+    let mut base: Vec<Vec<f64>> = work
         .views
         .iter()
         .map(|v| v.corners.iter().map(|c| c.weight).collect())
@@ -344,14 +396,38 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 }
                 flags = new_flags;
                 set_weights(&mut work, &base, &flags);
-                if let Some(v) = work.views.iter().find(|v| 2 * v.n_used() < v.corners.len()) {
-                    return Err(CalibrateError::InvalidObservations(format!(
-                        "view {} is inconsistent with the others: {} of its {} corners are \
-                         outliers (a mis-ordered or different board?); remove it",
-                        v.image,
+                // A view with most of its corners flagged does not fit the others as a whole
+                // (a mis-ordered or different board): it is dropped, not its corners.
+                let bad: Vec<usize> = (0..work.views.len())
+                    .filter(|&k| {
+                        work.views
+                            .get(k)
+                            .is_some_and(|v| 2 * v.n_used() < v.corners.len())
+                    })
+                    .collect();
+                for &k in bad.iter().rev() {
+                    let v = work.views.remove(k);
+                    base.remove(k);
+                    flags.remove(k);
+                    outcome.state.poses.remove(k);
+                    state.poses.remove(k);
+                    let reason = format!(
+                        "inconsistent with the other views: {} of its {} corners are outliers \
+                         (a mis-ordered or different board?)",
                         v.corners.len() - v.n_used(),
                         v.corners.len()
-                    )));
+                    );
+                    warnings.push(format!("view {} dropped: {reason}", v.image));
+                    skipped.push(SkippedImage {
+                        image: v.image,
+                        reason,
+                    });
+                }
+                if work.views.len() < MIN_VIEWS {
+                    return Err(CalibrateError::TooFewViews {
+                        found: work.views.len(),
+                        needed: MIN_VIEWS,
+                    });
                 }
                 check_unknowns(&work, &layout)?;
                 progress(Progress::Stage("re-solve without outliers"));

@@ -163,7 +163,9 @@ impl Scene {
     /// [`CalibrateError::InvalidOption`] for an unsupported model, wrong intrinsics or a view
     /// that cannot be placed inside the image.
     pub fn generate(options: &SceneOptions) -> Result<Self, CalibrateError> {
-        use obscura_core::camera::distortion::{KannalaBrandt4, OpenCv4, OpenCv5, OpenCv8, OpenCv12};
+        use obscura_core::camera::distortion::{
+            KannalaBrandt4, OpenCv4, OpenCv5, OpenCv8, OpenCv12,
+        };
         match options.model {
             LensModel::OpenCv4 => generate::<OpenCv4<f64>, 4>(options),
             LensModel::OpenCv5 => generate::<OpenCv5<f64>, 5>(options),
@@ -252,8 +254,16 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
     let (lo, span) = (0.5 - 0.5 * o.aim_fraction, o.aim_fraction);
     for k in 0..n_random {
         let (gi, gj) = (k / cols, k % cols);
-        let fx = if cols > 1 { gj as f64 / (cols - 1) as f64 } else { 0.5 };
-        let fy = if rows > 1 { gi as f64 / (rows - 1) as f64 } else { 0.5 };
+        let fx = if cols > 1 {
+            gj as f64 / (cols - 1) as f64
+        } else {
+            0.5
+        };
+        let fy = if rows > 1 {
+            gi as f64 / (rows - 1) as f64
+        } else {
+            0.5
+        };
         let mut placed = None;
         let mut stretch = 1.0;
         for _ in 0..MAX_ATTEMPTS {
@@ -294,7 +304,12 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
     for (k, px) in clean.iter().enumerate() {
         let noisy: Vec<[f64; 2]> = px
             .iter()
-            .map(|p| [p[0] + o.noise_px * rng.normal(), p[1] + o.noise_px * rng.normal()])
+            .map(|p| {
+                [
+                    p[0] + o.noise_px * rng.normal(),
+                    p[1] + o.noise_px * rng.normal(),
+                ]
+            })
             .collect();
         obs.push_full_view(format!("view{k:02}"), &noisy)?;
     }

@@ -121,6 +121,17 @@ pub struct ZhangIntrinsics {
 /// # Errors
 /// The core's DLT errors (too few, collinear or non-finite points).
 pub fn view_homography(view: &View) -> obscura_core::Result<Matrix3<f64>> {
+    view_homography_fit(view).map(|(h, _)| h)
+}
+
+/// [`view_homography`] with the fit's relative residual: the RMS residual of the homography
+/// divided by the RMS distance of the corners from their centroid (the board's extent in the
+/// image). Lens distortion leaves a few per cent; a view whose corners are not an image of
+/// the board (scrambled, another pattern) leaves tens of per cent.
+///
+/// # Errors
+/// As [`view_homography`].
+pub fn view_homography_fit(view: &View) -> obscura_core::Result<(Matrix3<f64>, f64)> {
     let (src, dst): (Vec<Point2<f64>>, Vec<Point2<f64>>) = view
         .corners
         .iter()
@@ -132,7 +143,24 @@ pub fn view_homography(view: &View) -> obscura_core::Result<Matrix3<f64>> {
             )
         })
         .unzip();
-    Ok(homography2(&src, &dst)?.transform.matrix())
+    let fit = homography2(&src, &dst)?;
+    let n = dst.len().max(1) as f64;
+    let (mx, my) = (
+        dst.iter().map(|p| p.x).sum::<f64>() / n,
+        dst.iter().map(|p| p.y).sum::<f64>() / n,
+    );
+    let extent = (dst
+        .iter()
+        .map(|p| (p.x - mx).powi(2) + (p.y - my).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    let relative = if extent > 0.0 {
+        fit.residuals.rms / extent
+    } else {
+        f64::INFINITY
+    };
+    Ok((fit.transform.matrix(), relative))
 }
 
 /// v_ij of Zhang's paper for columns i, j of H.
@@ -197,7 +225,11 @@ fn reduced_null_vector<const M: usize>(
     }
     let s = svd.singular_values;
     let s1 = s[0];
-    let ratio = if M >= 2 && s1 > 0.0 { s[M - 2] / s1 } else { 0.0 };
+    let ratio = if M >= 2 && s1 > 0.0 {
+        s[M - 2] / s1
+    } else {
+        0.0
+    };
     if !(ratio >= RANK_TOLERANCE) {
         let rank = s
             .iter()
@@ -337,7 +369,7 @@ pub fn intrinsics(
     };
     let [fx, fy, cx, cy, skew] = k_from_b(b)?;
     let aspect_ratio = fy / fx;
-    if !(aspect_ratio <= MAX_ASPECT && aspect_ratio >= 1.0 / MAX_ASPECT) {
+    if !(1.0 / MAX_ASPECT..=MAX_ASPECT).contains(&aspect_ratio) {
         return Err(ZhangError::IllConditioned {
             aspect: aspect_ratio,
         });
@@ -409,7 +441,11 @@ pub fn pose_from_homography(k: &Matrix3<f64>, h: &Matrix3<f64>) -> Result<Pose, 
     if !(scale > 0.0 && scale.is_finite()) || m3.z == 0.0 {
         return Err(ZhangError::DegeneratePose);
     }
-    let lambda = if m3.z > 0.0 { 1.0 / scale } else { -1.0 / scale };
+    let lambda = if m3.z > 0.0 {
+        1.0 / scale
+    } else {
+        -1.0 / scale
+    };
     let (r1, r2) = (m1 * lambda, m2 * lambda);
     let mut q = Matrix3::zeros();
     q.set_column(0, &r1);

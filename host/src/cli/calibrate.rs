@@ -20,8 +20,8 @@ use crate::calibrate::lens::parse_model;
 use crate::calibrate::lm::LmOptions;
 use crate::calibrate::robust::RobustOptions;
 use crate::calibrate::{
-    CalibrateError, CalibrationOptions, Fix, Fixes, Observations, Progress, calibrate_with_progress,
-    mrcal_model, opencv_yaml, output,
+    CalibrateError, CalibrationOptions, Fix, Fixes, Observations, Progress,
+    calibrate_with_progress, mrcal_model, opencv_yaml, output,
 };
 use crate::cli::detect::{describe, detect_file};
 use crate::corners_json::{CornersFile, CornersJsonError, ImageEntry, read_corners, to_json};
@@ -31,7 +31,11 @@ use crate::detect::{BoardSize, Detector, DetectorSettings};
 #[derive(Clone, Debug, clap::Args)]
 pub struct CalibrateArgs {
     /// Images to detect the board in (PNG or JPEG); or use --corners.
-    #[arg(value_name = "IMAGES", required_unless_present = "corners", conflicts_with = "corners")]
+    #[arg(
+        value_name = "IMAGES",
+        required_unless_present = "corners",
+        conflicts_with = "corners"
+    )]
     pub images: Vec<PathBuf>,
     /// A corners.json written by `obscura detect`, instead of images.
     #[arg(long, value_name = "FILE")]

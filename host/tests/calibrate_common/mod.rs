@@ -30,8 +30,8 @@ pub fn json(name: &str) -> Value {
 /// in the same order on these photos).
 pub fn observations_f32(path: &str) -> Observations {
     let full = workspace().join(path);
-    let root: Value = serde_json::from_str(&std::fs::read_to_string(&full).expect("corners"))
-        .expect("JSON");
+    let root: Value =
+        serde_json::from_str(&std::fs::read_to_string(&full).expect("corners")).expect("JSON");
     let mut obs = if root["format"] == "obscura-corners" {
         let file = read_corners(&full).expect("corners");
         let (obs, skipped) = Observations::from_corners_file(&file, 1.0).expect("observations");
@@ -53,7 +53,8 @@ pub fn observations_f32(path: &str) -> Observations {
                     [q[0], q[1]]
                 })
                 .collect();
-            obs.push_full_view(e["image"].as_str().unwrap(), &px).unwrap();
+            obs.push_full_view(e["image"].as_str().unwrap(), &px)
+                .unwrap();
         }
         obs
     };
@@ -76,7 +77,11 @@ pub fn floats(v: &Value) -> Vec<f64> {
 
 /// |a − b| / |b| (absolute when b = 0).
 pub fn rel(a: f64, b: f64) -> f64 {
-    if b == 0.0 { a.abs() } else { ((a - b) / b).abs() }
+    if b == 0.0 {
+        a.abs()
+    } else {
+        ((a - b) / b).abs()
+    }
 }
 
 /// Whether /usr/bin/python3 has a module.
