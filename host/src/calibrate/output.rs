@@ -32,7 +32,8 @@
 
 use std::fmt::Write as _;
 
-use serde_json::{Value, json};
+use serde::Serialize;
+use serde_json::Value;
 
 use super::lens::coefficient_names;
 use super::params::N_PINHOLE;
@@ -41,119 +42,239 @@ use super::result::Calibration;
 /// The format name of the document.
 pub const FORMAT: &str = "obscura-calibration";
 
-/// The `--json` document (module docs).
-#[must_use]
-pub fn to_json_value(c: &Calibration) -> Value {
-    let names = coefficient_names(c.model);
-    let fixed: Vec<&str> = c
-        .names
-        .iter()
-        .filter(|n| !c.free.contains(n))
-        .copied()
-        .collect();
-    let std = |i: usize| c.stddev.get(i).copied().unwrap_or(f64::NAN);
-    let views: Vec<Value> = c
-        .views
-        .iter()
-        .map(|v| {
-            json!({
-                "image": v.image,
-                "rms_px": v.rms_px,
-                "rvec": v.rvec,
-                "tvec": v.tvec,
-                "n_corners": v.n_corners,
-                "n_outliers": v.n_outliers,
-                "stddev_rvec": &v.stddev[..3],
-                "stddev_tvec": &v.stddev[3..],
-            })
-        })
-        .collect();
-    let outliers: Vec<Value> = c
-        .outliers
-        .iter()
-        .map(|o| {
-            json!({
-                "view": o.view, "image": o.image, "corner": o.corner,
-                "row": o.row, "col": o.col, "residual_px": o.residual_px,
-            })
-        })
-        .collect();
-    let skipped: Vec<Value> = c
-        .skipped
-        .iter()
-        .map(|s| json!({ "image": s.image, "reason": s.reason }))
-        .collect();
-    let corr = c.covariance.intrinsic_correlation();
-    let corr_rows: Vec<Vec<f64>> = (0..corr.nrows())
-        .map(|i| (0..corr.ncols()).map(|j| corr[(i, j)]).collect())
-        .collect();
-    let counts: Vec<Vec<usize>> = c
-        .coverage
-        .counts
-        .chunks(c.coverage.cols.max(1))
-        .map(<[usize]>::to_vec)
-        .collect();
-    let lm = &c.solver.lm;
-    let z = &c.solver.zhang;
-    json!({
-        "format": FORMAT,
-        "version": 1,
-        "model": c.model.name(),
-        "image_size": c.image_size,
-        "fx": c.fx(), "fy": c.fy(), "cx": c.cx(), "cy": c.cy(), "skew": c.skew(),
-        "distortion": c.distortion(),
-        "distortion_names": names,
-        "stddev": {
-            "fx": std(0), "fy": std(1), "cx": std(2), "cy": std(3), "skew": std(4),
-            "distortion": c.distortion_stddev(),
-        },
-        "fixed": fixed,
-        "free": c.free,
-        "rms_px": c.rms_px,
-        "sigma_px": c.sigma_px,
-        "n_corners": c.n_corners,
-        "n_parameters": c.n_parameters,
-        "views": views,
-        "outliers": outliers,
-        "outlier_threshold_px": c.solver.outlier_threshold_px,
-        "skipped": skipped,
-        "warnings": c.warnings,
-        "correlation": {
-            "max_abs_fx_tz": c.max_corr_fx_tz,
-            "names": c.free,
-            "matrix": corr_rows,
-        },
-        "coverage": {
-            "fraction": c.coverage.fraction,
-            "cols": c.coverage.cols,
-            "rows": c.coverage.rows,
-            "counts": counts,
-            "empty_zones": c.coverage.empty_zones,
-        },
-        "solver": {
-            "status": lm.status.as_str(),
-            "iterations": lm.iterations,
-            "total_iterations": c.solver.total_iterations,
-            "runs": c.solver.runs,
-            "rejected_steps": lm.rejected,
-            "initial_cost_px2": lm.initial_cost,
-            "final_cost_px2": lm.final_cost,
-            "lambda": lm.lambda,
-            "zhang": {
-                "fx": z.pinhole[0], "fy": z.pinhole[1], "cx": z.pinhole[2],
-                "cy": z.pinhole[3], "skew": z.pinhole[4],
-                "inverse_condition": z.inverse_condition,
-            },
-            "normal_spread_deg": c.solver.normal_spread.max_pairwise_deg,
-            "max_tilt_deg": c.solver.normal_spread.max_tilt_deg,
-        },
-    })
+#[derive(Serialize)]
+struct Pinhole5<'a> {
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    skew: f64,
+    distortion: &'a [f64],
 }
 
-/// The `--json` document as text.
+#[derive(Serialize)]
+struct ViewDoc<'a> {
+    image: &'a str,
+    rms_px: f64,
+    rvec: [f64; 3],
+    tvec: [f64; 3],
+    n_corners: usize,
+    n_outliers: usize,
+    stddev_rvec: &'a [f64],
+    stddev_tvec: &'a [f64],
+}
+
+#[derive(Serialize)]
+struct OutlierDoc<'a> {
+    view: usize,
+    image: &'a str,
+    corner: usize,
+    row: usize,
+    col: usize,
+    residual_px: f64,
+}
+
+#[derive(Serialize)]
+struct SkippedDoc<'a> {
+    image: &'a str,
+    reason: &'a str,
+}
+
+#[derive(Serialize)]
+struct CorrelationDoc<'a> {
+    max_abs_fx_tz: f64,
+    names: &'a [&'static str],
+    matrix: Vec<Vec<f64>>,
+}
+
+#[derive(Serialize)]
+struct CoverageDoc<'a> {
+    fraction: f64,
+    cols: usize,
+    rows: usize,
+    counts: Vec<Vec<usize>>,
+    empty_zones: &'a [&'static str],
+}
+
+#[derive(Serialize)]
+struct ZhangDoc {
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    skew: f64,
+    inverse_condition: f64,
+}
+
+#[derive(Serialize)]
+struct SolverDoc {
+    status: &'static str,
+    iterations: usize,
+    total_iterations: usize,
+    runs: usize,
+    rejected_steps: usize,
+    initial_cost_px2: f64,
+    final_cost_px2: f64,
+    lambda: f64,
+    zhang: ZhangDoc,
+    normal_spread_deg: f64,
+    max_tilt_deg: f64,
+}
+
+#[derive(Serialize)]
+struct Doc<'a> {
+    format: &'static str,
+    version: u32,
+    model: &'static str,
+    image_size: [usize; 2],
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    skew: f64,
+    distortion: &'a [f64],
+    distortion_names: &'static [&'static str],
+    stddev: Pinhole5<'a>,
+    fixed: Vec<&'static str>,
+    free: &'a [&'static str],
+    rms_px: f64,
+    sigma_px: f64,
+    n_corners: usize,
+    n_parameters: usize,
+    views: Vec<ViewDoc<'a>>,
+    outliers: Vec<OutlierDoc<'a>>,
+    outlier_threshold_px: Option<f64>,
+    skipped: Vec<SkippedDoc<'a>>,
+    warnings: &'a [String],
+    correlation: CorrelationDoc<'a>,
+    coverage: CoverageDoc<'a>,
+    solver: SolverDoc,
+}
+
+fn document(c: &Calibration) -> Doc<'_> {
+    let std = |i: usize| c.stddev.get(i).copied().unwrap_or(f64::NAN);
+    let corr = c.covariance.intrinsic_correlation();
+    let lm = &c.solver.lm;
+    let z = &c.solver.zhang;
+    Doc {
+        format: FORMAT,
+        version: 1,
+        model: c.model.name(),
+        image_size: c.image_size,
+        fx: c.fx(),
+        fy: c.fy(),
+        cx: c.cx(),
+        cy: c.cy(),
+        skew: c.skew(),
+        distortion: c.distortion(),
+        distortion_names: coefficient_names(c.model),
+        stddev: Pinhole5 {
+            fx: std(0),
+            fy: std(1),
+            cx: std(2),
+            cy: std(3),
+            skew: std(4),
+            distortion: c.distortion_stddev(),
+        },
+        fixed: c
+            .names
+            .iter()
+            .filter(|n| !c.free.contains(n))
+            .copied()
+            .collect(),
+        free: &c.free,
+        rms_px: c.rms_px,
+        sigma_px: c.sigma_px,
+        n_corners: c.n_corners,
+        n_parameters: c.n_parameters,
+        views: c
+            .views
+            .iter()
+            .map(|v| ViewDoc {
+                image: &v.image,
+                rms_px: v.rms_px,
+                rvec: v.rvec,
+                tvec: v.tvec,
+                n_corners: v.n_corners,
+                n_outliers: v.n_outliers,
+                stddev_rvec: &v.stddev[..3],
+                stddev_tvec: &v.stddev[3..],
+            })
+            .collect(),
+        outliers: c
+            .outliers
+            .iter()
+            .map(|o| OutlierDoc {
+                view: o.view,
+                image: &o.image,
+                corner: o.corner,
+                row: o.row,
+                col: o.col,
+                residual_px: o.residual_px,
+            })
+            .collect(),
+        outlier_threshold_px: c.solver.outlier_threshold_px,
+        skipped: c
+            .skipped
+            .iter()
+            .map(|s| SkippedDoc {
+                image: &s.image,
+                reason: &s.reason,
+            })
+            .collect(),
+        warnings: &c.warnings,
+        correlation: CorrelationDoc {
+            max_abs_fx_tz: c.max_corr_fx_tz,
+            names: &c.free,
+            matrix: (0..corr.nrows())
+                .map(|i| (0..corr.ncols()).map(|j| corr[(i, j)]).collect())
+                .collect(),
+        },
+        coverage: CoverageDoc {
+            fraction: c.coverage.fraction,
+            cols: c.coverage.cols,
+            rows: c.coverage.rows,
+            counts: c
+                .coverage
+                .counts
+                .chunks(c.coverage.cols.max(1))
+                .map(<[usize]>::to_vec)
+                .collect(),
+            empty_zones: &c.coverage.empty_zones,
+        },
+        solver: SolverDoc {
+            status: lm.status.as_str(),
+            iterations: lm.iterations,
+            total_iterations: c.solver.total_iterations,
+            runs: c.solver.runs,
+            rejected_steps: lm.rejected,
+            initial_cost_px2: lm.initial_cost,
+            final_cost_px2: lm.final_cost,
+            lambda: lm.lambda,
+            zhang: ZhangDoc {
+                fx: z.pinhole[0],
+                fy: z.pinhole[1],
+                cx: z.pinhole[2],
+                cy: z.pinhole[3],
+                skew: z.pinhole[4],
+                inverse_condition: z.inverse_condition,
+            },
+            normal_spread_deg: c.solver.normal_spread.max_pairwise_deg,
+            max_tilt_deg: c.solver.normal_spread.max_tilt_deg,
+        },
+    }
+}
+
+/// The `--json` document (module docs) as a JSON value.
+#[must_use]
+pub fn to_json_value(c: &Calibration) -> Value {
+    serde_json::to_value(document(c)).unwrap_or(Value::Null)
+}
+
+/// The `--json` document as text, fields in the order of the module docs.
 #[must_use]
 pub fn to_json(c: &Calibration) -> String {
-    let mut s = serde_json::to_string_pretty(&to_json_value(c)).unwrap_or_default();
+    let mut s = serde_json::to_string_pretty(&document(c)).unwrap_or_default();
     s.push('\n');
     s
 }

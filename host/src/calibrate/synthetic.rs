@@ -65,8 +65,8 @@ pub struct SceneOptions {
     pub intrinsics: Option<Vec<f64>>,
     /// `[width, height]`.
     pub image_size: [usize; 2],
-    /// The board.
-    pub board: BoardSize,
+    /// The board, `[W, H]` inner corners.
+    pub board: [usize; 2],
     /// Square size (m).
     pub square: f64,
     /// Number of views.
@@ -97,7 +97,7 @@ impl Default for SceneOptions {
             model: LensModel::OpenCv5,
             intrinsics: None,
             image_size: [1280, 960],
-            board: BoardSize::new(9, 6).unwrap_or_else(|_| unreachable_board()),
+            board: [9, 6],
             square: 0.04,
             views: 20,
             noise_px: 0.2,
@@ -110,13 +110,6 @@ impl Default for SceneOptions {
             poses: None,
         }
     }
-}
-
-/// 9×6 is always a valid board; this is never called.
-#[cold]
-fn unreachable_board() -> BoardSize {
-    // BoardSize::new(9, 6) cannot fail; keep a total function anyway.
-    BoardSize::new(2, 2).unwrap_or_else(|_| unreachable_board())
 }
 
 /// The default camera of a model at 1280×960: f ≈ 800 (fx 800, fy 805) and moderate barrel
@@ -192,7 +185,9 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
         .intrinsics
         .clone()
         .unwrap_or_else(|| default_intrinsics(o.model));
-    let mut obs = Observations::new(o.board, o.square, o.image_size)?;
+    let board = BoardSize::new(o.board[0], o.board[1])
+        .map_err(|e| CalibrateError::InvalidOption(format!("board: {e}")))?;
+    let mut obs = Observations::new(board, o.square, o.image_size)?;
     let layout = super::params::Layout::new(o.model, &super::params::Fixes::default())?;
     if intrinsics.len() != layout.n_raw() {
         return Err(CalibrateError::InvalidOption(format!(
@@ -208,11 +203,11 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
         .map_err(|e| CalibrateError::InvalidOption(format!("camera: {e}")))?;
     let mut rng = Rng::new(o.seed);
     let [w, h] = o.image_size.map(|v| v as f64);
-    let n_corners = o.board.corner_count();
+    let n_corners = board.corner_count();
     let centre_b = board_point(
-        o.board,
+        board,
         o.square,
-        (o.board.rows() - 1) * o.board.cols() + o.board.cols() - 1,
+        (board.rows() - 1) * board.cols() + board.cols() - 1,
     )
     .coords
         * 0.5;
@@ -222,7 +217,7 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
     let project_all = |pose: &Pose| -> Option<Vec<[f64; 2]>> {
         let mut pixels = Vec::with_capacity(n_corners);
         for i in 0..n_corners {
-            let p = pose.transform(&board_point(o.board, o.square, i));
+            let p = pose.transform(&board_point(board, o.square, i));
             match camera.project(&p) {
                 Ok(px)
                     if px.x >= o.margin_px - 0.5
