@@ -5,7 +5,10 @@
 //! noise; `obscura::calibrate::synthetic`) and the 13 OpenCV photos (corners of
 //! calib-data/calibrate/right_corners.json), both with the 5-coefficient model. Obscura's time
 //! is the whole solve from corners (homographies, Zhang, Levenberg–Marquardt, outlier check,
-//! covariance, diagnostics; I/O excluded), median of `OBSCURA_BENCH_REPS` (default 50) runs;
+//! covariance, diagnostics; I/O excluded): the mean CPU time of the thread over
+//! `OBSCURA_BENCH_REPS` (default 50) runs (/proc/thread-self/schedstat, read around the batch)
+//! and the median wall-clock time, for the full solve and for plain least squares (no outlier
+//! check, nothing fixed automatically: what calibrateCamera does);
 //! OpenCV's is the median CPU time (time.process_time, cv2.setNumThreads(1)) reported by
 //! calib-data/calibrate/opencv_calibrate.py over a fifth as many runs, for calibrateCamera
 //! with OpenCV's default termination (30 iterations) and with the tight one the accuracy
@@ -30,16 +33,35 @@ fn median(v: &mut [f64]) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
-fn time_ours(obs: &Observations, options: &CalibrationOptions, reps: usize) -> (f64, f64) {
-    let mut t = Vec::with_capacity(reps);
+/// This thread's CPU time in ns (Linux: the first field of /proc/thread-self/schedstat), so
+/// that a loaded machine does not inflate the numbers; `None` elsewhere. It advances in
+/// scheduler ticks, so it is read around the whole batch of solves, not each one.
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Milliseconds per solve: (mean CPU time over the batch, or NaN without schedstat; median
+/// wall-clock time) and the RMS.
+fn time_ours(obs: &Observations, options: &CalibrationOptions, reps: usize) -> (f64, f64, f64) {
+    let mut wall = Vec::with_capacity(reps);
     let mut rms = f64::NAN;
+    let c0 = thread_cpu_ns();
     for _ in 0..reps {
         let t0 = Instant::now();
         let cal = calibrate(std::hint::black_box(obs), options).expect("calibrate");
-        t.push(t0.elapsed().as_secs_f64() * 1e3);
+        wall.push(t0.elapsed().as_secs_f64() * 1e3);
         rms = std::hint::black_box(cal).rms_px;
     }
-    (median(&mut t), rms)
+    let cpu = match (c0, thread_cpu_ns()) {
+        (Some(a), Some(b)) => b.saturating_sub(a) as f64 * 1e-6 / reps as f64,
+        _ => f64::NAN,
+    };
+    (cpu, median(&mut wall), rms)
 }
 
 /// corners.json of synthetic observations (for the Python side).
@@ -114,18 +136,16 @@ fn main() {
     let full = CalibrationOptions::default();
     let plain = CalibrationOptions::plain_least_squares(LensModel::OpenCv5);
     println!(
-        "calibrate, opencv5, one thread; Obscura: median of {reps} solves; OpenCV (cv2 via \
-         /usr/bin/python3): median CPU time of {cv_reps} calls"
+        "calibrate, opencv5, one thread; Obscura: {reps} solves (mean CPU time, median wall \
+         time); OpenCV (cv2 via /usr/bin/python3): median CPU time of {cv_reps} calls"
     );
     println!(
-        "{:<22} {:>12} {:>12} {:>14} {:>14} {:>16} {:>9}",
-        "case",
-        "obscura ms",
-        "(plain LS)",
-        "cv default ms",
-        "cv tight ms",
-        "cv extended ms",
-        "ratio"
+        "{:<20} {:>10} {:>10} {:>10} {:>13} {:>11} {:>14} {:>7}",
+        "case", "obscura", "(wall)", "plain LS", "cv default", "cv tight", "cv extended", "ratio"
+    );
+    println!(
+        "{:<20} {:>10} {:>10} {:>10} {:>13} {:>11} {:>14}",
+        "", "CPU ms", "ms", "CPU ms", "CPU ms", "CPU ms", "CPU ms"
     );
     for (name, obs, path) in [
         (
@@ -135,10 +155,13 @@ fn main() {
         ),
         ("photos 13 × 9×6", &photos, photos_path.as_path()),
     ] {
-        let (ours, rms) = time_ours(obs, &full, reps);
-        let (ours_plain, _) = time_ours(obs, &plain, reps);
+        let (ours, ours_wall, rms) = time_ours(obs, &full, reps);
+        let (ours_plain, _, _) = time_ours(obs, &plain, reps);
+        let ours = if ours.is_finite() { ours } else { ours_wall };
         let cv_default = opencv_ms(&root, path, cv_reps, &["--plain", "--criteria", "default"]);
-        if let Some((_, version)) = &cv_default {
+        if let Some((_, version)) = &cv_default
+            && name.starts_with("synthetic")
+        {
             println!("  (cv2 {version})");
         }
         let cv_default = cv_default.map(|(ms, _)| ms);
@@ -147,7 +170,7 @@ fn main() {
         let f = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.2}"));
         let ratio = cv_default.map_or_else(|| "n/a".to_owned(), |c| format!("{:.1}×", c / ours));
         println!(
-            "{name:<22} {ours:>12.3} {ours_plain:>12.3} {:>14} {:>14} {:>16} {ratio:>9}",
+            "{name:<20} {ours:>10.3} {ours_wall:>10.3} {ours_plain:>10.3} {:>13} {:>11} {:>14} {ratio:>7}",
             f(cv_default),
             f(cv_tight),
             f(cv_ext)

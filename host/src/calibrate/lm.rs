@@ -7,8 +7,9 @@
 //! 2. the predicted decrease of the linear model is L = −gᵀδ + λ‖Dδ‖² (≥ 0, exact for the
 //!    solved system), the actual one ΔF = F − F(x ⊕ δ), summed term by term as
 //!    Σ(eᵢ − e′ᵢ)(eᵢ + e′ᵢ) so that it stays accurate when it is far below the rounding of F
-//!    itself (otherwise the last steps are accepted or rejected by rounding noise); a step whose corners cannot all be
-//!    projected (behind the camera, outside the lens's valid region) counts as a failure;
+//!    itself (otherwise the last steps are accepted or rejected by rounding noise); a step
+//!    whose corners cannot all be projected (behind the camera, outside the lens's valid
+//!    region) counts as a failure;
 //! 3. ρ = ΔF/L > 0 accepts the step, and λ ← λ·max(1/3, 1 − (2ρ − 1)³), ν = 2 (Nielsen 1999);
 //!    otherwise λ ← λ·ν, ν ← 2ν. λ stays in [[`LAMBDA_MIN`], [`LAMBDA_MAX`]] (LM-4).
 //!
@@ -27,8 +28,10 @@
 //!   σ² = F/(m − p), the parameters are then within √(tol·(m − p)) standard deviations of the
 //!   minimum (≈ 4e-5 σ for 1300 degrees of freedom) — a coordinate-free test, reached before
 //!   the cost stops resolving the steps. That last Gauss–Newton step is then taken without a
-//!   cost test (its decrease is below the cost's rounding, ≈ 1e-14·F), which puts the
-//!   parameters at the minimum up to second-order terms;
+//!   cost test (its decrease is below the cost's rounding, ≈ 1e-14·F; it is skipped if it
+//!   would move a residual by more than [`POLISH_MAX_STEP`]·‖e‖), which puts the parameters
+//!   at the minimum up to second-order terms and the rounding of the gradient (measured
+//!   ≈ 1e-7 σ in weakly determined directions);
 //! * **PrecisionLimit**: a negligible step (as for SmallStep) that does not decrease the cost,
 //!   or λ at [`LAMBDA_MAX`] without an acceptable step: the cost cannot be decreased in
 //!   floating point; the last accepted state is returned;
