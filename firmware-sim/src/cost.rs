@@ -13,8 +13,9 @@ use core::hint::black_box;
 /// Number of `nop` instructions in the calibration block.
 pub const CALIBRATION_NOPS: u32 = 1024;
 
-/// Calls per operation: each count is the mean over this many calls (the counts are exact and
-/// repeatable, the mean only spreads the 1/25.6 tick quantisation).
+/// Fewest calls per operation: each count is the mean over at least this many calls, and over
+/// every input of the operation's set when it has more (the counts are exact and repeatable;
+/// the mean spreads the 1/25.6 tick quantisation and covers every input).
 pub const CALLS: u32 = 8;
 
 /// A measuring device: reads a down-counting timer.
@@ -51,25 +52,28 @@ impl Meter {
         t0.wrapping_sub(t1)
     }
 
-    /// Mean instructions per call of `op` over [`CALLS`] calls with inputs from `inputs`
-    /// (cycled), rounded to the nearest instruction.
-    pub fn instructions<I: Copy, R>(&self, inputs: &[I], op: impl Fn(I) -> R) -> u32 {
+    /// Mean instructions per call of `op` over max([`CALLS`], `inputs.len()`) calls with
+    /// inputs from `inputs` (cycled), rounded to the nearest instruction, and the number of
+    /// calls.
+    pub fn instructions<I: Copy, R>(&self, inputs: &[I], op: impl Fn(I) -> R) -> (u32, u32) {
         if inputs.is_empty() {
-            return 0;
+            return (0, 0);
         }
+        let calls = inputs.len().max(CALLS as usize);
         let empty = self.ticks(|| {
-            for k in 0..CALLS as usize {
-                black_box(black_box(inputs[k % inputs.len()]));
+            for x in inputs.iter().cycle().take(calls) {
+                black_box(black_box(*x));
             }
         });
         let full = self.ticks(|| {
-            for k in 0..CALLS as usize {
-                black_box(op(black_box(inputs[k % inputs.len()])));
+            for x in inputs.iter().cycle().take(calls) {
+                black_box(op(black_box(*x)));
             }
         });
+        let calls = calls as u64;
         let net = u64::from(full.saturating_sub(empty)) * u64::from(CALIBRATION_NOPS);
         let per_call = net / u64::from(self.ticks_per_block);
-        ((per_call + u64::from(CALLS) / 2) / u64::from(CALLS)) as u32
+        (((per_call + calls / 2) / calls) as u32, calls as u32)
     }
 
     /// Ticks per instruction × 1000 (25 600 under `-icount shift=10` on the 25 MHz MPS2 clock).
@@ -79,6 +83,6 @@ impl Meter {
 }
 
 /// Writes one `COST` line.
-pub fn report<W: Write>(out: &mut W, op: &str, scalar: &str, instructions: u32) {
-    let _ = writeln!(out, "COST|{op}|{scalar}|{instructions}|{CALLS}");
+pub fn report<W: Write>(out: &mut W, op: &str, scalar: &str, instructions: u32, calls: u32) {
+    let _ = writeln!(out, "COST|{op}|{scalar}|{instructions}|{calls}");
 }

@@ -1,0 +1,134 @@
+//! Instruction counts on the chips (the `cost` firmware under QEMU `-icount`): they repeat
+//! exactly between runs, and none has grown by more than 10 % against the committed table
+//! `calib-data/firmware/costs.json`; a count that dropped by more than 10 % prints a note to
+//! regenerate the table. The worst errors of the f32 backends (computed on the host) are pinned
+//! the same way, and the README's copy of the table is the committed one.
+//!
+//! Regenerate the tables with `cargo run -p obscura-tests --bin firmware-report`.
+
+use obscura_tests::firmware::{CHIPS, workspace_root};
+use obscura_tests::report::{
+    self, COMMAND, REGRESSION, committed_counts, committed_errors, read_committed,
+};
+
+#[test]
+fn instruction_counts_repeat_exactly_and_have_not_regressed() {
+    let committed = read_committed("costs.json").expect("the committed cost table");
+    let pinned = committed_counts(&committed);
+    let mut slower = Vec::new();
+    let mut faster = Vec::new();
+    let mut missing = Vec::new();
+    let mut compared = 0;
+    for chip in CHIPS {
+        let first = report::run_cost(chip).unwrap_or_else(|e| panic!("{}: {e}", chip.name));
+        let second = report::run_cost(chip).unwrap_or_else(|e| panic!("{}: {e}", chip.name));
+        assert_eq!(
+            first, second,
+            "{}: counts differ between two runs",
+            chip.name
+        );
+        assert!(!first.is_empty(), "{}: no COST lines", chip.name);
+        for ((op, backend), (n, _)) in &first {
+            let key = (chip.name.to_owned(), op.clone(), backend.clone());
+            let Some(&was) = pinned.get(&key) else {
+                missing.push(format!("{} {op} {backend}", chip.name));
+                continue;
+            };
+            compared += 1;
+            let ratio = *n as f64 / was.max(1) as f64;
+            if ratio > 1.0 + REGRESSION {
+                slower.push(format!(
+                    "{} {op} {backend}: {was} -> {n} ({ratio:.2}x)",
+                    chip.name
+                ));
+            } else if ratio < 1.0 / (1.0 + REGRESSION) {
+                faster.push(format!(
+                    "{} {op} {backend}: {was} -> {n} ({ratio:.2}x)",
+                    chip.name
+                ));
+            }
+        }
+        let measured: std::collections::BTreeSet<_> = first
+            .iter()
+            .map(|((op, b), _)| (op.clone(), b.clone()))
+            .collect();
+        for (c, op, b) in pinned.keys() {
+            if c == chip.name && !measured.contains(&(op.clone(), b.clone())) {
+                missing.push(format!("{c} {op} {b} (in costs.json, no longer measured)"));
+            }
+        }
+    }
+    if !faster.is_empty() {
+        println!(
+            "note: {} counts dropped by more than {:.0} % — regenerate the table with `{COMMAND}`:\n  {}",
+            faster.len(),
+            REGRESSION * 100.0,
+            faster.join("\n  ")
+        );
+    }
+    assert!(
+        missing.is_empty(),
+        "operations and costs.json disagree — regenerate with `{COMMAND}`:\n  {}",
+        missing.join("\n  ")
+    );
+    assert!(
+        slower.is_empty(),
+        "instruction counts grew by more than {:.0} % (regenerate with `{COMMAND}` if intended):\n  {}",
+        REGRESSION * 100.0,
+        slower.join("\n  ")
+    );
+    println!(
+        "firmware cost: {compared} counts within +{:.0} % of costs.json",
+        REGRESSION * 100.0
+    );
+}
+
+#[test]
+fn worst_errors_have_not_regressed() {
+    let committed = read_committed("costs.json").expect("the committed cost table");
+    let pinned = committed_errors(&committed);
+    let mut worse = Vec::new();
+    for e in obscura_firmware_sim::ops::errors::worst_errors() {
+        assert!(
+            e.compared > 0 && e.reference_failed == 0,
+            "{} {}: f64 fails on its inputs",
+            e.op,
+            e.scalar
+        );
+        let key = (e.op.to_owned(), e.scalar.to_owned());
+        let Some(was) = pinned.get(&key) else {
+            worse.push(format!("{} {}: not in costs.json", e.op, e.scalar));
+            continue;
+        };
+        let now = e.worst.is_finite().then_some(e.worst);
+        let regressed = match (*was, now) {
+            (_, None) => was.is_some(),
+            (None, Some(_)) => false,
+            // The host computation is deterministic: a real change, not noise, if beyond 10 %.
+            (Some(w), Some(n)) => n > w * (1.0 + REGRESSION) && n - w > f64::MIN_POSITIVE,
+        };
+        if regressed {
+            worse.push(format!("{} {}: {was:?} -> {now:?}", e.op, e.scalar));
+        }
+    }
+    assert!(
+        worse.is_empty(),
+        "worst errors grew by more than {:.0} % (regenerate with `{COMMAND}` if intended):\n  {}",
+        REGRESSION * 100.0,
+        worse.join("\n  ")
+    );
+}
+
+#[test]
+fn the_readme_shows_the_committed_tables() {
+    let readme = std::fs::read_to_string(workspace_root().join("firmware-sim/README.md"))
+        .expect("firmware-sim/README.md");
+    for name in ["costs.md", "memory.md"] {
+        let table = std::fs::read_to_string(report::data_dir().join(name)).expect(name);
+        assert_eq!(
+            report::spliced(&readme, name),
+            Some(table.as_str()),
+            "firmware-sim/README.md does not hold the current {name}: run `{COMMAND}`"
+        );
+    }
+}
