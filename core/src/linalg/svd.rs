@@ -45,7 +45,10 @@ impl<S: Real, const N: usize> Svd<S, N> {
     /// The right singular vector of the smallest singular value (a unit vector).
     #[must_use]
     pub fn null_vector(&self) -> nalgebra::SVector<S, N> {
-        self.v.column(N - 1).into_owned()
+        // Element by element: nalgebra's `column(..).into_owned()` goes through an allocator
+        // that asserts the iterator length, and that assertion survives optimisation on the
+        // Cortex-M targets (a reachable panic; see firmware-sim's `nopanic` proof).
+        nalgebra::SVector::from_fn(|i, _| self.v[(i, N - 1)])
     }
 }
 
@@ -115,7 +118,7 @@ pub fn svd_jacobi<S: Real, const N: usize>(a: &SMatrix<S, N, N>) -> Svd<S, N> {
     // Column norms are the singular values; sort descending with V's columns.
     let mut sigma = [S::ZERO; N];
     for (j, s) in sigma.iter_mut().enumerate() {
-        *s = norm(&u.column(j).into_owned()) * scale;
+        *s = norm(&nalgebra::SVector::<S, N>::from_fn(|i, _| u[(i, j)])) * scale;
     }
     // Selection sort: N is small and this keeps V's columns paired.
     for i in 0..N {
