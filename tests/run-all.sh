@@ -37,10 +37,27 @@ step "cargo clippy (obscura-core, every feature)"
 cargo clippy -p obscura-core --all-targets --all-features -- -D warnings
 
 # --- tests ---------------------------------------------------------------------------------------
-step "cargo test --workspace (includes the firmware under QEMU: tests/tests/firmware.rs)"
+step "cargo test (every package except the integration tests)"
+cargo test --workspace --exclude obscura-tests
+
+step "integration tests (tests/: the firmware under QEMU on both chips, end-to-end runs)"
 rm -f target/firmware/checks-summary.txt
-cargo test --workspace
-step "firmware tests: $(cat target/firmware/checks-summary.txt 2>/dev/null || echo 'no summary written')"
+log=$(mktemp)
+set +e
+cargo test -p obscura-tests 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+# Totals over the firmware test binaries (tests/tests/firmware*.rs), from cargo's own lines.
+read -r fw_passed fw_failed < <(awk '
+  /Running tests\/firmware/ { fw = 1; next }
+  /Running / { fw = 0 }
+  fw && /^test result:/ { p += $4; f += $6 }
+  END { print p + 0, f + 0 }' "$log")
+rm -f "$log"
+chips=$(cat target/firmware/checks-summary.txt 2>/dev/null || echo "no on-chip summary written")
+step "firmware tests: ${fw_passed} passed, ${fw_failed} failed (shared checks on the chips: ${chips})"
+[ "$status" -eq 0 ] || { echo "integration tests failed"; exit "$status"; }
+
 step "cargo doc (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 
