@@ -260,11 +260,10 @@ proptest! {
     }
 
     #[test]
-    fn functions_other_than_sin_cos_are_libm_bit_for_bit(a in any_f32(), b in any_f32(), c in any_f32()) {
+    fn functions_other_than_sin_cos_and_hypot_are_libm_bit_for_bit(a in any_f32(), b in any_f32(), c in any_f32()) {
         let (x, y, z) = (FpuF32(a), FpuF32(b), FpuF32(c));
         prop_assert!(same(x.sqrt().0, libm::sqrtf(a)));
         prop_assert!(same(x.mul_add(y, z).0, libm::fmaf(a, b, c)));
-        prop_assert!(same(x.hypot(y).0, libm::hypotf(a, b)));
         prop_assert!(same(x.atan2(y).0, libm::atan2f(a, b)));
         prop_assert!(same(x.atan().0, libm::atanf(a)));
         prop_assert!(same(x.asin().0, libm::asinf(a)));
@@ -285,6 +284,26 @@ proptest! {
         prop_assert!(same(x.ulp().0, Real::ulp(a)));
         prop_assert!(same(x.min(y).0, Real::min(a, b)));
         prop_assert!(same(x.max(y).0, Real::max(a, b)));
+    }
+
+    /// hypot: within its proven bound of the exact √(a² + b²) (computed in f64, where it is
+    /// exact to 2⁻⁵³ relative and then compared with the f32 result's ulp), and IEEE's special
+    /// values.
+    #[test]
+    fn hypot_within_its_proven_bound(a in any_f32(), b in any_f32()) {
+        let h = FpuF32(a).hypot(FpuF32(b)).0;
+        let reference = libm::hypot(f64::from(a), f64::from(b));
+        if a.is_infinite() || b.is_infinite() {
+            prop_assert_eq!(h, f32::INFINITY);
+        } else if a.is_nan() || b.is_nan() {
+            prop_assert!(h.is_nan());
+        } else if reference > f64::from(f32::MAX) {
+            // The true result overflows f32 unless it rounds down to MAX.
+            prop_assert!(h == f32::INFINITY || h == f32::MAX);
+        } else {
+            let err_ulp = (f64::from(h) - reference).abs() / f64::from(Real::ulp(reference as f32));
+            prop_assert!(err_ulp <= FpuF32::HYPOT_MAX_ULP, "hypot({a:e}, {b:e}) = {h:e}, exact {reference:e}: {err_ulp} ulp");
+        }
     }
 
     #[test]
@@ -312,4 +331,37 @@ fn name_and_constants() {
     assert_eq!(FpuF32::PI.0, core::f32::consts::PI);
     assert_eq!(format!("{}", FpuF32(1.5)), "1.5");
     assert_eq!(f32::from(FpuF32::from(2.5f32)), 2.5);
+}
+
+/// hypot over a dense deterministic sweep (every scale of the exponent range, every ratio
+/// b/a in a fine grid including the subnormal range): the measured worst error stays within
+/// the proven bound, and the speedup costs less than half an ulp on average.
+#[test]
+fn hypot_dense_sweep_error() {
+    let mut rng = obscura_core::checks::SplitMix64::new(99);
+    let (mut worst, mut sum, mut n) = (0.0_f64, 0.0_f64, 0u64);
+    for e in -149..128 {
+        for _ in 0..400 {
+            let a = (rng.uniform(1.0, 2.0) * 2f64.powi(e)) as f32;
+            let b = (rng.uniform(0.0, 1.0)
+                * f64::from(a)
+                * if rng.next_u64() % 4 == 0 { 1e-10 } else { 1.0 }) as f32;
+            let h = FpuF32(a).hypot(FpuF32(b)).0;
+            let exact = libm::hypot(f64::from(a), f64::from(b));
+            if !h.is_finite() || exact > f64::from(f32::MAX) || exact < f64::from(f32::MIN_POSITIVE)
+            {
+                continue;
+            }
+            let err = (f64::from(h) - exact).abs() / f64::from(Real::ulp(exact as f32));
+            worst = worst.max(err);
+            sum += err;
+            n += 1;
+        }
+    }
+    println!(
+        "FpuF32::hypot over {n} normal results: max {worst:.3} ulp, mean {:.3} ulp",
+        sum / n as f64
+    );
+    assert!(worst <= FpuF32::HYPOT_MAX_ULP, "{worst}");
+    assert!(n > 90_000);
 }

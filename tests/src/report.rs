@@ -593,7 +593,7 @@ pub fn spliced<'a>(doc: &'a str, name: &str) -> Option<&'a str> {
 }
 
 /// Measures everything and writes `calib-data/firmware/{costs,memory}.{json,md}` and the
-/// tables of `firmware-sim/README.md`.
+/// tables of `firmware-sim/README.md` and of the workspace README.
 ///
 /// # Errors
 /// Any build, run or write failure, or counts that differ between two runs.
@@ -642,13 +642,18 @@ pub fn generate() -> Result<(), String> {
     write("costs.md", &costs_text)?;
     write("memory.json", &memory.pretty())?;
     write("memory.md", &memory_text)?;
-    let readme = firmware::workspace_root()
-        .join("firmware-sim")
-        .join("README.md");
-    if let Ok(doc) = std::fs::read_to_string(&readme) {
-        let doc = splice(&doc, "costs.md", &costs_text)?;
-        let doc = splice(&doc, "memory.md", &memory_text)?;
-        std::fs::write(&readme, doc).map_err(|e| format!("README: {e}"))?;
+    // The firmware crate's README and the workspace README carry the same generated tables.
+    for readme in [
+        firmware::workspace_root()
+            .join("firmware-sim")
+            .join("README.md"),
+        firmware::workspace_root().join("README.md"),
+    ] {
+        if let Ok(doc) = std::fs::read_to_string(&readme) {
+            let doc = splice(&doc, "costs.md", &costs_text)?;
+            let doc = splice(&doc, "memory.md", &memory_text)?;
+            std::fs::write(&readme, doc).map_err(|e| format!("{}: {e}", readme.display()))?;
+        }
     }
     eprintln!(
         "wrote {}/{{costs,memory}}.{{json,md}} and the README tables",

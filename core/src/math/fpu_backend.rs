@@ -33,7 +33,8 @@ use coefficients::{
 /// | `mul_add`                                | `vfma.f32` on hard-float ARM, `libm::fmaf` elsewhere                    | correctly rounded: same bits on every target |
 /// | `sin`, `cos`, `sin_cos`, \|x\| ≤ 2¹⁵     | the f32 kernels below                                                   | ≤ [`FpuF32::SIN_COS_MAX_ULP`] (0.85) ulp, proven |
 /// | `sin`, `cos`, `sin_cos`, \|x\| > 2¹⁵, NaN, ±∞ | `libm::sinf`/`cosf`/`sincosf` (Payne–Hanek reduction)              | libm's (< 1 ulp)         |
-/// | everything else                          | libm's `f32` functions (`atan2f`, `hypotf`, `expf`, …)                  | libm's                   |
+/// | `hypot`                                  | exact power-of-two scaling, `fma(a, a, b·b)`, then `vsqrt` (`hypot_f32`) | ≤ 1.25 ulp (proven)      |
+/// | everything else                          | libm's `f32` functions (`atan2f`, `expf`, …)                            | libm's                   |
 ///
 /// The hardware instructions live in `math::arm_fpu` (the crate's only `unsafe`); on every other
 /// target the portable functions give the same bits, so a host test of this type also tests
@@ -178,6 +179,8 @@ impl FpuF32 {
     pub const TWO_OVER_PI: f32 = TWO_OVER_PI;
     /// 1/12 rounded to f32 (first-order correction of the cosine kernel).
     pub const TWELFTH: f32 = TWELFTH;
+    /// A-priori bound of [`Real::hypot`] for this backend, in ulp (see `hypot_f32`).
+    pub const HYPOT_MAX_ULP: f64 = 1.25;
     /// S₁..S₄ of sin r ≈ r + r³(S₁ + S₂z + S₃z² + S₄z³), z = r².
     pub const SIN_POLY: [f32; 4] = [S1, S2, S3, S4];
     /// Q₁..Q₄ of cos r ≈ 1 − z/2 + z²(Q₁ + Q₂z + Q₃z² + Q₄z³), z = r².
@@ -213,6 +216,66 @@ fn fma_f32(a: f32, b: f32, c: f32) -> f32 {
 #[inline(always)]
 fn fma_f32(a: f32, b: f32, c: f32) -> f32 {
     libm::fmaf(a, b, c)
+}
+
+/// 2⁶⁴ and 2⁻⁶⁴: the pre-scaling of subnormal arguments in [`hypot_f32`] (exact).
+const TWO_POW_64: f32 = f32::from_bits(0x5f80_0000);
+const TWO_POW_MINUS_64: f32 = f32::from_bits(0x1f80_0000);
+
+/// √(a² + b²) without intermediate overflow or underflow, from operations the Cortex-M4F has
+/// in hardware.
+///
+/// With a = max(|x|, |y|) and b = min: a is scaled by the exact power of two 2⁻ᵉ that brings
+/// it to [1, 2) (subnormal arguments are first multiplied by 2⁶⁴), then
+/// h = √fma(a', a', b'·b')·2ᵉ. Error: the product b'² rounds once (≤ u·b'² ≤ u·s/2 since
+/// b' ≤ a'), the fused sum once (≤ u·s), so s carries a relative error ≤ 1.5u; the square root
+/// halves it (≤ 0.75u) and rounds once more (≤ 0.5u): |h − ĥ| ≤ 1.25u·h with u = 2⁻²⁴, i.e.
+/// at most 1.25 ulp (≤ 2.5 half-ulps). The scalings are exact; a b' that underflows after
+/// scaling has b'² < 2⁻²⁵⁰·a'², which cannot change a rounded result. Special values follow
+/// IEEE `hypot`: ±∞ in either argument gives +∞ (even with a NaN in the other), otherwise NaN
+/// in gives NaN.
+///
+/// On other targets the same bits come from libm's correctly rounded `fmaf` and `sqrtf`.
+#[inline]
+fn hypot_f32(x: f32, y: f32) -> f32 {
+    let (ax, ay) = (
+        f32::from_bits(x.to_bits() & 0x7fff_ffff),
+        f32::from_bits(y.to_bits() & 0x7fff_ffff),
+    );
+    if ax == f32::INFINITY || ay == f32::INFINITY {
+        return f32::INFINITY;
+    }
+    if ax.is_nan() || ay.is_nan() {
+        return f32::NAN;
+    }
+    let (mut a, mut b) = if ax >= ay { (ax, ay) } else { (ay, ax) };
+    if a == 0.0 {
+        return 0.0;
+    }
+    let mut post = 1.0_f32;
+    if a < f32::MIN_POSITIVE {
+        a *= TWO_POW_64;
+        b *= TWO_POW_64;
+        post = TWO_POW_MINUS_64;
+    }
+    // a = 2ᵉ·m with m ∈ [1, 2): e from the exponent field (a is normal here). 2⁻¹²⁷ is
+    // subnormal, so the top binade is first halved (exact) and doubled back at the end.
+    let mut e = ((a.to_bits() >> 23) & 0xff) as i32 - 127;
+    if e == 127 {
+        a *= 0.5;
+        b *= 0.5;
+        post = 2.0;
+        e = 126;
+    }
+    let down = f32::from_bits(((127 - e) as u32) << 23); // 2⁻ᵉ, normal for e ∈ [−126, 127]
+    let (a, b) = (a * down, b * down);
+    let s = fma_f32(a, a, b * b);
+    let h = sqrt_f32(s);
+    // 2ᵉ·h: split into two factors so that e = 127 (a near f32::MAX) cannot overflow the
+    // power of two itself; the product overflows to ∞ only when the true result does.
+    let half_up = f32::from_bits(((127 + e / 2) as u32) << 23);
+    let rest_up = f32::from_bits(((127 + e - e / 2) as u32) << 23);
+    h * half_up * rest_up * post
 }
 
 /// 1.5·2²³: adding and subtracting it rounds |q| < 2²² to the nearest integer, ties to even
@@ -392,9 +455,11 @@ impl Real for FpuF32 {
     fn sqrt(self) -> Self {
         Self(sqrt_f32(self.0))
     }
+    /// √(x² + y²) within [`FpuF32::HYPOT_MAX_ULP`] ulp, with the hardware square root and
+    /// fused multiply-add (see [`hypot_f32`]).
     #[inline]
     fn hypot(self, other: Self) -> Self {
-        Self(libm::hypotf(self.0, other.0))
+        Self(hypot_f32(self.0, other.0))
     }
     /// sin x within [`FpuF32::SIN_COS_MAX_ULP`] ulp for |x| ≤ 2¹⁵, libm's `sinf` beyond.
     #[inline]
