@@ -13,3 +13,6 @@ pub mod cli;
 pub mod corners_json;
 pub mod detect;
 pub mod imageio;
+pub mod render;
+pub mod scene;
+pub mod truth_json;

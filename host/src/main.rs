@@ -18,6 +18,9 @@ enum Command {
     /// Find the W×H inner corners of a checkerboard in each image and refine them to sub-pixel
     /// accuracy; write corners.json.
     Detect(obscura::cli::detect::DetectArgs),
+    /// Render a scene (calib-data/scenes/*.toml) to PNG images with exact ground truth
+    /// (truth.json).
+    Render(obscura::cli::render::RenderArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -25,6 +28,9 @@ fn main() -> anyhow::Result<()> {
     match cli.command {
         Command::Detect(args) => {
             obscura::cli::detect::run(&args).context("obscura detect")?;
+        }
+        Command::Render(args) => {
+            obscura::cli::render::run(&args).context("obscura render")?;
         }
     }
     Ok(())

@@ -2,3 +2,4 @@
 //! (with the `Args` structs here) and dispatches; each `run` returns a typed error.
 
 pub mod detect;
+pub mod render;

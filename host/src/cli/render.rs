@@ -1,0 +1,313 @@
+//! `obscura render SCENE.toml --out DIR [--explain] [--dry-run] [--views LIST] [--jobs N]`.
+//!
+//! Reads and checks the scene ([`crate::scene`]), decides its effect plan
+//! ([`crate::render::plan`]; `--explain` prints it), renders every view (or those of `--views`)
+//! to `DIR/view_NNN.png`, and writes `DIR/truth.json` ([`crate::truth_json`]). Rows are
+//! rendered in parallel (`--jobs` threads); the images do not depend on the thread count. On a
+//! terminal a progress bar runs on standard error; a line per view is printed either way
+//! (unless `--quiet`). PNG files are encoded and written on a separate thread while the next
+//! view renders.
+
+use std::io::{IsTerminal as _, Write as _};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::imageio::ImageIoError;
+use crate::render::{RenderError, RenderedView, Renderer};
+use crate::scene::{SceneError, load_scene};
+use crate::truth_json::{build, to_json};
+
+/// Arguments of `obscura render`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct RenderArgs {
+    /// The scene file (TOML; see `calib-data/scenes/`).
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// Output directory (created if needed): view_NNN.png and truth.json.
+    #[arg(long, value_name = "DIR", required_unless_present = "dry_run")]
+    pub out: Option<PathBuf>,
+    /// Print the effect plan (which stages run and why) before rendering.
+    #[arg(long)]
+    pub explain: bool,
+    /// Check the scene and print the plan; render nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Render only these views, e.g. `0,3,5-7` (truth.json then lists only them).
+    #[arg(long, value_name = "LIST")]
+    pub views: Option<String>,
+    /// Worker threads (default: the number of CPUs).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// No progress bar and no per-view lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Why `render` failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderCommandError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// Rendering failed.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// An image could not be written.
+    #[error(transparent)]
+    Image(#[from] ImageIoError),
+    /// A file or directory could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The path.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// `--views` is malformed or names views the scene does not have.
+    #[error("--views {list:?}: {message}")]
+    Views {
+        /// The argument.
+        list: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start {jobs} worker threads: {message}")]
+    Threads {
+        /// Threads requested.
+        jobs: usize,
+        /// The pool's message.
+        message: String,
+    },
+}
+
+/// What a run did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RenderSummary {
+    /// Views rendered.
+    pub views: usize,
+    /// The effect plan's label.
+    pub plan: String,
+}
+
+/// Parses a view list such as `0,3,5-7` for a scene of `n` views (sorted, deduplicated).
+///
+/// # Errors
+/// A message for malformed items and views ≥ `n`.
+///
+/// ```
+/// use obscura::cli::render::parse_view_list;
+/// assert_eq!(parse_view_list("3,0-1,1", 5).unwrap(), vec![0, 1, 3]);
+/// assert!(parse_view_list("7", 5).is_err());
+/// assert!(parse_view_list("2-x", 5).is_err());
+/// ```
+pub fn parse_view_list(list: &str, n: usize) -> Result<Vec<usize>, String> {
+    let mut out = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let parse = |s: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{s:?} is not a view number"))
+        };
+        let (a, b) = match item.split_once('-') {
+            Some((a, b)) => (parse(a)?, parse(b)?),
+            None => {
+                let v = parse(item)?;
+                (v, v)
+            }
+        };
+        if a > b {
+            return Err(format!("{item:?}: empty range"));
+        }
+        if b >= n {
+            return Err(format!(
+                "view {b} does not exist (the scene has {n}: 0..={})",
+                n.saturating_sub(1)
+            ));
+        }
+        out.extend(a..=b);
+    }
+    out.sort_unstable();
+    out.dedup();
+    if out.is_empty() {
+        return Err("no views".to_owned());
+    }
+    Ok(out)
+}
+
+/// The file name of view `k`.
+#[must_use]
+pub fn image_name(k: usize) -> String {
+    format!("view_{k:03}.png")
+}
+
+fn write_err(path: &Path) -> impl FnOnce(std::io::Error) -> RenderCommandError + '_ {
+    move |source| RenderCommandError::Write {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Runs `obscura render`.
+///
+/// # Errors
+/// [`RenderCommandError`] for an invalid scene, an unwritable output or a bad `--views`.
+pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
+    let scene = load_scene(&args.scene)?;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| RenderCommandError::Threads {
+            jobs,
+            message: e.to_string(),
+        })?;
+    let n = scene.views.len();
+    let selected = match &args.views {
+        None => (0..n).collect(),
+        Some(list) => parse_view_list(list, n).map_err(|message| RenderCommandError::Views {
+            list: list.clone(),
+            message,
+        })?,
+    };
+    let cam = &scene.camera;
+    let started = Instant::now();
+    let renderer = pool.install(|| Renderer::new(&scene))?;
+    let plan = renderer.plan();
+    if args.explain || args.dry_run {
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(
+            out,
+            "effect plan of {} ({}x{} {}, {}-bit, {}, {} views):",
+            args.scene.display(),
+            cam.width,
+            cam.height,
+            cam.colour.name(),
+            cam.bit_depth.bits(),
+            cam.camera.model(),
+            n
+        );
+        let _ = write!(out, "{}", plan.explain());
+    }
+    let label = plan.label();
+    let Some(dir) = args.out.as_ref().filter(|_| !args.dry_run) else {
+        return Ok(RenderSummary {
+            views: 0,
+            plan: label,
+        });
+    };
+    std::fs::create_dir_all(dir).map_err(write_err(dir))?;
+    let names: Vec<String> = (0..n).map(image_name).collect();
+    let mut truth = build(&scene, plan, &names)?;
+    let voids = renderer.void_corners();
+
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::with_draw_target(
+            Some((selected.len() * cam.height) as u64),
+            ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {percent:>3}% rows {pos}/{len} (eta {eta})",
+        ) {
+            b.set_style(style);
+        }
+        b
+    };
+    let say = |line: String| {
+        if !args.quiet {
+            if bar.is_hidden() {
+                eprintln!("{line}");
+            } else {
+                bar.println(line);
+            }
+        }
+    };
+    if voids > 0 {
+        say(format!(
+            "render: {voids} pixel corners are outside the lens's valid region and render black"
+        ));
+    }
+
+    // Encode and write PNGs on a second thread while the next view renders.
+    let (tx, rx) = mpsc::channel::<(PathBuf, RenderedView)>();
+    let write_result = std::thread::scope(|s| {
+        let writer = s.spawn(move || -> Result<(), ImageIoError> {
+            let mut first_err = None;
+            for (path, view) in rx {
+                if let Err(e) = view.save_png(&path) {
+                    first_err.get_or_insert(e);
+                }
+            }
+            first_err.map_or(Ok(()), Err)
+        });
+        let mut render_result = Ok(());
+        for (i, &k) in selected.iter().enumerate() {
+            let t0 = Instant::now();
+            let view = match pool.install(|| renderer.render_view(k, &|rows| bar.inc(rows as u64)))
+            {
+                Ok(v) => v,
+                Err(e) => {
+                    render_result = Err(RenderCommandError::from(e));
+                    break;
+                }
+            };
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            let name = names.get(k).cloned().unwrap_or_default();
+            if let Some(t) = truth.views.get(k) {
+                let blur = if plan.defocus.as_ref().is_some_and(|d| d.runs_in(k)) {
+                    format!(", blur up to {:.2} px", t.max_blur_radius_px)
+                } else {
+                    String::new()
+                };
+                say(format!(
+                    "[{}/{}] {name}: {}/{} corners visible{blur}, {ms:.0} ms",
+                    i + 1,
+                    selected.len(),
+                    t.visible_count,
+                    t.visible.len()
+                ));
+            }
+            if tx.send((dir.join(&name), view)).is_err() {
+                break;
+            }
+        }
+        drop(tx);
+        let written = writer.join().unwrap_or_else(|_| {
+            Err(ImageIoError::Encode {
+                path: dir.clone(),
+                message: "the PNG writer thread stopped".to_owned(),
+            })
+        });
+        render_result.and(written.map_err(RenderCommandError::from))
+    });
+    bar.finish_and_clear();
+    write_result?;
+
+    truth.views = selected
+        .iter()
+        .filter_map(|&k| truth.views.get(k).cloned())
+        .collect();
+    let truth_path = dir.join("truth.json");
+    std::fs::write(&truth_path, to_json(&truth)).map_err(write_err(&truth_path))?;
+    say(format!(
+        "render: {} views of {} ({label}) in {:.1} s; images and truth.json in {}",
+        selected.len(),
+        args.scene.display(),
+        started.elapsed().as_secs_f64(),
+        dir.display()
+    ));
+    Ok(RenderSummary {
+        views: selected.len(),
+        plan: label,
+    })
+}

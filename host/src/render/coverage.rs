@@ -1,0 +1,347 @@
+//! Board cells and exact area coverage: which part of a pixel's footprint on the board is dark,
+//! light or off the board.
+//!
+//! # Cells
+//! Along each board axis the pattern has bands: background, margin, the W+1 (or H+1) squares,
+//! margin, background. A point's cell is the pair of band indices ([`Cells::key`]); its class
+//! is [`Class::Dark`] for square (a, b) with a + b even (see [`crate::scene::board`]),
+//! [`Class::Light`] for the other squares and the margin, [`Class::Background`] off the board.
+//! All background cells of one of the eight regions around the board share one key, so that
+//! four pixel corners with one key always enclose a convex region of one class.
+//!
+//! # Coverage
+//! A pixel is the square [x − ½, x + ½] × [y − ½, y + ½]; its footprint on the board is the
+//! image of that square, approximated by the quadrilateral through the board points of its four
+//! corners. (The true footprint's edges are curved by perspective and distortion; over one pixel
+//! the deviation is second order — ≈ 10⁻⁴ px for the bundled scenes — and
+//! `host/tests/render_antialias.rs` measures it against a subdivided footprint.) Because an
+//! affine map preserves area ratios, the fraction of the quad's area in each class equals, to
+//! that order, the fraction of the pixel's area in the image: [`coverage`] computes it exactly,
+//! clipping the quad against the board's outline and each dark square it overlaps
+//! (Sutherland–Hodgman against axis-aligned rectangles, shoelace areas). An area-sampled edge is
+//! thereby rendered at its exact sub-pixel position, so corner positions carry no sampling bias.
+
+/// The class of a board point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Class {
+    /// A dark square.
+    Dark = 0,
+    /// A light square or the margin.
+    Light = 1,
+    /// Off the board (or the ray misses the board's plane).
+    Background = 2,
+    /// No ray: the pixel corner is outside the lens's valid region.
+    Void = 3,
+}
+
+/// The key of a pixel corner whose ray has no board point (misses the plane).
+pub const KEY_MISS: u64 = u64::MAX - 1;
+/// The key of a pixel corner without a ray.
+pub const KEY_VOID: u64 = u64::MAX;
+
+/// Most dark squares clipped for one pixel: beyond this the squares are far smaller than a
+/// pixel (the board is unresolved) and [`coverage`] samples the footprint on a grid instead.
+pub const MAX_CLIPPED_SQUARES: i64 = 64;
+/// Grid side of that sampling fallback.
+const FALLBACK_GRID: usize = 8;
+
+/// The band structure of a board.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cells {
+    s: f64,
+    inv_s: f64,
+    cols: i64,
+    rows: i64,
+    outline: [f64; 4],
+    checker: [f64; 4],
+}
+
+/// Band index along one axis: −3 background below, −2 margin below, −1..=n−1 squares, n margin
+/// above, n + 1 background above.
+#[inline]
+fn band(t: f64, inv_s: f64, out_lo: f64, in_lo: f64, in_hi: f64, out_hi: f64, n: i64) -> i64 {
+    if t < in_lo {
+        if t < out_lo { -3 } else { -2 }
+    } else if t < in_hi {
+        ((t * inv_s).floor() as i64).clamp(-1, n - 1)
+    } else if t < out_hi {
+        n
+    } else {
+        n + 1
+    }
+}
+
+impl Cells {
+    /// The cells of a board with `cols × rows` inner corners, squares of side `square` and a
+    /// margin `margin`.
+    #[must_use]
+    pub fn new(cols: usize, rows: usize, square: f64, margin: f64) -> Self {
+        let (w, h) = (cols as f64, rows as f64);
+        Self {
+            s: square,
+            inv_s: 1.0 / square,
+            cols: cols as i64,
+            rows: rows as i64,
+            outline: [
+                -square - margin,
+                w * square + margin,
+                -square - margin,
+                h * square + margin,
+            ],
+            checker: [-square, w * square, -square, h * square],
+        }
+    }
+
+    /// The cells of a scene's board.
+    #[must_use]
+    pub fn of(board: &crate::scene::Board) -> Self {
+        Self::new(board.cols, board.rows, board.square, board.margin)
+    }
+
+    /// The key and class of the board point (u, v) (finite).
+    #[inline]
+    #[must_use]
+    pub fn key(&self, u: f64, v: f64) -> (u64, Class) {
+        let [x0, x1, y0, y1] = self.outline;
+        let [cx0, cx1, cy0, cy1] = self.checker;
+        let a = band(u, self.inv_s, x0, cx0, cx1, x1, self.cols);
+        let b = band(v, self.inv_s, y0, cy0, cy1, y1, self.rows);
+        let off_a = a == -3 || a == self.cols + 1;
+        let off_b = b == -3 || b == self.rows + 1;
+        if off_a || off_b {
+            // One key per region around the board: (sign of a, sign of b).
+            let ra = if a < 0 {
+                0
+            } else if a > self.cols {
+                2
+            } else {
+                1
+            };
+            let rb = if b < 0 {
+                0
+            } else if b > self.rows {
+                2
+            } else {
+                1
+            };
+            return ((1 << 62) | (ra << 2 | rb) as u64, Class::Background);
+        }
+        let key = (((a + 4) as u64) << 32) | (b + 4) as u64;
+        let margin = a == -2 || a == self.cols || b == -2 || b == self.rows;
+        let class = if !margin && (a + b).rem_euclid(2) == 0 {
+            Class::Dark
+        } else {
+            Class::Light
+        };
+        (key, class)
+    }
+
+    /// The class of (u, v).
+    #[inline]
+    #[must_use]
+    pub fn class(&self, u: f64, v: f64) -> Class {
+        self.key(u, v).1
+    }
+}
+
+/// Area fractions of a footprint: dark, light, background (summing to 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coverage {
+    /// Fraction on dark squares.
+    pub dark: f64,
+    /// Fraction on light squares and margin.
+    pub light: f64,
+    /// Fraction off the board.
+    pub background: f64,
+}
+
+impl Coverage {
+    /// All of one class.
+    #[must_use]
+    pub fn all(class: Class) -> Self {
+        let (dark, light, background) = match class {
+            Class::Dark => (1.0, 0.0, 0.0),
+            Class::Light => (0.0, 1.0, 0.0),
+            Class::Background | Class::Void => (0.0, 0.0, 1.0),
+        };
+        Self {
+            dark,
+            light,
+            background,
+        }
+    }
+}
+
+/// A polygon of at most 4 + 4 vertices (a quad clipped by four half-planes).
+#[derive(Clone, Copy)]
+struct Poly {
+    v: [[f64; 2]; 12],
+    n: usize,
+}
+
+impl Poly {
+    fn area(&self) -> f64 {
+        let pts = self.v.get(..self.n).unwrap_or(&[]);
+        let mut acc = 0.0;
+        for (i, p) in pts.iter().enumerate() {
+            let q = pts.get((i + 1) % self.n.max(1)).unwrap_or(p);
+            acc += p[0] * q[1] - q[0] * p[1];
+        }
+        0.5 * acc.abs()
+    }
+
+    /// Keeps the part with `coord(axis) ≥ c` (`keep_above`) or `≤ c`.
+    fn clip(&self, axis: usize, c: f64, keep_above: bool) -> Self {
+        let mut out = Self {
+            v: [[0.0; 2]; 12],
+            n: 0,
+        };
+        let inside = |p: &[f64; 2]| {
+            let t = p.get(axis).copied().unwrap_or(0.0);
+            if keep_above { t >= c } else { t <= c }
+        };
+        let pts = self.v.get(..self.n).unwrap_or(&[]);
+        let push = |p: [f64; 2], out: &mut Self| {
+            if let Some(slot) = out.v.get_mut(out.n) {
+                *slot = p;
+                out.n += 1;
+            }
+        };
+        for (i, cur) in pts.iter().enumerate() {
+            let prev = pts.get((i + self.n - 1) % self.n).unwrap_or(cur);
+            let (ci, pi) = (inside(cur), inside(prev));
+            if ci != pi {
+                let (a, b) = (prev[axis], cur[axis]);
+                let t = (c - a) / (b - a);
+                let other = 1 - axis;
+                let mut p = [0.0; 2];
+                p[axis] = c;
+                p[other] = prev[other] + t * (cur[other] - prev[other]);
+                push(p, &mut out);
+            }
+            if ci {
+                push(*cur, &mut out);
+            }
+        }
+        out
+    }
+
+    /// The part inside [x0, x1] × [y0, y1].
+    fn clip_rect(&self, r: [f64; 4]) -> Self {
+        let [x0, x1, y0, y1] = r;
+        let mut p = self.clip(0, x0, true);
+        if p.n == 0 {
+            return p;
+        }
+        p = p.clip(0, x1, false);
+        if p.n == 0 {
+            return p;
+        }
+        p = p.clip(1, y0, true);
+        if p.n == 0 {
+            return p;
+        }
+        p.clip(1, y1, false)
+    }
+}
+
+/// The exact area fractions of the quadrilateral `quad` (board coordinates, vertices in order
+/// around it) in each class of `cells` (see the [module docs](self)).
+///
+/// A degenerate (zero-area or non-finite) quad takes the class of its centre; a quad over more
+/// than [`MAX_CLIPPED_SQUARES`] squares is sampled on an 8×8 grid of its bilinear
+/// parametrisation.
+#[must_use]
+pub fn coverage(quad: &[[f64; 2]; 4], cells: &Cells) -> Coverage {
+    // Work relative to the first vertex: small coordinates keep the shoelace sums exact to
+    // ≈ 1e-16 of the pixel's area.
+    let o = quad[0];
+    let mut poly = Poly {
+        v: [[0.0; 2]; 12],
+        n: 4,
+    };
+    for (dst, p) in poly.v.iter_mut().zip(quad) {
+        *dst = [p[0] - o[0], p[1] - o[1]];
+    }
+    let total = poly.area();
+    let centre = quad
+        .iter()
+        .fold([0.0, 0.0], |a, p| [a[0] + 0.25 * p[0], a[1] + 0.25 * p[1]]);
+    if !(total > 0.0) || !total.is_finite() {
+        return Coverage::all(cells.class(centre[0], centre[1]));
+    }
+    let shift = |r: [f64; 4]| [r[0] - o[0], r[1] - o[0], r[2] - o[1], r[3] - o[1]];
+    let board = poly.clip_rect(shift(cells.outline)).area();
+    if board == 0.0 {
+        return Coverage::all(Class::Background);
+    }
+    let (mut umin, mut umax, mut vmin, mut vmax) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in quad {
+        umin = umin.min(p[0]);
+        umax = umax.max(p[0]);
+        vmin = vmin.min(p[1]);
+        vmax = vmax.max(p[1]);
+    }
+    let a0 = ((umin * cells.inv_s).floor() as i64).max(-1);
+    let a1 = ((umax * cells.inv_s).floor() as i64).min(cells.cols - 1);
+    let b0 = ((vmin * cells.inv_s).floor() as i64).max(-1);
+    let b1 = ((vmax * cells.inv_s).floor() as i64).min(cells.rows - 1);
+    if a1 >= a0 && b1 >= b0 && (a1 - a0 + 1) * (b1 - b0 + 1) > MAX_CLIPPED_SQUARES {
+        return sampled(quad, cells);
+    }
+    let mut dark = 0.0;
+    for b in b0..=b1 {
+        for a in a0..=a1 {
+            if (a + b).rem_euclid(2) != 0 {
+                continue;
+            }
+            let (fa, fb) = (a as f64 * cells.s, b as f64 * cells.s);
+            dark += poly
+                .clip_rect(shift([fa, fa + cells.s, fb, fb + cells.s]))
+                .area();
+        }
+    }
+    let dark = dark.min(board);
+    let inv = 1.0 / total;
+    Coverage {
+        dark: dark * inv,
+        light: (board - dark) * inv,
+        background: ((total - board) * inv).max(0.0),
+    }
+}
+
+/// Grid sampling of the bilinear patch through `quad` (for unresolved boards).
+fn sampled(quad: &[[f64; 2]; 4], cells: &Cells) -> Coverage {
+    let [p00, p10, p11, p01] = *quad;
+    let mut counts = [0usize; 3];
+    for j in 0..FALLBACK_GRID {
+        let t = (j as f64 + 0.5) / FALLBACK_GRID as f64;
+        for i in 0..FALLBACK_GRID {
+            let s = (i as f64 + 0.5) / FALLBACK_GRID as f64;
+            let lerp = |k: usize| {
+                let top = p00[k] + s * (p10[k] - p00[k]);
+                let bot = p01[k] + s * (p11[k] - p01[k]);
+                top + t * (bot - top)
+            };
+            let idx = match cells.class(lerp(0), lerp(1)) {
+                Class::Dark => 0,
+                Class::Light => 1,
+                Class::Background | Class::Void => 2,
+            };
+            if let Some(c) = counts.get_mut(idx) {
+                *c += 1;
+            }
+        }
+    }
+    let n = (FALLBACK_GRID * FALLBACK_GRID) as f64;
+    Coverage {
+        dark: counts[0] as f64 / n,
+        light: counts[1] as f64 / n,
+        background: counts[2] as f64 / n,
+    }
+}

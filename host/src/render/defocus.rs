@@ -1,0 +1,159 @@
+//! Thin-lens defocus: a disc blur whose radius varies with the depth seen at each pixel.
+//!
+//! Each pixel's blur radius is the core's [`ThinLens::blur_radius_px`] of the depth of the
+//! board (or the background) at its centre, clamped to [`MAX_BLUR_RADIUS_PX`]. The output is a
+//! *gather*: the mean of the (piecewise constant) input over the disc of that radius around the
+//! pixel's centre. This equals the physical scatter of each point's circle of confusion where the
+//! radius varies slowly across a disc — true on a board, whose depth changes smoothly.
+//!
+//! The disc integral is computed exactly along rows and by a midpoint rule across them: the
+//! disc is cut into the row bands [y − ½, y + ½]; each band is integrated with
+//! [`SUBROWS_SMALL`] or [`SUBROWS_LARGE`] sub-rows, and on a sub-row at offset Y the disc spans
+//! the interval ±√(r² − Y²), whose integral over the piecewise constant row is the difference
+//! of the row's prefix sums at its two (fractional) ends. The cost is O(r) per pixel. Near the
+//! image border the disc is cut to the image and the mean taken over the part inside, so the
+//! border does not darken. Pixels below [`DEFOCUS_MIN_RADIUS_PX`] are copied unchanged.
+//!
+//! [`ThinLens::blur_radius_px`]: obscura_core::ThinLens::blur_radius_px
+
+use rayon::prelude::*;
+
+use super::plan::{DEFOCUS_MIN_RADIUS_PX, MAX_BLUR_RADIUS_PX};
+use crate::scene::LensSpec;
+
+/// Sub-rows per row band for radii below [`SMALL_RADIUS_PX`] (where the band is a large part
+/// of the disc and the anisotropy of a coarse rule would show).
+pub const SUBROWS_SMALL: usize = 4;
+/// Sub-rows per row band for larger radii.
+pub const SUBROWS_LARGE: usize = 2;
+/// The radius (pixels) from which [`SUBROWS_LARGE`] suffices.
+pub const SMALL_RADIUS_PX: f64 = 3.0;
+
+/// The blur radius map (pixels) of a depth map.
+#[must_use]
+pub fn radius_map(lens: &LensSpec, depth: &[f32]) -> Vec<f32> {
+    depth
+        .par_iter()
+        .map(|&z| {
+            let z = f64::from(z);
+            let r = if z > 0.0 {
+                lens.thin_lens
+                    .blur_radius_px(z, lens.focus_distance, lens.pixel_pitch)
+                    .unwrap_or(MAX_BLUR_RADIUS_PX)
+            } else {
+                MAX_BLUR_RADIUS_PX
+            };
+            r.min(MAX_BLUR_RADIUS_PX) as f32
+        })
+        .collect()
+}
+
+/// Row prefix sums of one channel of an interleaved image: entry (y, k) is the sum of the first
+/// k samples of row y, in f64 (exact to ≈ 1e-13 of the row sum).
+fn prefix_sums(image: &[f32], width: usize, stride: usize, channel: usize) -> Vec<f64> {
+    let mut out = vec![0.0; (width + 1) * (image.len() / (width * stride).max(1))];
+    out.par_chunks_mut(width + 1)
+        .zip(image.par_chunks(width * stride))
+        .for_each(|(p, row)| {
+            let mut acc = 0.0;
+            for (slot, px) in p.iter_mut().skip(1).zip(row.chunks_exact(stride)) {
+                acc += f64::from(px.get(channel).copied().unwrap_or(0.0));
+                *slot = acc;
+            }
+        });
+    out
+}
+
+/// A row's continuous cumulative integral at position t ∈ [−½, w − ½] (pixel centres at
+/// integers): C(t) = P[k] + (t + ½ − k)·row[k] for k = ⌊t + ½⌋.
+#[inline]
+fn cumulative(prefix: &[f64], row: &[f32], stride: usize, channel: usize, t: f64) -> f64 {
+    let s = t + 0.5;
+    let k = s.floor().max(0.0) as usize;
+    let base = prefix
+        .get(k)
+        .copied()
+        .unwrap_or_else(|| prefix.last().copied().unwrap_or(0.0));
+    let px = row
+        .get(k * stride + channel)
+        .copied()
+        .map_or(0.0, f64::from);
+    base + (s - k as f64) * px
+}
+
+/// Blurs `image` (interleaved, `stride` channels, `width × height`) with the per-pixel radii
+/// `radius` and returns the blurred image.
+#[must_use]
+pub fn blur(image: &[f32], width: usize, height: usize, stride: usize, radius: &[f32]) -> Vec<f32> {
+    let prefixes: Vec<Vec<f64>> = (0..stride)
+        .map(|ch| prefix_sums(image, width, stride, ch))
+        .collect();
+    let mut out = vec![0.0f32; image.len()];
+    let (w, h) = (width as f64, height as f64);
+    out.par_chunks_mut(width * stride)
+        .enumerate()
+        .for_each(|(y, out_row)| {
+            let yf = y as f64;
+            let radii = radius.get(y * width..(y + 1) * width).unwrap_or(&[]);
+            let in_row = image
+                .get(y * width * stride..(y + 1) * width * stride)
+                .unwrap_or(&[]);
+            for (x, (px, &r)) in out_row.chunks_exact_mut(stride).zip(radii).enumerate() {
+                let r = f64::from(r);
+                let src = in_row.get(x * stride..(x + 1) * stride).unwrap_or(&[]);
+                if !(r >= DEFOCUS_MIN_RADIUS_PX) {
+                    px.copy_from_slice(src);
+                    continue;
+                }
+                let xf = x as f64;
+                let sub = if r < SMALL_RADIUS_PX {
+                    SUBROWS_SMALL
+                } else {
+                    SUBROWS_LARGE
+                };
+                let r2 = r * r;
+                let yy0 = (yf - r).round().max(0.0) as usize;
+                let yy1 = ((yf + r).round() as usize).min(height.saturating_sub(1));
+                let mut sums = [0.0f64; 3];
+                let mut norm = 0.0;
+                for yy in yy0..=yy1 {
+                    let band_lo = (yy as f64 - 0.5).max(yf - r).max(-0.5) - yf;
+                    let band_hi = (yy as f64 + 0.5).min(yf + r).min(h - 0.5) - yf;
+                    if !(band_hi > band_lo) {
+                        continue;
+                    }
+                    let dy = (band_hi - band_lo) / sub as f64;
+                    let row = image
+                        .get(yy * width * stride..(yy + 1) * width * stride)
+                        .unwrap_or(&[]);
+                    for k in 0..sub {
+                        let yk = band_lo + (k as f64 + 0.5) * dy;
+                        let half = (r2 - yk * yk).max(0.0).sqrt();
+                        let a = (xf - half).max(-0.5);
+                        let b = (xf + half).min(w - 0.5);
+                        if !(b > a) {
+                            continue;
+                        }
+                        norm += dy * (b - a);
+                        for (ch, s) in sums.iter_mut().enumerate().take(stride) {
+                            let p = prefixes.get(ch).map_or(&[][..], |p| {
+                                p.get(yy * (width + 1)..(yy + 1) * (width + 1))
+                                    .unwrap_or(&[])
+                            });
+                            *s += dy
+                                * (cumulative(p, row, stride, ch, b)
+                                    - cumulative(p, row, stride, ch, a));
+                        }
+                    }
+                }
+                for (ch, dst) in px.iter_mut().enumerate() {
+                    *dst = if norm > 0.0 {
+                        (sums.get(ch).copied().unwrap_or(0.0) / norm) as f32
+                    } else {
+                        src.get(ch).copied().unwrap_or(0.0)
+                    };
+                }
+            }
+        });
+    out
+}

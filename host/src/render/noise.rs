@@ -1,0 +1,82 @@
+//! Sensor noise: Poisson shot noise of the photo-electrons plus Gaussian read noise, from a
+//! counter-based generator so that every pixel's noise depends only on (seed, view, channel,
+//! pixel) — the same image for any number of threads and any order of work.
+//!
+//! The generator hashes the key with the SplitMix64 finaliser (Steele, Lea and Flood) and
+//! continues as a SplitMix64 stream. Gaussians come from the Box–Muller transform. A Poisson
+//! count of mean λ < [`POISSON_EXACT_BELOW`] is drawn exactly by inversion of its CDF; above,
+//! as the normal N(λ, λ) (rounding is left to the quantiser), whose skewness 1/√λ ≤ 0.18 is
+//! invisible next to the read noise and quantisation.
+
+use std::f64::consts::TAU;
+
+/// Means at or above this use the normal approximation of the Poisson distribution.
+pub const POISSON_EXACT_BELOW: f64 = 30.0;
+
+/// Cap on the exact Poisson inversion loop: P(X > 200 | λ < 30) < 1e-60.
+const POISSON_MAX_COUNT: u32 = 200;
+
+const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
+
+#[inline]
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The random stream of one pixel.
+#[derive(Clone, Copy, Debug)]
+pub struct PixelRng(u64);
+
+impl PixelRng {
+    /// The stream of pixel `index` (row-major) of channel `channel` in view `view`.
+    #[inline]
+    #[must_use]
+    pub fn new(seed: u64, view: u64, channel: u64, index: u64) -> Self {
+        let a = mix(seed.wrapping_add(GOLDEN));
+        let b = mix(a ^ view.wrapping_mul(0xd1b5_4a32_d192_ed03));
+        let c = mix(b ^ channel.wrapping_mul(0xabc9_8388_fb8f_ac03));
+        Self(mix(c ^ index.wrapping_mul(0x8cb9_2ba7_2f3d_8dd7)))
+    }
+
+    #[inline]
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(GOLDEN);
+        mix(self.0)
+    }
+
+    /// Uniform in (0, 1] (never 0, so its logarithm is finite).
+    #[inline]
+    pub fn unit(&mut self) -> f64 {
+        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A standard normal deviate (Box–Muller).
+    #[inline]
+    pub fn gaussian(&mut self) -> f64 {
+        let (u1, u2) = (self.unit(), self.unit());
+        (-2.0 * u1.ln()).sqrt() * (TAU * u2).cos()
+    }
+
+    /// A Poisson deviate of mean `mean` ≥ 0 (see the module docs for the method).
+    #[inline]
+    pub fn poisson(&mut self, mean: f64) -> f64 {
+        if !(mean > 0.0) {
+            return 0.0;
+        }
+        if mean >= POISSON_EXACT_BELOW {
+            return mean + mean.sqrt() * self.gaussian();
+        }
+        let u = self.unit();
+        let mut p = (-mean).exp();
+        let mut cdf = p;
+        let mut k = 0u32;
+        while u > cdf && k < POISSON_MAX_COUNT {
+            k += 1;
+            p *= mean / f64::from(k);
+            cdf += p;
+        }
+        f64::from(k)
+    }
+}
