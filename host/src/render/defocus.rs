@@ -12,7 +12,10 @@
 //! the interval ±√(r² − Y²), whose integral over the piecewise constant row is the difference
 //! of the row's prefix sums at its two (fractional) ends. The cost is O(r) per pixel. Near the
 //! image border the disc is cut to the image and the mean taken over the part inside, so the
-//! border does not darken. Pixels below [`DEFOCUS_MIN_RADIUS_PX`] are copied unchanged.
+//! border does not darken. Pixels below [`DEFOCUS_MIN_RADIUS_PX`] are copied unchanged, and so
+//! are pixels whose disc lies in a region of one value (the inside of a large square, the
+//! background): a blur cannot change a constant, and two summed-area tables of "differs from
+//! the right / lower neighbour" find such pixels in O(1).
 //!
 //! [`ThinLens::blur_radius_px`]: obscura_core::ThinLens::blur_radius_px
 
@@ -24,10 +27,58 @@ use crate::scene::LensSpec;
 /// Sub-rows per row band for radii below [`SMALL_RADIUS_PX`] (where the band is a large part
 /// of the disc and the anisotropy of a coarse rule would show).
 pub const SUBROWS_SMALL: usize = 4;
-/// Sub-rows per row band for larger radii.
-pub const SUBROWS_LARGE: usize = 2;
-/// The radius (pixels) from which [`SUBROWS_LARGE`] suffices.
+/// Sub-rows per row band for medium radii.
+pub const SUBROWS_MEDIUM: usize = 2;
+/// Sub-rows per row band for large radii (the band is then a thin slice of the disc).
+pub const SUBROWS_LARGE: usize = 1;
+/// The radius (pixels) from which [`SUBROWS_MEDIUM`] suffices.
 pub const SMALL_RADIUS_PX: f64 = 3.0;
+/// The radius (pixels) from which [`SUBROWS_LARGE`] suffices.
+pub const LARGE_RADIUS_PX: f64 = 8.0;
+
+/// Summed-area tables of the pixels that differ from their right neighbour and from their lower
+/// neighbour (in any channel): a window holds one value iff both counts over it are zero.
+struct Changes {
+    width: usize,
+    right: Vec<u32>,
+    down: Vec<u32>,
+}
+
+impl Changes {
+    fn new(image: &[f32], width: usize, height: usize, stride: usize) -> Self {
+        let px =
+            |x: usize, y: usize| image.get((y * width + x) * stride..(y * width + x + 1) * stride);
+        let table = |differs: &dyn Fn(usize, usize) -> bool| {
+            let mut sat = vec![0u32; (width + 1) * (height + 1)];
+            for y in 0..height {
+                let mut row = 0u32;
+                for x in 0..width {
+                    row += u32::from(differs(x, y));
+                    let above = sat.get(y * (width + 1) + x + 1).copied().unwrap_or(0);
+                    if let Some(s) = sat.get_mut((y + 1) * (width + 1) + x + 1) {
+                        *s = above + row;
+                    }
+                }
+            }
+            sat
+        };
+        let right = table(&|x, y| x + 1 < width && px(x, y) != px(x + 1, y));
+        let down = table(&|x, y| y + 1 < height && px(x, y) != px(x, y + 1));
+        Self { width, right, down }
+    }
+
+    /// Sum of a table over [x0, x1) × [y0, y1).
+    fn sum(&self, t: &[u32], x0: usize, x1: usize, y0: usize, y1: usize) -> u32 {
+        let at = |x: usize, y: usize| t.get(y * (self.width + 1) + x).copied().unwrap_or(0);
+        (at(x1, y1) + at(x0, y0)).wrapping_sub(at(x0, y1) + at(x1, y0))
+    }
+
+    /// `true` if every pixel of [x0, x1] × [y0, y1] (inclusive) has the same value.
+    fn constant(&self, x0: usize, x1: usize, y0: usize, y1: usize) -> bool {
+        self.sum(&self.right, x0, x1, y0, y1 + 1) == 0
+            && self.sum(&self.down, x0, x1 + 1, y0, y1) == 0
+    }
+}
 
 /// The blur radius map (pixels) of a depth map.
 #[must_use]
@@ -88,6 +139,7 @@ pub fn blur(image: &[f32], width: usize, height: usize, stride: usize, radius: &
     let prefixes: Vec<Vec<f64>> = (0..stride)
         .map(|ch| prefix_sums(image, width, stride, ch))
         .collect();
+    let changes = Changes::new(image, width, height, stride);
     let mut out = vec![0.0f32; image.len()];
     let (w, h) = (width as f64, height as f64);
     out.par_chunks_mut(width * stride)
@@ -106,14 +158,22 @@ pub fn blur(image: &[f32], width: usize, height: usize, stride: usize, radius: &
                     continue;
                 }
                 let xf = x as f64;
+                let yy0 = (yf - r).round().max(0.0) as usize;
+                let yy1 = ((yf + r).round() as usize).min(height.saturating_sub(1));
+                let xx0 = (xf - r).round().max(0.0) as usize;
+                let xx1 = ((xf + r).round() as usize).min(width.saturating_sub(1));
+                if changes.constant(xx0, xx1, yy0, yy1) {
+                    px.copy_from_slice(src);
+                    continue;
+                }
                 let sub = if r < SMALL_RADIUS_PX {
                     SUBROWS_SMALL
+                } else if r < LARGE_RADIUS_PX {
+                    SUBROWS_MEDIUM
                 } else {
                     SUBROWS_LARGE
                 };
                 let r2 = r * r;
-                let yy0 = (yf - r).round().max(0.0) as usize;
-                let yy1 = ((yf + r).round() as usize).min(height.saturating_sub(1));
                 let mut sums = [0.0f64; 3];
                 let mut norm = 0.0;
                 for yy in yy0..=yy1 {
