@@ -13,8 +13,9 @@
 //! A pixel is the square [x − ½, x + ½] × [y − ½, y + ½]; its footprint on the board is the
 //! image of that square, approximated by the quadrilateral through the board points of its four
 //! corners. (The true footprint's edges are curved by perspective and distortion; over one pixel
-//! the deviation is second order — ≈ 10⁻⁴ px for the bundled scenes — and
-//! `host/tests/render_antialias.rs` measures it against a subdivided footprint.) Because an
+//! the deviation is second order — below 6e-4 px of coverage even at the periphery of the
+//! strongly distorted default scene — and `host/tests/render_antialias.rs` measures it against a
+//! footprint subdivided 8×8 with exact rays.) Because an
 //! affine map preserves area ratios, the fraction of the quad's area in each class equals, to
 //! that order, the fraction of the pixel's area in the image: [`coverage`] computes it exactly,
 //! clipping the quad against the board's outline and each dark square it overlaps
@@ -56,14 +57,26 @@ pub struct Cells {
     checker: [f64; 4],
 }
 
+/// ⌊x⌋ for |x| < 2⁶², without a call into libm (a truncating conversion and a correction;
+/// `f64::floor` is a library call on baseline x86-64). NaN gives 0.
+#[inline(always)]
+#[must_use]
+pub fn fast_floor(x: f64) -> i64 {
+    let i = x as i64;
+    i - i64::from((i as f64) > x)
+}
+
 /// Band index along one axis: −3 background below, −2 margin below, −1..=n−1 squares, n margin
-/// above, n + 1 background above.
-#[inline]
-fn band(t: f64, inv_s: f64, out_lo: f64, in_lo: f64, in_hi: f64, out_hi: f64, n: i64) -> i64 {
+/// above, n + 1 background above. The common case — inside the squares — costs one multiply,
+/// one conversion and two comparisons.
+#[inline(always)]
+fn band(t: f64, inv_s: f64, out_lo: f64, in_lo: f64, out_hi: f64, n: i64) -> i64 {
+    let a = fast_floor(t * inv_s);
+    if a >= -1 && a < n {
+        return a;
+    }
     if t < in_lo {
         if t < out_lo { -3 } else { -2 }
-    } else if t < in_hi {
-        ((t * inv_s).floor() as i64).clamp(-1, n - 1)
     } else if t < out_hi {
         n
     } else {
@@ -99,13 +112,13 @@ impl Cells {
     }
 
     /// The key and class of the board point (u, v) (finite).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn key(&self, u: f64, v: f64) -> (u64, Class) {
         let [x0, x1, y0, y1] = self.outline;
-        let [cx0, cx1, cy0, cy1] = self.checker;
-        let a = band(u, self.inv_s, x0, cx0, cx1, x1, self.cols);
-        let b = band(v, self.inv_s, y0, cy0, cy1, y1, self.rows);
+        let [cx0, _, cy0, _] = self.checker;
+        let a = band(u, self.inv_s, x0, cx0, x1, self.cols);
+        let b = band(v, self.inv_s, y0, cy0, y1, self.rows);
         let off_a = a == -3 || a == self.cols + 1;
         let off_b = b == -3 || b == self.rows + 1;
         if off_a || off_b {
@@ -226,22 +239,25 @@ impl Poly {
         out
     }
 
-    /// The part inside [x0, x1] × [y0, y1].
-    fn clip_rect(&self, r: [f64; 4]) -> Self {
+    /// The part inside [x0, x1] × [y0, y1], given the polygon's bounding box `bb` (same
+    /// layout): a side that does not cut the box is skipped.
+    fn clip_rect(&self, r: [f64; 4], bb: [f64; 4]) -> Self {
         let [x0, x1, y0, y1] = r;
-        let mut p = self.clip(0, x0, true);
-        if p.n == 0 {
-            return p;
+        let mut p = *self;
+        for (axis, c, above, needed) in [
+            (0, x0, true, bb[0] < x0),
+            (0, x1, false, bb[1] > x1),
+            (1, y0, true, bb[2] < y0),
+            (1, y1, false, bb[3] > y1),
+        ] {
+            if needed {
+                p = p.clip(axis, c, above);
+                if p.n == 0 {
+                    break;
+                }
+            }
         }
-        p = p.clip(0, x1, false);
-        if p.n == 0 {
-            return p;
-        }
-        p = p.clip(1, y0, true);
-        if p.n == 0 {
-            return p;
-        }
-        p.clip(1, y1, false)
+        p
     }
 }
 
@@ -271,10 +287,6 @@ pub fn coverage(quad: &[[f64; 2]; 4], cells: &Cells) -> Coverage {
         return Coverage::all(cells.class(centre[0], centre[1]));
     }
     let shift = |r: [f64; 4]| [r[0] - o[0], r[1] - o[0], r[2] - o[1], r[3] - o[1]];
-    let board = poly.clip_rect(shift(cells.outline)).area();
-    if board == 0.0 {
-        return Coverage::all(Class::Background);
-    }
     let (mut umin, mut umax, mut vmin, mut vmax) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -287,10 +299,23 @@ pub fn coverage(quad: &[[f64; 2]; 4], cells: &Cells) -> Coverage {
         vmin = vmin.min(p[1]);
         vmax = vmax.max(p[1]);
     }
-    let a0 = ((umin * cells.inv_s).floor() as i64).max(-1);
-    let a1 = ((umax * cells.inv_s).floor() as i64).min(cells.cols - 1);
-    let b0 = ((vmin * cells.inv_s).floor() as i64).max(-1);
-    let b1 = ((vmax * cells.inv_s).floor() as i64).min(cells.rows - 1);
+    let [x0, x1, y0, y1] = cells.outline;
+    if umax < x0 || umin > x1 || vmax < y0 || vmin > y1 {
+        return Coverage::all(Class::Background);
+    }
+    let bb = shift([umin, umax, vmin, vmax]);
+    let board = if umin >= x0 && umax <= x1 && vmin >= y0 && vmax <= y1 {
+        total
+    } else {
+        poly.clip_rect(shift(cells.outline), bb).area()
+    };
+    if board == 0.0 {
+        return Coverage::all(Class::Background);
+    }
+    let a0 = fast_floor(umin * cells.inv_s).max(-1);
+    let a1 = fast_floor(umax * cells.inv_s).min(cells.cols - 1);
+    let b0 = fast_floor(vmin * cells.inv_s).max(-1);
+    let b1 = fast_floor(vmax * cells.inv_s).min(cells.rows - 1);
     if a1 >= a0 && b1 >= b0 && (a1 - a0 + 1) * (b1 - b0 + 1) > MAX_CLIPPED_SQUARES {
         return sampled(quad, cells);
     }
@@ -302,7 +327,7 @@ pub fn coverage(quad: &[[f64; 2]; 4], cells: &Cells) -> Coverage {
             }
             let (fa, fb) = (a as f64 * cells.s, b as f64 * cells.s);
             dark += poly
-                .clip_rect(shift([fa, fa + cells.s, fb, fb + cells.s]))
+                .clip_rect(shift([fa, fa + cells.s, fb, fb + cells.s]), bb)
                 .area();
         }
     }

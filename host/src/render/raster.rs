@@ -46,6 +46,7 @@ const MISS: CornerSample = CornerSample {
 };
 
 /// The board samples of one corner row.
+#[inline(always)]
 fn sample_row<S: SurfaceMap>(
     rays: &[[f32; 3]],
     surface: &S,
@@ -128,52 +129,65 @@ impl<S: SurfaceMap, C: ChannelSet> RasterJob<'_, S, C> {
         let width = self.rays.width();
         let mut top = Vec::with_capacity(width + 1);
         let mut bot = Vec::with_capacity(width + 1);
-        let mut values: Vec<C> = Vec::with_capacity(width);
-        let mut depths: Vec<f32> = Vec::with_capacity(width);
-        let want_depth = depth.is_some();
         sample_row(self.rays.row(y0), self.surface, self.cells, &mut top);
         let row_len = width * self.stride;
         for (r, out_row) in out.chunks_exact_mut(row_len).take(rows).enumerate() {
-            let y = y0 + r;
-            sample_row(self.rays.row(y + 1), self.surface, self.cells, &mut bot);
-            values.clear();
-            depths.clear();
+            sample_row(
+                self.rays.row(y0 + r + 1),
+                self.surface,
+                self.cells,
+                &mut bot,
+            );
             let pairs_top = top.iter().zip(top.iter().skip(1));
             let pairs_bot = bot.iter().zip(bot.iter().skip(1));
-            for ((a, b), (c, d)) in pairs_top.zip(pairs_bot) {
-                let (value, centre) = self.pixel::<PER_PIXEL>(a, b, c, d);
-                values.push(value);
-                if want_depth {
-                    if let Some((_, src)) = depth.as_ref() {
-                        depths.push(match centre {
+            let corners = pairs_top.zip(pairs_bot);
+            match depth.as_mut() {
+                None => {
+                    if C::N == 1 && self.stride == 1 {
+                        for (px, ((a, b), (c, d))) in out_row.iter_mut().zip(corners) {
+                            *px = self.pixel::<PER_PIXEL>(a, b, c, d).0.to_f32()[0];
+                        }
+                    } else {
+                        for (px, ((a, b), (c, d))) in
+                            out_row.chunks_exact_mut(self.stride).zip(corners)
+                        {
+                            self.store(px, self.pixel::<PER_PIXEL>(a, b, c, d).0);
+                        }
+                    }
+                }
+                Some((dst, src)) => {
+                    let drow = dst.get_mut(r * width..(r + 1) * width).unwrap_or(&mut []);
+                    let targets = out_row.chunks_exact_mut(self.stride).zip(drow.iter_mut());
+                    for ((px, z), ((a, b), (c, d))) in targets.zip(corners) {
+                        let (value, centre) = self.pixel::<PER_PIXEL>(a, b, c, d);
+                        self.store(px, value);
+                        *z = match centre {
                             Some((u, v)) => {
                                 src.pose.transform_point(&src.board.surface_point(u, v)).z as f32
                             }
                             None => src.background as f32,
-                        });
+                        };
                     }
-                }
-            }
-            for (px, v) in out_row.chunks_exact_mut(self.stride).zip(&values) {
-                let f = v.to_f32();
-                for (i, x) in f.iter().take(C::N).enumerate() {
-                    if let Some(slot) = px.get_mut(self.first_channel + i) {
-                        *slot = *x;
-                    }
-                }
-            }
-            if let Some((dst, _)) = depth.as_mut() {
-                if let Some(row) = dst.get_mut(r * width..(r + 1) * width) {
-                    row.copy_from_slice(depths.get(..width).unwrap_or(&[]));
                 }
             }
             std::mem::swap(&mut top, &mut bot);
         }
     }
 
+    /// Writes the `C::N` channels of `value` into a pixel's slots from `first_channel` on.
+    #[inline(always)]
+    fn store(&self, px: &mut [f32], value: C) {
+        let f = value.to_f32();
+        for (i, x) in f.iter().take(C::N).enumerate() {
+            if let Some(slot) = px.get_mut(self.first_channel + i) {
+                *slot = *x;
+            }
+        }
+    }
+
     /// One pixel from its four corners (a b / c d); also the footprint's centre on the board
     /// when it touches the board.
-    #[inline]
+    #[inline(always)]
     fn pixel<const PER_PIXEL: bool>(
         &self,
         a: &CornerSample,

@@ -91,6 +91,28 @@ impl<'a> SensorStage<'a> {
     pub fn run(&self, view: usize, y0: usize, radiance: &[f32], codes: &mut [u16]) {
         let scale = self.exposure * self.gain * self.max_code;
         let first = y0 * self.width;
+        if !self.noise {
+            // The common case: a pure scale per sample (and the vignetting factor per pixel).
+            match self.vignette {
+                None => {
+                    for (c, &l) in codes.iter_mut().zip(radiance) {
+                        *c = quantise(f64::from(l) * scale, self.max_code);
+                    }
+                }
+                Some(map) => {
+                    let factors = map.get(first..).unwrap_or(&[]);
+                    let pixels = radiance
+                        .chunks_exact(self.stride)
+                        .zip(codes.chunks_exact_mut(self.stride));
+                    for ((l, c), &f) in pixels.zip(factors) {
+                        for (c, &l) in c.iter_mut().zip(l) {
+                            *c = quantise(f64::from(l) * f64::from(f) * scale, self.max_code);
+                        }
+                    }
+                }
+            }
+            return;
+        }
         let pixels = radiance
             .chunks_exact(self.stride)
             .zip(codes.chunks_exact_mut(self.stride))
@@ -103,29 +125,25 @@ impl<'a> SensorStage<'a> {
                 .map_or(1.0, |&f| f64::from(f));
             for (ch, (&l, code)) in l.iter().zip(c.iter_mut()).enumerate() {
                 let lv = f64::from(l) * v;
-                let dn = if self.noise {
-                    let mut rng = PixelRng::new(self.seed, view as u64, ch as u64, index as u64);
-                    let mean = self.exposure * lv * self.full_well;
-                    let mut e = if self.shot { rng.poisson(mean) } else { mean };
-                    if self.read_noise > 0.0 {
-                        e += self.read_noise * rng.gaussian();
-                    }
-                    e / self.full_well * self.gain * self.max_code
-                } else {
-                    lv * scale
-                };
-                *code = quantise(dn, self.max_code);
+                let mut rng = PixelRng::new(self.seed, view as u64, ch as u64, index as u64);
+                let mean = self.exposure * lv * self.full_well;
+                let mut e = if self.shot { rng.poisson(mean) } else { mean };
+                if self.read_noise > 0.0 {
+                    e += self.read_noise * rng.gaussian();
+                }
+                *code = quantise(
+                    e / self.full_well * self.gain * self.max_code,
+                    self.max_code,
+                );
             }
         }
     }
 }
 
-/// round(clamp(dn, 0, max)); NaN → 0.
-#[inline]
+/// round(clamp(dn, 0, max)) (halves up), NaN → 0; `x + ½` truncated, as `f64::round` is a
+/// library call on baseline x86-64.
+#[inline(always)]
 fn quantise(dn: f64, max: f64) -> u16 {
-    if dn > 0.0 {
-        dn.min(max).round() as u16
-    } else {
-        0
-    }
+    // f64::max returns the other operand for NaN.
+    (dn.max(0.0).min(max) + 0.5) as u16
 }

@@ -51,6 +51,37 @@ impl<'de> Deserialize<'de> for ChannelValue {
     }
 }
 
+/// What an array of the wrong length was expected to be.
+struct ArrayOf(usize);
+
+impl de::Expected for ArrayOf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "an array of {} values", self.0)
+    }
+}
+
+/// A fixed-size array that must have exactly `N` elements (serde's own array impl lets the
+/// TOML deserialiser drop extra elements silently).
+fn exact<'de, D, T, const N: usize>(d: D) -> Result<[T; N], D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    let v = Vec::<T>::deserialize(d)?;
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| de::Error::invalid_length(n, &ArrayOf(N)))
+}
+
+/// [`exact`] for an optional field (use with `#[serde(default)]`).
+fn exact_opt<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    exact(d).map(Some)
+}
+
 /// Mono or RGB.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -81,6 +112,7 @@ pub(crate) struct RawScene {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawCamera {
+    #[serde(deserialize_with = "exact")]
     pub image_size: [i64; 2],
     pub fx: f64,
     pub fy: f64,
@@ -111,6 +143,7 @@ pub(crate) struct RawLens {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawVignetting {
     pub cos4: Option<bool>,
+    #[serde(default, deserialize_with = "exact_opt")]
     pub polynomial: Option<[f64; 3]>,
 }
 
@@ -126,6 +159,7 @@ pub(crate) struct RawChromatic {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawBoard {
+    #[serde(deserialize_with = "exact")]
     pub inner_corners: [i64; 2],
     pub square_size: f64,
     pub margin: Option<f64>,
@@ -162,6 +196,7 @@ pub(crate) struct RawLights {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawPointLight {
+    #[serde(deserialize_with = "exact")]
     pub position: [f64; 3],
     pub intensity: ChannelValue,
     pub frame: Option<RawFrame>,
@@ -170,6 +205,7 @@ pub(crate) struct RawPointLight {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawDirectionalLight {
+    #[serde(deserialize_with = "exact")]
     pub towards_light: [f64; 3],
     pub intensity: ChannelValue,
     pub frame: Option<RawFrame>,
@@ -194,7 +230,9 @@ pub(crate) struct RawViews {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawPose {
+    #[serde(deserialize_with = "exact")]
     pub rvec: [f64; 3],
+    #[serde(deserialize_with = "exact")]
     pub tvec: [f64; 3],
 }
 
@@ -202,7 +240,9 @@ pub(crate) struct RawPose {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGenerate {
     pub count: i64,
+    #[serde(deserialize_with = "exact")]
     pub distance: [f64; 2],
+    #[serde(deserialize_with = "exact")]
     pub tilt_deg: [f64; 2],
     pub roll_deg: Option<f64>,
     pub seed: Option<u64>,
