@@ -35,10 +35,11 @@ pub enum Class {
     Void = 3,
 }
 
-/// The key of a pixel corner whose ray has no board point (misses the plane).
-pub const KEY_MISS: u64 = u64::MAX - 1;
-/// The key of a pixel corner without a ray.
-pub const KEY_VOID: u64 = u64::MAX;
+/// The key of a pixel corner whose ray has no board point (misses the plane): class
+/// background, and a value no board cell or region has.
+pub const KEY_MISS: u64 = (2 << 60) | (1 << 59);
+/// The key of a pixel corner without a ray (class void).
+pub const KEY_VOID: u64 = 3 << 60;
 
 /// Most dark squares clipped for one pixel: beyond this the squares are far smaller than a
 /// pixel (the board is unresolved) and [`coverage`] samples the footprint on a grid instead.
@@ -67,20 +68,35 @@ pub fn fast_floor(x: f64) -> i64 {
 }
 
 /// Band index along one axis: −3 background below, −2 margin below, −1..=n−1 squares, n margin
-/// above, n + 1 background above. The common case — inside the squares — costs one multiply,
-/// one conversion and two comparisons.
+/// above, n + 1 background above. Branch-free (selects only): one multiply, one conversion and a
+/// few comparisons.
 #[inline(always)]
 fn band(t: f64, inv_s: f64, out_lo: f64, in_lo: f64, out_hi: f64, n: i64) -> i64 {
     let a = fast_floor(t * inv_s);
-    if a >= -1 && a < n {
-        return a;
-    }
-    if t < in_lo {
-        if t < out_lo { -3 } else { -2 }
-    } else if t < out_hi {
-        n
-    } else {
-        n + 1
+    let inside = (a >= -1) & (a < n);
+    let below = t < in_lo;
+    let off = (t < out_lo) | (t >= out_hi);
+    let edge = match (below, off) {
+        (true, true) => -3,
+        (true, false) => -2,
+        (false, false) => n,
+        (false, true) => n + 1,
+    };
+    if inside { a } else { edge }
+}
+
+/// The class stored in the top bits of a key.
+const CLASS_SHIFT: u32 = 60;
+
+/// The class of a key.
+#[inline(always)]
+#[must_use]
+pub fn class_of(key: u64) -> Class {
+    match (key >> CLASS_SHIFT) & 3 {
+        0 => Class::Dark,
+        1 => Class::Light,
+        2 => Class::Background,
+        _ => Class::Void,
     }
 }
 
@@ -111,49 +127,42 @@ impl Cells {
         Self::new(board.cols, board.rows, board.square, board.margin)
     }
 
-    /// The key and class of the board point (u, v) (finite).
+    /// The key of the board point (u, v) (finite): equal keys mean the same cell (a square, a
+    /// margin cell, or one of the eight background regions around the board), and the top
+    /// bits hold its class ([`class_of`]).
     #[inline(always)]
     #[must_use]
-    pub fn key(&self, u: f64, v: f64) -> (u64, Class) {
+    pub fn key(&self, u: f64, v: f64) -> u64 {
         let [x0, x1, y0, y1] = self.outline;
         let [cx0, _, cy0, _] = self.checker;
-        let a = band(u, self.inv_s, x0, cx0, x1, self.cols);
-        let b = band(v, self.inv_s, y0, cy0, y1, self.rows);
-        let off_a = a == -3 || a == self.cols + 1;
-        let off_b = b == -3 || b == self.rows + 1;
-        if off_a || off_b {
-            // One key per region around the board: (sign of a, sign of b).
-            let ra = if a < 0 {
-                0
-            } else if a > self.cols {
-                2
-            } else {
-                1
-            };
-            let rb = if b < 0 {
-                0
-            } else if b > self.rows {
-                2
-            } else {
-                1
-            };
-            return ((1 << 62) | (ra << 2 | rb) as u64, Class::Background);
-        }
-        let key = (((a + 4) as u64) << 32) | (b + 4) as u64;
-        let margin = a == -2 || a == self.cols || b == -2 || b == self.rows;
-        let class = if !margin && (a + b).rem_euclid(2) == 0 {
-            Class::Dark
+        let (n, m) = (self.cols, self.rows);
+        let a = band(u, self.inv_s, x0, cx0, x1, n);
+        let b = band(v, self.inv_s, y0, cy0, y1, m);
+        let off = (a == -3) | (a == n + 1) | (b == -3) | (b == m + 1);
+        let margin = (a == -2) | (a == n) | (b == -2) | (b == m);
+        let dark = !margin & ((a + b) & 1 == 0);
+        let class: u64 = if off {
+            2
+        } else if dark {
+            0
         } else {
-            Class::Light
+            1
         };
-        (key, class)
+        // Background regions: (sign of a, sign of b) relative to the board, one key each.
+        let region = |i: i64, hi: i64| -> u64 { u64::from(i >= 0) + u64::from(i > hi) };
+        let cell = if off {
+            (1 << 56) | (region(a, n) << 2) | region(b, m)
+        } else {
+            (((a + 4) as u64) << 28) | (b + 4) as u64
+        };
+        (class << CLASS_SHIFT) | cell
     }
 
     /// The class of (u, v).
     #[inline]
     #[must_use]
     pub fn class(&self, u: f64, v: f64) -> Class {
-        self.key(u, v).1
+        class_of(self.key(u, v))
     }
 }
 

@@ -114,7 +114,32 @@ struct Group {
     first_channel: usize,
     rgb: bool,
     reference: bool,
+    camera: SceneCamera,
     rays: RayMap,
+    /// The ray map has corners without a ray (then no pixel is skipped: such pixels are black,
+    /// not background).
+    has_void: bool,
+}
+
+impl Group {
+    fn new(
+        first_channel: usize,
+        rgb: bool,
+        reference: bool,
+        camera: SceneCamera,
+        w: usize,
+        h: usize,
+    ) -> Self {
+        let rays = RayMap::build(&camera, w, h);
+        Self {
+            first_channel,
+            rgb,
+            reference,
+            camera,
+            has_void: rays.void_count() > 0,
+            rays,
+        }
+    }
 }
 
 enum SurfaceAny {
@@ -151,19 +176,16 @@ impl Renderer {
             Some(cams) => cams
                 .iter()
                 .enumerate()
-                .map(|(ch, c)| Group {
-                    first_channel: ch,
-                    rgb: false,
-                    reference: ch == 1,
-                    rays: RayMap::build(c, w, h),
-                })
+                .map(|(ch, c)| Group::new(ch, false, ch == 1, *c, w, h))
                 .collect(),
-            None => vec![Group {
-                first_channel: 0,
-                rgb: cam.colour.channels() == 3,
-                reference: true,
-                rays: RayMap::build(&cam.camera, w, h),
-            }],
+            None => vec![Group::new(
+                0,
+                cam.colour.channels() == 3,
+                true,
+                cam.camera,
+                w,
+                h,
+            )],
         };
         let vignette = plan.vignetting.as_ref().and_then(|v| {
             groups
@@ -224,6 +246,19 @@ impl Renderer {
             SurfaceAny::Plane(PlaneMap::new(pose))
         };
         let bg = scene.background.radiance;
+        // Pixels the board cannot reach are background: skip their rays (flat boards on lenses
+        // whose every pixel corner has a ray; see raster::board_span).
+        let spans: Vec<Option<[usize; 4]>> = self
+            .groups
+            .iter()
+            .map(|g| {
+                if self.plan.bowed || g.has_void {
+                    None
+                } else {
+                    raster::board_span(&g.camera, board, pose, w, h)
+                }
+            })
+            .collect();
         let shadings: Vec<ShadingAny> = self
             .groups
             .iter()
@@ -255,9 +290,9 @@ impl Renderer {
                     },
                 )
             });
-            for (g, sh) in self.groups.iter().zip(&shadings) {
+            for ((g, sh), span) in self.groups.iter().zip(&shadings).zip(&spans) {
                 let d = if g.reference { depth.take() } else { None };
-                self.raster(g, &surface, sh, (y0, rows), out, d);
+                self.raster(g, &surface, sh, *span, (y0, rows), out, d);
             }
             progress(rows);
         };
@@ -305,22 +340,23 @@ impl Renderer {
         g: &Group,
         surface: &SurfaceAny,
         shading: &ShadingAny,
+        span: Option<[usize; 4]>,
         rows: (usize, usize),
         out: &mut [f32],
         depth: Option<(&mut [f32], DepthSource<'_>)>,
     ) {
         match (surface, shading) {
             (SurfaceAny::Plane(s), ShadingAny::Mono(v)) => {
-                self.raster_with(g, s, v, rows, out, depth)
+                self.raster_with(g, s, v, span, rows, out, depth)
             }
             (SurfaceAny::Plane(s), ShadingAny::Rgb(v)) => {
-                self.raster_with(g, s, v, rows, out, depth)
+                self.raster_with(g, s, v, span, rows, out, depth)
             }
             (SurfaceAny::Bowed(s), ShadingAny::Mono(v)) => {
-                self.raster_with(g, s, v, rows, out, depth)
+                self.raster_with(g, s, v, span, rows, out, depth)
             }
             (SurfaceAny::Bowed(s), ShadingAny::Rgb(v)) => {
-                self.raster_with(g, s, v, rows, out, depth)
+                self.raster_with(g, s, v, span, rows, out, depth)
             }
         }
     }
@@ -330,6 +366,7 @@ impl Renderer {
         g: &Group,
         surface: &S,
         shading: &ViewShading<C>,
+        span: Option<[usize; 4]>,
         (y0, rows): (usize, usize),
         out: &mut [f32],
         depth: Option<(&mut [f32], DepthSource<'_>)>,
@@ -341,6 +378,7 @@ impl Renderer {
             shading,
             stride: self.scene.camera.colour.channels(),
             first_channel: g.first_channel,
+            span,
         };
         if self.plan.per_pixel_shading {
             job.run::<true>(y0, rows, out, depth);

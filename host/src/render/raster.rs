@@ -16,36 +16,29 @@
 
 use obscura_core::Rigid3;
 
-use super::coverage::{Cells, Class, KEY_MISS, KEY_VOID, coverage};
+use super::coverage::{Cells, Class, KEY_MISS, KEY_VOID, class_of, coverage};
 use super::raymap::RayMap;
 use super::shading::{ChannelSet, ViewShading};
 use super::surface::SurfaceMap;
 use crate::scene::Board;
 
-/// A pixel corner's board sample.
+/// A pixel corner's board sample: its pattern point and its cell key.
 #[derive(Clone, Copy, Debug)]
 pub struct CornerSample {
     u: f64,
     v: f64,
     key: u64,
-    class: Class,
 }
 
-const VOID: CornerSample = CornerSample {
-    u: f64::NAN,
-    v: f64::NAN,
-    key: KEY_VOID,
-    class: Class::Void,
-};
+impl CornerSample {
+    #[inline(always)]
+    fn class(&self) -> Class {
+        class_of(self.key)
+    }
+}
 
-const MISS: CornerSample = CornerSample {
-    u: f64::NAN,
-    v: f64::NAN,
-    key: KEY_MISS,
-    class: Class::Background,
-};
-
-/// The board samples of one corner row.
+/// The board samples of one corner row, in two passes: the intersections (no branches, so the
+/// loop pipelines well), then the cell keys.
 #[inline(always)]
 fn sample_row<S: SurfaceMap>(
     rays: &[[f32; 3]],
@@ -55,17 +48,16 @@ fn sample_row<S: SurfaceMap>(
 ) {
     out.clear();
     out.extend(rays.iter().map(|r| {
-        if r[0].is_nan() {
-            return VOID;
-        }
-        match surface.hit([f64::from(r[0]), f64::from(r[1]), f64::from(r[2])]) {
-            None => MISS,
-            Some((u, v)) => {
-                let (key, class) = cells.key(u, v);
-                CornerSample { u, v, key, class }
-            }
-        }
+        let (u, v) = surface.hit_or_nan([f64::from(r[0]), f64::from(r[1]), f64::from(r[2])]);
+        CornerSample { u, v, key: 0 }
     }));
+    for (s, r) in out.iter_mut().zip(rays) {
+        s.key = if s.u.is_nan() || s.v.is_nan() {
+            if r[0].is_nan() { KEY_VOID } else { KEY_MISS }
+        } else {
+            cells.key(s.u, s.v)
+        };
+    }
 }
 
 /// Depth-map inputs: the pose and board (for the camera z of a footprint's centre) and the
@@ -94,6 +86,50 @@ pub struct RasterJob<'a, S, C: ChannelSet> {
     pub stride: usize,
     /// The first output channel this group writes (`C::N` channels from there).
     pub first_channel: usize,
+    /// Pixels outside `[x0, x1) × [y0, y1)` see only background (see [`board_span`]); `None`
+    /// renders every pixel.
+    pub span: Option<[usize; 4]>,
+}
+
+/// Outline points per side projected to bound the board's image.
+const SPAN_POINTS_PER_SIDE: usize = 64;
+/// Pixels added around the projected outline: far more than the outline's bulge between two
+/// of the projected points, so the box is conservative.
+const SPAN_MARGIN_PX: f64 = 2.0;
+
+/// The pixel box `[x0, x1) × [y0, y1)` outside which a flat board cannot be seen by `camera`
+/// from `pose` in a `width × height` image: the image of the board is bounded by the image of
+/// its outline (the projection is a homeomorphism on the lens's valid region), sampled densely
+/// and padded. `None` if an outline point has no projection (the box would not be safe).
+#[must_use]
+pub fn board_span(
+    camera: &crate::scene::SceneCamera,
+    board: &Board,
+    pose: &Rigid3<f64>,
+    width: usize,
+    height: usize,
+) -> Option<[usize; 4]> {
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in board.outline_points(board.outline(), SPAN_POINTS_PER_SIDE) {
+        let px = camera.project_world(pose, &p).ok()?;
+        x0 = x0.min(px.x);
+        x1 = x1.max(px.x);
+        y0 = y0.min(px.y);
+        y1 = y1.max(px.y);
+    }
+    let clamp = |v: f64, hi: usize| v.max(0.0).min(hi as f64) as usize;
+    // Pixel x covers [x − ½, x + ½]: it can touch the box iff x + ½ ≥ x0 and x − ½ ≤ x1.
+    Some([
+        clamp((x0 - SPAN_MARGIN_PX).floor(), width),
+        clamp((x1 + SPAN_MARGIN_PX).ceil() + 1.0, width),
+        clamp((y0 - SPAN_MARGIN_PX).floor(), height),
+        clamp((y1 + SPAN_MARGIN_PX).ceil() + 1.0, height),
+    ])
 }
 
 impl<S: SurfaceMap, C: ChannelSet> RasterJob<'_, S, C> {
@@ -127,37 +163,73 @@ impl<S: SurfaceMap, C: ChannelSet> RasterJob<'_, S, C> {
         mut depth: Option<(&mut [f32], DepthSource<'_>)>,
     ) {
         let width = self.rays.width();
+        let [sx0, sx1, sy0, sy1] = self.span.unwrap_or([0, width, 0, self.rays.height()]);
+        let (sx0, sx1) = (sx0.min(width), sx1.min(width).max(sx0.min(width)));
         let mut top = Vec::with_capacity(width + 1);
         let mut bot = Vec::with_capacity(width + 1);
-        sample_row(self.rays.row(y0), self.surface, self.cells, &mut top);
+        let corner_span = |j: usize| self.rays.row(j).get(sx0..=sx1).unwrap_or(&[]);
+        let mut have_top = false;
         let row_len = width * self.stride;
+        let background = self.shading.background;
         for (r, out_row) in out.chunks_exact_mut(row_len).take(rows).enumerate() {
-            sample_row(
-                self.rays.row(y0 + r + 1),
-                self.surface,
-                self.cells,
-                &mut bot,
-            );
+            let y = y0 + r;
+            let mut drow = depth.as_mut().map(|(dst, src)| {
+                (
+                    dst.get_mut(r * width..(r + 1) * width).unwrap_or(&mut []),
+                    *src,
+                )
+            });
+            // Background outside the span (the whole row outside its rows).
+            let inside_rows = y >= sy0 && y < sy1 && sx1 > sx0;
+            let (lo, hi) = if inside_rows {
+                (sx0, sx1)
+            } else {
+                (width, width)
+            };
+            for (x, px) in out_row.chunks_exact_mut(self.stride).enumerate() {
+                if x < lo || x >= hi {
+                    self.store(px, background);
+                }
+            }
+            if let Some((d, src)) = drow.as_mut() {
+                for (x, z) in d.iter_mut().enumerate() {
+                    if x < lo || x >= hi {
+                        *z = src.background as f32;
+                    }
+                }
+            }
+            if !inside_rows {
+                have_top = false;
+                continue;
+            }
+            if !have_top {
+                sample_row(corner_span(y), self.surface, self.cells, &mut top);
+                have_top = true;
+            }
+            sample_row(corner_span(y + 1), self.surface, self.cells, &mut bot);
             let pairs_top = top.iter().zip(top.iter().skip(1));
             let pairs_bot = bot.iter().zip(bot.iter().skip(1));
             let corners = pairs_top.zip(pairs_bot);
-            match depth.as_mut() {
+            let span_row = out_row
+                .get_mut(lo * self.stride..hi * self.stride)
+                .unwrap_or(&mut []);
+            match drow {
                 None => {
                     if C::N == 1 && self.stride == 1 {
-                        for (px, ((a, b), (c, d))) in out_row.iter_mut().zip(corners) {
+                        for (px, ((a, b), (c, d))) in span_row.iter_mut().zip(corners) {
                             *px = self.pixel::<PER_PIXEL>(a, b, c, d).0.to_f32()[0];
                         }
                     } else {
                         for (px, ((a, b), (c, d))) in
-                            out_row.chunks_exact_mut(self.stride).zip(corners)
+                            span_row.chunks_exact_mut(self.stride).zip(corners)
                         {
                             self.store(px, self.pixel::<PER_PIXEL>(a, b, c, d).0);
                         }
                     }
                 }
-                Some((dst, src)) => {
-                    let drow = dst.get_mut(r * width..(r + 1) * width).unwrap_or(&mut []);
-                    let targets = out_row.chunks_exact_mut(self.stride).zip(drow.iter_mut());
+                Some((d, src)) => {
+                    let dspan = d.get_mut(lo..hi).unwrap_or(&mut []);
+                    let targets = span_row.chunks_exact_mut(self.stride).zip(dspan.iter_mut());
                     for ((px, z), ((a, b), (c, d))) in targets.zip(corners) {
                         let (value, centre) = self.pixel::<PER_PIXEL>(a, b, c, d);
                         self.store(px, value);
@@ -202,13 +274,14 @@ impl<S: SurfaceMap, C: ChannelSet> RasterJob<'_, S, C> {
             )
         };
         if a.key == b.key && a.key == c.key && a.key == d.key {
-            return match a.class {
+            let class = a.class();
+            return match class {
                 Class::Dark | Class::Light => {
                     let (u, v) = centre();
-                    (self.radiance::<PER_PIXEL>(a.class, u, v), Some((u, v)))
+                    (self.radiance::<PER_PIXEL>(class, u, v), Some((u, v)))
                 }
                 Class::Background | Class::Void => {
-                    (self.radiance::<PER_PIXEL>(a.class, 0.0, 0.0), None)
+                    (self.radiance::<PER_PIXEL>(class, 0.0, 0.0), None)
                 }
             };
         }
@@ -222,8 +295,9 @@ impl<S: SurfaceMap, C: ChannelSet> RasterJob<'_, S, C> {
             let mut acc = C::splat(0.0);
             let mut hit = None;
             for s in corners {
-                acc = acc + self.radiance::<PER_PIXEL>(s.class, s.u, s.v) * 0.25;
-                if matches!(s.class, Class::Dark | Class::Light) {
+                let class = s.class();
+                acc = acc + self.radiance::<PER_PIXEL>(class, s.u, s.v) * 0.25;
+                if matches!(class, Class::Dark | Class::Light) {
                     hit = Some((s.u, s.v));
                 }
             }

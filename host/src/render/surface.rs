@@ -20,6 +20,12 @@ pub trait SurfaceMap: Sync {
     /// The pattern point (u, v) hit by the ray `d` (camera frame, any length), or `None` if the
     /// ray misses the surface.
     fn hit(&self, d: [f64; 3]) -> Option<(f64, f64)>;
+
+    /// [`SurfaceMap::hit`] with NaN for a miss (the renderer's inner loop).
+    #[inline(always)]
+    fn hit_or_nan(&self, d: [f64; 3]) -> (f64, f64) {
+        self.hit(d).unwrap_or((f64::NAN, f64::NAN))
+    }
 }
 
 /// The flat board of one view.
