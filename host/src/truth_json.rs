@@ -414,33 +414,33 @@ fn collapse_leaf_arrays(s: &str) -> String {
             i = end;
             continue;
         }
-        if c == '[' {
-            if let Some(end) = leaf_array_end(&bytes, i) {
-                let mut j = i;
-                let mut prev_space = false;
-                while j < end {
-                    let ch = bytes.get(j).copied().unwrap_or(' ');
-                    if ch == '"' {
-                        let e = string_end(&bytes, j);
-                        out.extend(bytes.get(j..e).unwrap_or(&[]));
-                        j = e;
-                        prev_space = false;
-                        continue;
-                    }
-                    if ch == '\n' || ch == ' ' {
-                        if !prev_space && out.ends_with(',') {
-                            out.push(' ');
-                        }
-                        prev_space = true;
-                    } else {
-                        out.push(ch);
-                        prev_space = false;
-                    }
-                    j += 1;
+        if c == '['
+            && let Some(end) = leaf_array_end(&bytes, i)
+        {
+            let mut j = i;
+            let mut prev_space = false;
+            while j < end {
+                let ch = bytes.get(j).copied().unwrap_or(' ');
+                if ch == '"' {
+                    let e = string_end(&bytes, j);
+                    out.extend(bytes.get(j..e).unwrap_or(&[]));
+                    j = e;
+                    prev_space = false;
+                    continue;
                 }
-                i = end;
-                continue;
+                if ch == '\n' || ch == ' ' {
+                    if !prev_space && out.ends_with(',') {
+                        out.push(' ');
+                    }
+                    prev_space = true;
+                } else {
+                    out.push(ch);
+                    prev_space = false;
+                }
+                j += 1;
             }
+            i = end;
+            continue;
         }
         out.push(c);
         i += 1;
@@ -571,7 +571,7 @@ fn check(t: &TruthFile, path: &Path) -> Result<(), TruthError> {
         ));
     }
     let [w, h] = t.board.inner_corners;
-    let n = w.checked_mul(h).unwrap_or(usize::MAX);
+    let n = w.saturating_mul(h);
     if !(w >= 2 && h >= 2) {
         return Err(err(
             "board.inner_corners",

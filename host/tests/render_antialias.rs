@@ -103,7 +103,7 @@ fn coverage_is_additive_and_periodic() {
         // A random convex quad (a jittered parallelogram) about a point of the checker.
         let (x, y) = (-0.012 + 0.11 * rng.unit(), -0.012 + 0.08 * rng.unit());
         let s = 0.0005 + 0.004 * rng.unit();
-        let (a, b) = (rng.unit() * 6.28, 0.3 + rng.unit());
+        let (a, b) = (rng.unit() * std::f64::consts::TAU, 0.3 + rng.unit());
         let u = [s * a.cos(), s * a.sin()];
         let v = [-s * b * (a + 1.2).sin(), s * b * (a + 1.2).cos()];
         let q = [

@@ -5,7 +5,7 @@
 mod render_support;
 
 use obscura::render::Renderer;
-use render_support::{MATTE, scene, small_scene};
+use render_support::{scene, small_scene};
 
 #[test]
 fn same_images_with_one_and_two_threads() {

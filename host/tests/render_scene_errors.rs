@@ -284,7 +284,7 @@ fn a_view_without_the_board_is_named() {
         "board not visible in view 0",
     );
     // Seen from the back (turned half a turn about its vertical axis).
-    let text = base().replace("rvec = [0.0, 0.0, 0.0]", "rvec = [0.0, 3.14159, 0.0]");
+    let text = base().replace("rvec = [0.0, 0.0, 0.0]", "rvec = [0.0, 3.1, 0.0]");
     expect_error(
         &text,
         SceneErrorKind::NotVisible,

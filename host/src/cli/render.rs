@@ -196,6 +196,7 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
             n
         );
         let _ = write!(out, "{}", plan.explain());
+        let _ = out.flush();
     }
     let label = plan.label();
     let Some(dir) = args.out.as_ref().filter(|_| !args.dry_run) else {

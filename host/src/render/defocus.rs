@@ -48,16 +48,24 @@ impl Changes {
     fn new(image: &[f32], width: usize, height: usize, stride: usize) -> Self {
         let px =
             |x: usize, y: usize| image.get((y * width + x) * stride..(y * width + x + 1) * stride);
-        let table = |differs: &dyn Fn(usize, usize) -> bool| {
+        let table = |differs: &(dyn Fn(usize, usize) -> bool + Sync)| {
+            // Row prefix counts in parallel, then the running sum down the columns.
             let mut sat = vec![0u32; (width + 1) * (height + 1)];
-            for y in 0..height {
-                let mut row = 0u32;
-                for x in 0..width {
-                    row += u32::from(differs(x, y));
-                    let above = sat.get(y * (width + 1) + x + 1).copied().unwrap_or(0);
-                    if let Some(s) = sat.get_mut((y + 1) * (width + 1) + x + 1) {
-                        *s = above + row;
+            sat.par_chunks_mut(width + 1)
+                .skip(1)
+                .enumerate()
+                .for_each(|(y, row)| {
+                    let mut acc = 0u32;
+                    for (x, slot) in row.iter_mut().skip(1).enumerate() {
+                        acc += u32::from(differs(x, y));
+                        *slot = acc;
                     }
+                });
+            for y in 1..height {
+                let (above, below) = sat.split_at_mut((y + 1) * (width + 1));
+                let prev = above.get(y * (width + 1)..).unwrap_or(&[]);
+                for (b, a) in below.iter_mut().take(width + 1).zip(prev) {
+                    *b += *a;
                 }
             }
             sat

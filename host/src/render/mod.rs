@@ -148,8 +148,8 @@ enum SurfaceAny {
 }
 
 enum ShadingAny {
-    Mono(ViewShading<f64>),
-    Rgb(ViewShading<Rgb<f64>>),
+    Mono(Box<ViewShading<f64>>),
+    Rgb(Box<ViewShading<Rgb<f64>>>),
 }
 
 /// A scene prepared for rendering: its plan, its ray maps and its vignetting map.
@@ -264,15 +264,15 @@ impl Renderer {
             .iter()
             .map(|g| {
                 if g.rgb {
-                    ShadingAny::Rgb(ViewShading::new(board, &scene.lights, bg, pose, 0))
+                    ShadingAny::Rgb(Box::new(ViewShading::new(board, &scene.lights, bg, pose, 0)))
                 } else {
-                    ShadingAny::Mono(ViewShading::new(
+                    ShadingAny::Mono(Box::new(ViewShading::new(
                         board,
                         &scene.lights,
                         bg,
                         pose,
                         g.first_channel,
-                    ))
+                    )))
                 }
             })
             .collect();

@@ -55,8 +55,29 @@ impl PixelRng {
     /// A standard normal deviate (Box–Muller).
     #[inline]
     pub fn gaussian(&mut self) -> f64 {
+        self.gaussian_pair().0
+    }
+
+    /// Two independent standard normal deviates (both outputs of one Box–Muller transform).
+    #[inline]
+    pub fn gaussian_pair(&mut self) -> (f64, f64) {
         let (u1, u2) = (self.unit(), self.unit());
-        (-2.0 * u1.ln()).sqrt() * (TAU * u2).cos()
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (TAU * u2).sin_cos();
+        (r * c, r * s)
+    }
+
+    /// Shot noise of mean `mean` electrons plus read noise of rms `read` electrons: a Poisson
+    /// deviate (as [`PixelRng::poisson`]) plus `read`·N(0, 1), sharing one Box–Muller transform
+    /// when the Poisson count is drawn as a normal.
+    #[inline]
+    pub fn shot_plus_read(&mut self, mean: f64, read: f64) -> f64 {
+        if mean >= POISSON_EXACT_BELOW {
+            let (a, b) = self.gaussian_pair();
+            return mean + mean.sqrt() * a + read * b;
+        }
+        let shot = self.poisson(mean);
+        if read > 0.0 { shot + read * self.gaussian() } else { shot }
     }
 
     /// A Poisson deviate of mean `mean` ≥ 0 (see the module docs for the method).

@@ -127,10 +127,11 @@ impl<'a> SensorStage<'a> {
                 let lv = f64::from(l) * v;
                 let mut rng = PixelRng::new(self.seed, view as u64, ch as u64, index as u64);
                 let mean = self.exposure * lv * self.full_well;
-                let mut e = if self.shot { rng.poisson(mean) } else { mean };
-                if self.read_noise > 0.0 {
-                    e += self.read_noise * rng.gaussian();
-                }
+                let e = if self.shot {
+                    rng.shot_plus_read(mean, self.read_noise)
+                } else {
+                    mean + self.read_noise * rng.gaussian()
+                };
                 *code = quantise(
                     e / self.full_well * self.gain * self.max_code,
                     self.max_code,

@@ -81,10 +81,10 @@ impl SceneCamera {
     /// As the core's projection: [`Error::BehindCamera`], [`Error::OutsideValidRegion`],
     /// [`Error::NotFinite`].
     pub fn project(&self, p: &Point3<f64>) -> Result<Point2<f64>, Error> {
-        if !(p.z > 0.0) {
-            if let AnyDistortion::KannalaBrandt4(kb) = self.distortion {
-                return self.project_fisheye_ray(&kb, &p.coords);
-            }
+        if !(p.z > 0.0)
+            && let AnyDistortion::KannalaBrandt4(kb) = self.distortion
+        {
+            return self.project_fisheye_ray(&kb, &p.coords);
         }
         with_camera!(self, cam => cam.project(p))
     }
@@ -114,10 +114,10 @@ impl SceneCamera {
         p: &Point3<f64>,
     ) -> Result<Point2<f64>, Error> {
         let pc = camera_from_board.transform_point(p);
-        if !(pc.z > 0.0) {
-            if let AnyDistortion::KannalaBrandt4(kb) = self.distortion {
-                return self.project_fisheye_ray(&kb, &pc.coords);
-            }
+        if !(pc.z > 0.0)
+            && let AnyDistortion::KannalaBrandt4(kb) = self.distortion
+        {
+            return self.project_fisheye_ray(&kb, &pc.coords);
         }
         with_camera!(self, cam => cam.project_world(camera_from_board, p))
     }

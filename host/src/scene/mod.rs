@@ -27,8 +27,9 @@
 //! | `gain` | number | 1 | output code per unit of full well (digital/analog gain after the noise), > 0 |
 //!
 //! `[camera.lens]` (optional, the thin lens; all three keys required): `pixel_pitch` (metres,
-//! > 0; the lens focal length is fx·pitch), `f_number` (> 0), `focus_distance` (metres, longer
-//! than the focal length). Without it the camera is an ideal pinhole (no defocus).
+//! positive; the lens focal length is fx·pitch), `f_number` (positive), `focus_distance`
+//! (metres, longer than the focal length). Without it the camera is an ideal pinhole (no
+//! defocus).
 //!
 //! `[camera.vignetting]` (optional): `cos4` (bool, default false: natural cos⁴θ fall-off of the
 //! ray angle θ), `polynomial` (`[a1, a2, a3]`, default zeros: factor 1 + a1ρ² + a2ρ⁴ + a3ρ⁶,
