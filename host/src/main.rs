@@ -21,6 +21,9 @@ enum Command {
     /// Calibrate a camera from checkerboard images or corners.json: Zhang's method, then
     /// Levenberg–Marquardt over intrinsics, distortion and all poses.
     Calibrate(obscura::cli::calibrate::CalibrateArgs),
+    /// Render a scene (calib-data/scenes/*.toml) to PNG images with exact ground truth
+    /// (truth.json).
+    Render(obscura::cli::render::RenderArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -31,6 +34,9 @@ fn main() -> anyhow::Result<()> {
         }
         Command::Calibrate(args) => {
             obscura::cli::calibrate::run(&args).context("obscura calibrate")?;
+        }
+        Command::Render(args) => {
+            obscura::cli::render::run(&args).context("obscura render")?;
         }
     }
     Ok(())
