@@ -12,6 +12,7 @@
 pub mod calibrate;
 pub mod cli;
 pub mod corners_json;
+pub mod demo;
 pub mod detect;
 pub mod imageio;
 pub mod render;

@@ -15,6 +15,9 @@ struct Cli {
 /// Subcommands. To add one: a module in `host/src/cli/`, a variant here, an arm in `main`.
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The whole job on the bundled default scene (or --scene): render, detect, calibrate, and
+    /// print the recovered camera beside the truth with errors and timings.
+    Demo(obscura::cli::demo::DemoArgs),
     /// Find the W×H inner corners of a checkerboard in each image and refine them to sub-pixel
     /// accuracy; write corners.json.
     Detect(obscura::cli::detect::DetectArgs),
@@ -29,6 +32,9 @@ enum Command {
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
+        Command::Demo(args) => {
+            obscura::cli::demo::run(&args).context("obscura demo")?;
+        }
         Command::Detect(args) => {
             obscura::cli::detect::run(&args).context("obscura detect")?;
         }

@@ -2,5 +2,6 @@
 //! (with the `Args` structs here) and dispatches; each `run` returns a typed error.
 
 pub mod calibrate;
+pub mod demo;
 pub mod detect;
 pub mod render;

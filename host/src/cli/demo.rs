@@ -1,0 +1,262 @@
+//! `obscura demo [--scene SCENE] [--model M] [--view-step N] [--out DIR]`: render the bundled
+//! default scene (or another), detect the board, calibrate, and print the recovered camera
+//! beside the truth with errors and timings (see [`crate::demo`]).
+//!
+//! Progress goes to standard error (a bar on a terminal, one line per stage otherwise); the
+//! result goes to standard output. `--out DIR` also writes `truth.json`, `corners.json` and
+//! `camera.json` there.
+
+use std::fmt::Write as _;
+use std::io::{IsTerminal as _, Write as _};
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::calibrate::camera_json::{self, CameraFile};
+use crate::calibrate::lens::cli_name;
+use crate::calibrate::lens::parse_model;
+use crate::corners_json::{self, CornersFile};
+use crate::demo::compare::GRID_STEP_PX;
+use crate::demo::{self, DEFAULT_SCENE_PATH, DemoError, DemoOptions, DemoProgress, DemoResult};
+use crate::detect::BoardSize;
+use crate::scene::{SceneError, load_scene};
+use crate::truth_json;
+
+/// Arguments of `obscura demo`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct DemoArgs {
+    /// The scene (TOML). Default: the bundled calib-data/scenes/default.toml, built into the
+    /// binary.
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+    /// Lens model to calibrate (opencv4, opencv5, opencv8, opencv12, kb4). Default: the
+    /// scene's own.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<String>,
+    /// Use every N-th view of the scene only.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub view_step: usize,
+    /// Also write truth.json, corners.json and camera.json into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// No progress on standard error.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Why `demo` failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DemoCommandError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A stage failed.
+    #[error(transparent)]
+    Demo(#[from] DemoError),
+    /// An option is invalid.
+    #[error("{0}")]
+    Arguments(String),
+    /// An output could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file, or `-` for standard output.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Runs `obscura demo`; returns what it measured.
+///
+/// # Errors
+/// [`DemoCommandError`].
+pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
+    let scene = match &args.scene {
+        Some(path) => load_scene(path)?,
+        None => demo::default_scene()?,
+    };
+    let mut options = DemoOptions::for_scene(&scene);
+    options.view_step = args.view_step;
+    if let Some(m) = &args.model {
+        options.calibration.model =
+            parse_model(m).map_err(|e| DemoCommandError::Arguments(e.to_string()))?;
+    }
+    let n_views = scene.views.len().div_ceil(args.view_step.max(1));
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let b =
+            ProgressBar::with_draw_target(Some(2 * n_views as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) =
+            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {msg}")
+        {
+            b.set_style(style);
+        }
+        b
+    };
+    if !args.quiet {
+        eprintln!(
+            "demo: {} — {} of {} views, {}×{}",
+            args.scene.as_ref().map_or_else(
+                || format!("{DEFAULT_SCENE_PATH} (built in)"),
+                |p| p.display().to_string()
+            ),
+            n_views,
+            scene.views.len(),
+            scene.camera.width,
+            scene.camera.height
+        );
+    }
+    let lines = !args.quiet && bar.is_hidden();
+    let report = |p: DemoProgress| match p {
+        DemoProgress::Rendered { done, total } => {
+            bar.set_message(format!("rendered {done}/{total}"));
+            bar.inc(1);
+            if lines && (done == total || done.is_multiple_of(5)) {
+                eprintln!("demo: rendered {done}/{total} views");
+            }
+        }
+        DemoProgress::Detected { done, total } => {
+            bar.set_message(format!("detected {done}/{total}"));
+            bar.inc(1);
+            if lines && (done == total || done.is_multiple_of(5)) {
+                eprintln!("demo: searched {done}/{total} images");
+            }
+        }
+        DemoProgress::Calibrating => {
+            bar.set_message("calibrating");
+            if lines {
+                eprintln!("demo: calibrating");
+            }
+        }
+    };
+    let result = demo::run(&scene, &options, &report)?;
+    bar.finish_and_clear();
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &result)?;
+    }
+    std::io::stdout()
+        .lock()
+        .write_all(to_text(&result).as_bytes())
+        .map_err(|source| DemoCommandError::Write {
+            path: PathBuf::from("-"),
+            source,
+        })?;
+    Ok(result)
+}
+
+fn write_outputs(dir: &Path, r: &DemoResult) -> Result<(), DemoCommandError> {
+    let err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| DemoCommandError::Write { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(err(dir))?;
+    let board = BoardSize::new(
+        r.truth.board.inner_corners[0],
+        r.truth.board.inner_corners[1],
+    )
+    .map_err(|e| DemoCommandError::Arguments(e.to_string()))?;
+    let corners = CornersFile {
+        board,
+        images: r.detections.clone(),
+    };
+    let files = [
+        ("truth.json", truth_json::to_json(&r.truth)),
+        ("corners.json", corners_json::to_json(&corners)),
+        (
+            "camera.json",
+            camera_json::to_json(&CameraFile::from_calibration(&r.calibration)),
+        ),
+    ];
+    for (name, text) in files {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(err(&path))?;
+    }
+    Ok(())
+}
+
+/// The demo's report: stages with timings, then each parameter beside the truth.
+#[must_use]
+pub fn to_text(r: &DemoResult) -> String {
+    let mut s = String::new();
+    let c = &r.calibration;
+    let t = &r.timings;
+    let found = r.detections.iter().filter(|e| e.outcome.is_ok()).count();
+    let mpix = (r.image_size[0] * r.image_size[1] * r.views.len()) as f64 * 1e-6;
+    let _ = writeln!(s, "obscura demo: {} ({})", r.scene, r.plan);
+    let _ = writeln!(
+        s,
+        "  render     {} views {}×{} in {:.2} s ({:.1} Mpixel/s, ray maps included)",
+        r.views.len(),
+        r.image_size[0],
+        r.image_size[1],
+        t.render.as_secs_f64(),
+        mpix / t.render.as_secs_f64().max(1e-9)
+    );
+    let _ = writeln!(
+        s,
+        "  detect     {found}/{} boards found, {:.2} ms per image on one thread; corners vs truth: RMS {:.4} px, max {:.4} px ({} corners)",
+        r.detections.len(),
+        t.detect_per_image.as_secs_f64() * 1e3,
+        r.detection.rms_px,
+        r.detection.max_px,
+        r.detection.corners
+    );
+    let _ = writeln!(
+        s,
+        "  calibrate  {} from {} corners in {:.2} ms: RMS {:.4} px, {} outliers, {} LM iterations",
+        cli_name(c.model),
+        c.n_corners,
+        t.calibrate.as_secs_f64() * 1e3,
+        c.rms_px,
+        c.outliers.len(),
+        c.solver.total_iterations
+    );
+    let _ = writeln!(
+        s,
+        "\n  {:<6} {:>15} {:>15} {:>12} {:>10} {:>8}",
+        "param", "truth", "recovered", "error", "σ", "error/σ"
+    );
+    for p in &r.parameters {
+        let (sd, z) = match p.error_in_sigma() {
+            Some(z) => (format!("{:.2e}", p.stddev), format!("{z:+.2}")),
+            None => ("fixed".to_string(), String::new()),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<6} {:>15.8} {:>15.8} {:>+12.3e} {:>10} {:>8}",
+            p.name,
+            p.truth,
+            p.recovered,
+            p.error(),
+            sd,
+            z
+        );
+    }
+    let worst = r
+        .parameters
+        .iter()
+        .filter_map(|p| p.error_in_sigma().map(f64::abs))
+        .fold(0.0, f64::max);
+    let d = &r.projection;
+    let _ = writeln!(
+        s,
+        "\n  recovered vs true camera over the whole image ({} pixels, every {GRID_STEP_PX} px): RMS {:.4} px, max {:.4} px at ({:.0}, {:.0})",
+        d.samples, d.rms_px, d.max_px, d.worst_pixel[0], d.worst_pixel[1]
+    );
+    let _ = writeln!(
+        s,
+        "  largest parameter error: {worst:.2} σ ({})",
+        if worst <= 3.0 {
+            "every parameter within the solver's 3σ"
+        } else {
+            "beyond 3σ: the uncertainty is underestimated or the detection is biased"
+        }
+    );
+    for w in &c.warnings {
+        let _ = writeln!(s, "  warning: {w}");
+    }
+    s
+}
