@@ -11,6 +11,14 @@ step() { printf '\n==> [%4ds] %s\n' "$((SECONDS - start))" "$*"; }
 # --- system packages --------------------------------------------------------------------------
 APT_PACKAGES=(
   qemu-system-arm      # runs the firmware on emulated Cortex-M4F (mps2-an386) and M3 (mps2-an385)
+  python3-opencv       # cv2: the independent detector/calibrator of the render and calibrate tests
+  python3-numpy
+  libopencv-dev        # the `opencv` feature of `obscura` (xcheck): headers and libraries,
+  clang                #   and the clang the opencv crate's binding generator runs
+  libclang-dev
+  pkg-config
+  mrcal                # mrcal-calibrate-cameras and friends (xcheck --mrcal)
+  python3-mrcal
 )
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
