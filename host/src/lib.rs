@@ -9,10 +9,13 @@
 //!   [`detect`] for the ordering rules.
 //! * Errors: `thiserror` enums per module; nothing in the library panics on bad input.
 
+pub mod atomic_write;
 pub mod calibrate;
 pub mod cli;
 pub mod corners_json;
+pub mod corners_vnl;
 pub mod detect;
+pub mod exit_code;
 pub mod imageio;
 pub mod render;
 pub mod scene;

@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 
 /// Render, detect and calibrate: the Obscura command-line tool.
 #[derive(Debug, Parser)]
-#[command(name = "obscura", version, about)]
+#[command(name = "obscura", version, about, after_help = obscura::exit_code::HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -26,11 +26,33 @@ enum Command {
     Render(obscura::cli::render::RenderArgs),
 }
 
-fn main() -> anyhow::Result<()> {
+/// Parses the arguments, runs the subcommand, and exits with the code of
+/// [`obscura::exit_code`] (the error, with its causes, on standard error).
+fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => obscura::exit_code::Code::Success.exit_code(),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            obscura::exit_code::classify(&e).exit_code()
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Detect(args) => {
-            obscura::cli::detect::run(&args).context("obscura detect")?;
+            let summary = obscura::cli::detect::run(&args).context("obscura detect")?;
+            if summary.found == 0 {
+                return Err(obscura::exit_code::CodedError {
+                    code: obscura::exit_code::Code::NoBoard,
+                    message: format!(
+                        "obscura detect: board {} found in none of the {} images",
+                        args.board, summary.images
+                    ),
+                }
+                .into());
+            }
         }
         Command::Calibrate(args) => {
             obscura::cli::calibrate::run(&args).context("obscura calibrate")?;

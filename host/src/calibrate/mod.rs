@@ -22,6 +22,7 @@
 //! * [`coverage`] — how much of the image the corners cover;
 //! * [`solve`] — the pipeline; [`result`] — what it returns;
 //! * [`output`], [`camera_json`], [`opencv_yaml`], [`mrcal_model`] — the output formats;
+//!   [`io`] — readers of the OpenCV YAML and mrcal `.cameramodel` files;
 //! * [`synthetic`] — seeded synthetic scenes for tests and benchmarks.
 //!
 //! Conventions: pixels as in the rest of the crate ((0, 0) is the centre of the top-left
@@ -33,6 +34,7 @@ pub mod covariance;
 pub mod coverage;
 pub mod degeneracy;
 pub mod error;
+pub mod io;
 pub mod lens;
 pub mod lm;
 pub mod mrcal_model;

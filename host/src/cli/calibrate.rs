@@ -15,6 +15,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::calibrate::camera_json::{self, CameraFile};
 use crate::calibrate::lens::parse_model;
 use crate::calibrate::lm::LmOptions;
@@ -93,6 +94,10 @@ pub struct CalibrateArgs {
     /// Print nothing on standard error but errors.
     #[arg(long)]
     pub quiet: bool,
+    /// Overwrite existing output files (by default an existing output is an error, exit 6,
+    /// and nothing is written).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Why `calibrate` failed.
@@ -125,13 +130,30 @@ pub enum CalibrateCommandError {
         /// The thread pool's message.
         message: String,
     },
+    /// An output file exists (without `--force`) or could not be written atomically.
+    #[error(transparent)]
+    Output(#[from] WriteError),
 }
 
-fn write_file(path: &Path, text: &str) -> Result<(), CalibrateCommandError> {
-    std::fs::write(path, text).map_err(|source| CalibrateCommandError::Write {
-        path: path.to_path_buf(),
-        source,
-    })
+fn write_file(path: &Path, text: &str, force: bool) -> Result<(), CalibrateCommandError> {
+    Ok(write_atomic(
+        path,
+        text.as_bytes(),
+        Overwrite::from_force(force),
+    )?)
+}
+
+/// The output files the arguments ask for.
+fn output_paths(args: &CalibrateArgs) -> Vec<&Path> {
+    [
+        &args.out,
+        &args.opencv_yaml,
+        &args.mrcal,
+        &args.save_corners,
+    ]
+    .into_iter()
+    .filter_map(|p| p.as_deref())
+    .collect()
 }
 
 fn detect_images(
@@ -213,6 +235,10 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         }
         .into());
     }
+    // Refuse existing outputs before any work, so a long detection is not lost at the end.
+    for p in output_paths(args) {
+        check_writable(p, Overwrite::from_force(args.force))?;
+    }
     let file = match (&args.corners, args.board) {
         (Some(path), board) => {
             let f = read_corners(path)?;
@@ -230,7 +256,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         (None, Some(board)) => {
             let f = detect_images(args, board)?;
             if let Some(p) = &args.save_corners {
-                write_file(p, &to_json(&f))?;
+                write_file(p, &to_json(&f), args.force)?;
             }
             f
         }
@@ -269,13 +295,13 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
     })?;
     let camera = CameraFile::from_calibration(&cal);
     if let Some(p) = &args.out {
-        write_file(p, &camera_json::to_json(&camera))?;
+        write_file(p, &camera_json::to_json(&camera), args.force)?;
     }
     if let Some(p) = &args.opencv_yaml {
-        write_file(p, &opencv_yaml::to_yaml(&camera))?;
+        write_file(p, &opencv_yaml::to_yaml(&camera), args.force)?;
     }
     if let Some(p) = &args.mrcal {
-        write_file(p, &mrcal_model::to_cameramodel(&camera)?)?;
+        write_file(p, &mrcal_model::to_cameramodel(&camera)?, args.force)?;
     }
     let text = if args.json {
         output::to_json(&cal)

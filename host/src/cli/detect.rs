@@ -13,6 +13,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::corners_json::{CornersFile, ImageEntry, to_json};
 use crate::detect::{BoardSize, Detector, DetectorSettings, NotFound};
 use crate::imageio::{ImageIoError, load_grey};
@@ -35,6 +36,9 @@ pub struct DetectArgs {
     /// Do not print a line per image.
     #[arg(long)]
     pub quiet: bool,
+    /// Overwrite an existing --out file (by default it is an error, exit 6).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// What a run did.
@@ -68,6 +72,9 @@ pub enum DetectCommandError {
         /// The thread pool's message.
         message: String,
     },
+    /// The output file exists (without `--force`) or could not be written atomically.
+    #[error(transparent)]
+    Output(#[from] WriteError),
 }
 
 /// Detects `board` in one image file.
@@ -104,6 +111,9 @@ pub fn detect_file(
 /// # Errors
 /// [`DetectCommandError`] if the output cannot be written or the threads cannot start.
 pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
+    if let Some(p) = &args.out {
+        check_writable(p, Overwrite::from_force(args.force))?;
+    }
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
@@ -140,10 +150,7 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
     };
     let text = to_json(&file);
     match &args.out {
-        Some(path) => std::fs::write(path, text).map_err(|source| DetectCommandError::Write {
-            path: path.clone(),
-            source,
-        })?,
+        Some(path) => write_atomic(path, text.as_bytes(), Overwrite::from_force(args.force))?,
         None => std::io::stdout()
             .lock()
             .write_all(text.as_bytes())

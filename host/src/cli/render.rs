@@ -15,6 +15,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::imageio::ImageIoError;
 use crate::render::{RenderError, RenderedView, Renderer};
 use crate::scene::{SceneError, load_scene};
@@ -44,6 +45,10 @@ pub struct RenderArgs {
     /// No progress bar and no per-view lines.
     #[arg(long)]
     pub quiet: bool,
+    /// Overwrite existing view PNGs and truth.json in the output directory (by default any
+    /// existing output is an error, exit 6, before anything is rendered).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Why `render` failed.
@@ -84,6 +89,9 @@ pub enum RenderCommandError {
         /// The pool's message.
         message: String,
     },
+    /// An output file exists (without `--force`) or could not be written atomically.
+    #[error(transparent)]
+    Output(#[from] WriteError),
 }
 
 /// What a run did.
@@ -205,8 +213,16 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
             plan: label,
         });
     };
-    std::fs::create_dir_all(dir).map_err(write_err(dir))?;
     let names: Vec<String> = (0..n).map(image_name).collect();
+    let overwrite = Overwrite::from_force(args.force);
+    // Refuse existing outputs before rendering anything.
+    check_writable(&dir.join("truth.json"), overwrite)?;
+    for &k in &selected {
+        if let Some(name) = names.get(k) {
+            check_writable(&dir.join(name), overwrite)?;
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(write_err(dir))?;
     let mut truth = build(&scene, plan, &names)?;
     let voids = renderer.void_corners();
 
@@ -242,10 +258,14 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
     // Encode and write PNGs on a second thread while the next view renders.
     let (tx, rx) = mpsc::channel::<(PathBuf, RenderedView)>();
     let write_result = std::thread::scope(|s| {
-        let writer = s.spawn(move || -> Result<(), ImageIoError> {
+        let writer = s.spawn(move || -> Result<(), RenderCommandError> {
             let mut first_err = None;
             for (path, view) in rx {
-                if let Err(e) = view.save_png(&path) {
+                let written = match view.encode_png() {
+                    Ok(png) => write_atomic(&path, &png, overwrite).map_err(Into::into),
+                    Err(e) => Err(RenderCommandError::from(e)),
+                };
+                if let Err(e) = written {
                     first_err.get_or_insert(e);
                 }
             }
@@ -284,12 +304,12 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
         }
         drop(tx);
         let written = writer.join().unwrap_or_else(|_| {
-            Err(ImageIoError::Encode {
+            Err(RenderCommandError::Image(ImageIoError::Encode {
                 path: dir.clone(),
                 message: "the PNG writer thread stopped".to_owned(),
-            })
+            }))
         });
-        render_result.and(written.map_err(RenderCommandError::from))
+        render_result.and(written)
     });
     bar.finish_and_clear();
     write_result?;
@@ -299,7 +319,7 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
         .filter_map(|&k| truth.views.get(k).cloned())
         .collect();
     let truth_path = dir.join("truth.json");
-    std::fs::write(&truth_path, to_json(&truth)).map_err(write_err(&truth_path))?;
+    write_atomic(&truth_path, to_json(&truth).as_bytes(), overwrite)?;
     say(format!(
         "render: {} views of {} ({label}) in {:.1} s; images and truth.json in {}",
         selected.len(),

@@ -14,6 +14,14 @@ const LUMA_G: f32 = 0.587;
 /// BT.601 luma weight of blue.
 const LUMA_B: f32 = 0.114;
 
+/// Most bytes the decoder may allocate for one image: [`MAX_PIXELS`] of 4 channels of 16 bits
+/// (8 bytes per pixel) would be 2 GiB; the decoder refuses more than this.
+const MAX_DECODE_BYTES: u64 = MAX_PIXELS * 8;
+
+/// Largest image file read (bytes): 1 GiB. No PNG or JPEG of [`MAX_PIXELS`] needs more; a
+/// bigger file is refused before it is read into memory.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
 /// A decoded image and what the file held.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedImage {
@@ -39,10 +47,20 @@ pub struct LoadedImage {
 /// # Ok::<(), obscura::imageio::ImageIoError>(())
 /// ```
 pub fn load_grey(path: &Path) -> Result<LoadedImage, ImageIoError> {
-    let bytes = std::fs::read(path).map_err(|source| ImageIoError::Io {
+    let io = |source| ImageIoError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    let len = std::fs::metadata(path).map_err(io)?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(ImageIoError::Decode {
+            path: path.to_path_buf(),
+            message: format!(
+                "file of {len} bytes is larger than the limit of {MAX_FILE_BYTES} bytes"
+            ),
+        });
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
     decode_named(&bytes, path)
 }
 
@@ -72,14 +90,19 @@ fn decode_named(bytes: &[u8], path: &Path) -> Result<LoadedImage, ImageIoError> 
     if bytes.is_empty() {
         return Err(decode_err("empty file".to_owned()));
     }
-    let reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| decode_err(e.to_string()))?;
-    if reader.format().is_none() {
+    let reader = || {
+        image::ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| decode_err(e.to_string()))
+    };
+    if reader()?.format().is_none() {
         return Err(decode_err("unknown image format".to_owned()));
     }
-    let dynamic = reader.decode().map_err(|e| decode_err(e.to_string()))?;
-    let (w, h) = (dynamic.width(), dynamic.height());
+    // The size in the header, checked before the decoder allocates anything: an absurd header
+    // (a 100 000 × 100 000 PNG of a few bytes) is refused here.
+    let (w, h) = reader()?
+        .into_dimensions()
+        .map_err(|e| decode_err(e.to_string()))?;
     if u64::from(w) * u64::from(h) > MAX_PIXELS {
         return Err(ImageIoError::TooLarge {
             path: PathBuf::from(path),
@@ -88,6 +111,11 @@ fn decode_named(bytes: &[u8], path: &Path) -> Result<LoadedImage, ImageIoError> 
             limit: MAX_PIXELS,
         });
     }
+    let mut limited = reader()?;
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(MAX_DECODE_BYTES);
+    limited.limits(limits);
+    let dynamic = limited.decode().map_err(|e| decode_err(e.to_string()))?;
     Ok(grey_from_dynamic(&dynamic))
 }
 

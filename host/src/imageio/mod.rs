@@ -17,7 +17,7 @@ mod load;
 mod save;
 
 pub use image_f32::{ImageF32, ImageShapeError};
-pub use load::{LoadedImage, decode_grey, load_grey};
+pub use load::{LoadedImage, MAX_FILE_BYTES, decode_grey, load_grey};
 pub use save::{PngDepth, encode_png, save_png};
 
 use std::path::PathBuf;

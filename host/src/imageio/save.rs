@@ -45,10 +45,16 @@ pub fn encode_png(img: &ImageF32, depth: PngDepth) -> Result<Vec<u8>, ImageIoErr
 /// ```
 pub fn save_png(path: &Path, img: &ImageF32, depth: PngDepth) -> Result<(), ImageIoError> {
     let bytes = encode_named(img, depth, path)?;
-    std::fs::write(path, bytes).map_err(|source| ImageIoError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    // Atomic (temporary file + rename), replacing an existing file as this function always has;
+    // the commands check `--force` before they get here.
+    crate::atomic_write::write_atomic(path, &bytes, crate::atomic_write::Overwrite::Replace)
+        .map_err(|e| ImageIoError::Io {
+            path: path.to_path_buf(),
+            source: match e {
+                crate::atomic_write::WriteError::Io { source, .. } => source,
+                other => std::io::Error::other(other.to_string()),
+            },
+        })
 }
 
 /// `round(scale · clamp(v, 0, 1))`, NaN → 0.

@@ -114,9 +114,15 @@ impl RenderedView {
             },
             other => other,
         })?;
-        std::fs::write(path, bytes).map_err(|source| ImageIoError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        // Atomic (temporary file + rename), replacing an existing file as this function always has;
+        // the commands check `--force` before they get here.
+        crate::atomic_write::write_atomic(path, &bytes, crate::atomic_write::Overwrite::Replace)
+            .map_err(|e| ImageIoError::Io {
+                path: path.to_path_buf(),
+                source: match e {
+                    crate::atomic_write::WriteError::Io { source, .. } => source,
+                    other => std::io::Error::other(other.to_string()),
+                },
+            })
     }
 }

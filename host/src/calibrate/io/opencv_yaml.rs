@@ -1,0 +1,354 @@
+//! Reader of OpenCV `FileStorage` YAML camera files: what [`super::super::opencv_yaml`]
+//! writes, and the common subset OpenCV's own calibration tools write.
+//!
+//! ```text
+//! %YAML:1.0                       required first line (%YAML 1.0 or %YAML:1.0)
+//! ---
+//! image_width: 640                required integers ≥ 1
+//! image_height: 480
+//! distortion_model: opencv        optional: opencv | fisheye
+//! obscura_model: opencv5          optional: the lens model by name
+//! camera_matrix: !!opencv-matrix  required 3×3 [fx s cx; 0 fy cy; 0 0 1]
+//!    rows: 3
+//!    cols: 3
+//!    dt: d                        d (double) or f (float)
+//!    data: [ … ]                  rows·cols numbers; may span lines
+//! distortion_coefficients: !!opencv-matrix   required 1×N or N×1
+//! avg_reprojection_error: 0.16    optional, ≥ 0
+//! ```
+//! The model is `obscura_model` if given (its coefficient count must match), otherwise
+//! `kb4` for `distortion_model: fisheye`, otherwise the OpenCV model with that many
+//! coefficients (4, 5, 8 or 12). Other top-level keys (OpenCV writes `calibration_time`,
+//! `flags`, …) are ignored; a key given twice, a malformed matrix, a non-finite number is an
+//! error naming the file, the line, the key and the problem.
+//!
+//! ```
+//! use obscura::calibrate::camera_json::CameraFile;
+//! use obscura::calibrate::io::opencv_yaml::parse_opencv_yaml;
+//! use obscura::calibrate::opencv_yaml::to_yaml;
+//! use obscura_core::camera::distortion::LensModel;
+//! let cam = CameraFile {
+//!     model: LensModel::OpenCv5,
+//!     image_size: [640, 480],
+//!     pinhole: [537.8, 537.2, 327.2, 249.1, 0.0],
+//!     distortion: vec![-0.296, 0.143, -5.9e-4, 4.5e-4, -0.0597],
+//!     stddev: None,
+//!     rms_px: Some(0.1586),
+//! };
+//! let back = parse_opencv_yaml(&to_yaml(&cam), "cam.yaml".as_ref()).unwrap();
+//! assert_eq!(back, cam);
+//! let bad = to_yaml(&cam).replace("rows: 3", "rows: 2");
+//! let e = parse_opencv_yaml(&bad, "cam.yaml".as_ref()).unwrap_err();
+//! assert!(e.to_string().starts_with("cam.yaml:11: camera_matrix: data: 9 numbers for a 2x3"), "{e}");
+//! ```
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use obscura_core::camera::distortion::LensModel;
+
+use super::{CameraReadError, read_text, validated};
+use crate::calibrate::camera_json::CameraFile;
+
+/// Largest matrix side accepted (a camera matrix is 3×3, the longest coefficient vector 14).
+const MAX_MATRIX_SIDE: usize = 16;
+
+type R<T> = Result<T, CameraReadError>;
+
+/// A top-level entry: a scalar or a matrix, with the line it starts on.
+enum Entry {
+    Scalar(String),
+    Matrix {
+        rows: usize,
+        cols: usize,
+        data: Vec<f64>,
+    },
+}
+
+/// Reads an OpenCV YAML camera file (module docs).
+///
+/// # Errors
+/// [`CameraReadError`] naming the file, the line or key, and the problem.
+pub fn read_opencv_yaml(path: &Path) -> R<CameraFile> {
+    parse_opencv_yaml(&read_text(path)?, path)
+}
+
+/// Parses OpenCV YAML text; `file` names it in errors.
+///
+/// # Errors
+/// [`CameraReadError`] naming the file, the line or key, and the problem.
+pub fn parse_opencv_yaml(text: &str, file: &Path) -> R<CameraFile> {
+    let entries = entries(text, file)?;
+    let err = |key: &str, problem: String| -> CameraReadError {
+        let line = entries.get(key).map(|(l, _)| *l);
+        CameraReadError::new(file, line, key, problem)
+    };
+    let scalar = |key: &str| -> R<Option<&str>> {
+        match entries.get(key) {
+            None => Ok(None),
+            Some((_, Entry::Scalar(s))) => Ok(Some(s.as_str())),
+            Some((_, Entry::Matrix { .. })) => {
+                Err(err(key, "expected a scalar, found a matrix".into()))
+            }
+        }
+    };
+    let size = |key: &str| -> R<usize> {
+        let s = scalar(key)?.ok_or_else(|| err(key, "missing".into()))?;
+        s.parse::<usize>()
+            .map_err(|_| err(key, format!("expected a positive integer, found {s:?}")))
+    };
+    let image_size = [size("image_width")?, size("image_height")?];
+    let matrix = |key: &str| -> R<(usize, usize, &[f64])> {
+        match entries.get(key) {
+            None => Err(err(key, "missing".into())),
+            Some((_, Entry::Matrix { rows, cols, data })) => Ok((*rows, *cols, data.as_slice())),
+            Some((_, Entry::Scalar(_))) => Err(err(
+                key,
+                "expected an !!opencv-matrix, found a scalar".into(),
+            )),
+        }
+    };
+    let (r, c, k) = matrix("camera_matrix")?;
+    if (r, c) != (3, 3) {
+        return Err(err("camera_matrix", format!("expected 3x3, found {r}x{c}")));
+    }
+    let (Some(&[fx, skew, cx]), Some(&[k10, fy, cy]), Some(&[k20, k21, k22])) = (
+        k.get(0..3).map(<[f64]>::as_ref),
+        k.get(3..6).map(<[f64]>::as_ref),
+        k.get(6..9).map(<[f64]>::as_ref),
+    ) else {
+        return Err(err("camera_matrix", "expected 9 numbers".into()));
+    };
+    #[allow(clippy::float_cmp)]
+    let triangular = k10 == 0.0 && k20 == 0.0 && k21 == 0.0 && k22 == 1.0;
+    if !triangular {
+        return Err(err(
+            "camera_matrix",
+            format!(
+                "expected [fx s cx; 0 fy cy; 0 0 1], found second row starting {k10} and third \
+                 row [{k20} {k21} {k22}]"
+            ),
+        ));
+    }
+    let (r, c, d) = matrix("distortion_coefficients")?;
+    if r != 1 && c != 1 {
+        return Err(err(
+            "distortion_coefficients",
+            format!("expected 1xN or Nx1, found {r}x{c}"),
+        ));
+    }
+    let distortion = d.to_vec();
+    let fisheye = match scalar("distortion_model")? {
+        None | Some("opencv") => false,
+        Some("fisheye") => true,
+        Some(other) => {
+            return Err(err(
+                "distortion_model",
+                format!("expected opencv or fisheye, found {other:?}"),
+            ));
+        }
+    };
+    let model = match scalar("obscura_model")? {
+        Some(name) => crate::calibrate::lens::parse_model(name)
+            .map_err(|e| err("obscura_model", e.to_string()))?,
+        None if fisheye => LensModel::KannalaBrandt4,
+        None => [
+            LensModel::OpenCv4,
+            LensModel::OpenCv5,
+            LensModel::OpenCv8,
+            LensModel::OpenCv12,
+        ]
+        .into_iter()
+        .find(|m| m.n_distortion() == distortion.len())
+        .ok_or_else(|| {
+            err(
+                "distortion_coefficients",
+                format!(
+                    "{} coefficients: obscura reads OpenCV models of 4, 5, 8 or 12",
+                    distortion.len()
+                ),
+            )
+        })?,
+    };
+    if fisheye != (model == LensModel::KannalaBrandt4) {
+        return Err(err(
+            "distortion_model",
+            format!("does not match the lens model {}", model.name()),
+        ));
+    }
+    let rms_px = match scalar("avg_reprojection_error")? {
+        None => None,
+        Some(s) => Some(
+            number(s)
+                .ok_or_else(|| err("avg_reprojection_error", format!("{s:?} is not a number")))?,
+        ),
+    };
+    validated(
+        file,
+        model,
+        image_size,
+        [fx, fy, cx, cy, skew],
+        distortion,
+        rms_px,
+    )
+    .map_err(|mut e| {
+        e.line = entries.get(e.field.as_str()).map(|(l, _)| *l).or(e.line);
+        e
+    })
+}
+
+/// A YAML number as OpenCV writes them (`1.`, `-5.9e-04`, `.nan`, `.inf`).
+fn number(s: &str) -> Option<f64> {
+    match s {
+        ".nan" | ".NaN" | ".NAN" => Some(f64::NAN),
+        ".inf" | ".Inf" | "+.inf" => Some(f64::INFINITY),
+        "-.inf" | "-.Inf" => Some(f64::NEG_INFINITY),
+        _ => s.parse::<f64>().ok(),
+    }
+}
+
+/// The top-level entries by key, with their first line (1-based).
+fn entries(text: &str, file: &Path) -> R<HashMap<String, (usize, Entry)>> {
+    let at = |line: usize, key: &str, problem: String| {
+        CameraReadError::new(file, Some(line), key, problem)
+    };
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l)).peekable();
+    let first = lines
+        .by_ref()
+        .find(|(_, l)| !l.trim().is_empty())
+        .ok_or_else(|| CameraReadError::new(file, None, "", "empty file"))?;
+    let head = first.1.trim_end();
+    if !(head == "%YAML:1.0" || head == "%YAML 1.0" || head == "%YAML:1.2" || head == "%YAML 1.2") {
+        return Err(at(
+            first.0,
+            "",
+            format!("expected %YAML:1.0 on the first line, found {head:?}"),
+        ));
+    }
+    let mut out: HashMap<String, (usize, Entry)> = HashMap::new();
+    while let Some((n, raw)) = lines.next() {
+        let line = raw.trim_end();
+        let t = line.trim_start();
+        if t.is_empty() || t.starts_with('#') || t == "---" || t == "..." {
+            continue;
+        }
+        if line.starts_with(char::is_whitespace) {
+            return Err(at(n, "", format!("unexpected indented line {t:?}")));
+        }
+        let Some((key, value)) = line.split_once(':') else {
+            return Err(at(n, "", format!("expected `key: value`, found {t:?}")));
+        };
+        let key = key.trim();
+        let value = value.trim();
+        if key.is_empty() {
+            return Err(at(n, "", "empty key".into()));
+        }
+        let entry = if value == "!!opencv-matrix" || value == "!<tag:yaml.org,2002:opencv-matrix>" {
+            matrix_body(&mut lines, n, key, file)?
+        } else {
+            Entry::Scalar(value.trim_matches('"').to_owned())
+        };
+        if let Some((first, _)) = out.get(key) {
+            return Err(at(n, key, format!("given twice (first on line {first})")));
+        }
+        out.insert(key.to_owned(), (n, entry));
+    }
+    Ok(out)
+}
+
+/// The indented `rows`, `cols`, `dt`, `data` lines of a matrix starting on line `start`.
+fn matrix_body<'a, I>(
+    lines: &mut std::iter::Peekable<I>,
+    start: usize,
+    key: &str,
+    file: &Path,
+) -> R<Entry>
+where
+    I: Iterator<Item = (usize, &'a str)>,
+{
+    let at = |line: usize, problem: String| CameraReadError::new(file, Some(line), key, problem);
+    let mut fields: HashMap<&str, (usize, String)> = HashMap::new();
+    let mut last = start;
+    while let Some(&(n, raw)) = lines.peek() {
+        if !raw.starts_with(char::is_whitespace) || raw.trim().is_empty() {
+            break;
+        }
+        lines.next();
+        last = n;
+        let t = raw.trim();
+        let Some((k, v)) = t.split_once(':') else {
+            return Err(at(n, format!("expected `name: value`, found {t:?}")));
+        };
+        let name = match k.trim() {
+            "rows" => "rows",
+            "cols" => "cols",
+            "dt" => "dt",
+            "data" => "data",
+            other => return Err(at(n, format!("unknown matrix field {other:?}"))),
+        };
+        let mut value = v.trim().to_owned();
+        if name == "data" {
+            // A flow sequence that may continue on the following lines up to `]`.
+            while !value.contains(']') {
+                let Some((m, more)) = lines.next() else {
+                    return Err(at(n, "data: `[` without a closing `]`".into()));
+                };
+                last = m;
+                value.push(' ');
+                value.push_str(more.trim());
+            }
+        }
+        if fields.insert(name, (n, value)).is_some() {
+            return Err(at(n, format!("matrix field {name} given twice")));
+        }
+    }
+    let get = |name: &str| {
+        fields
+            .get(name)
+            .ok_or_else(|| at(last, format!("matrix field {name} missing")))
+    };
+    let side = |name: &str| -> R<usize> {
+        let (n, v) = get(name)?;
+        match v.parse::<usize>() {
+            Ok(s) if (1..=MAX_MATRIX_SIDE).contains(&s) => Ok(s),
+            _ => Err(at(
+                *n,
+                format!("{name}: expected an integer in 1..={MAX_MATRIX_SIDE}, found {v:?}"),
+            )),
+        }
+    };
+    let rows = side("rows")?;
+    let cols = side("cols")?;
+    let (dn, dt) = get("dt")?;
+    if dt != "d" && dt != "f" {
+        return Err(at(*dn, format!("dt: expected d or f, found {dt:?}")));
+    }
+    let (n, data) = get("data")?;
+    let inner = data
+        .strip_prefix('[')
+        .and_then(|d| d.strip_suffix(']'))
+        .ok_or_else(|| at(*n, "data: expected [ … ]".into()))?;
+    let values: Vec<&str> = inner
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    if values.len() != rows * cols {
+        return Err(at(
+            *n,
+            format!("data: {} numbers for a {rows}x{cols} matrix", values.len()),
+        ));
+    }
+    let mut out = Vec::with_capacity(values.len());
+    for (i, s) in values.iter().enumerate() {
+        match number(s) {
+            Some(v) if v.is_finite() => out.push(v),
+            _ => return Err(at(*n, format!("data[{i}]: {s:?} is not a finite number"))),
+        }
+    }
+    Ok(Entry::Matrix {
+        rows,
+        cols,
+        data: out,
+    })
+}

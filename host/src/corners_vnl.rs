@@ -1,0 +1,335 @@
+//! mrcal's `corners.vnl`: the corner cache `mrcal-calibrate-cameras --corners-cache` reads.
+//!
+//! A [vnlog](https://github.com/dkogan/vnlog): `#` comment lines, the first of which names the
+//! columns, then one row per corner, whitespace-separated:
+//! ```text
+//! # filename x y weight
+//! right01.jpg 244.97 94.21 1
+//! right01.jpg 274.66 92.88 1        … W·H rows per image, row-major (W per row), in the order
+//! …                                   of obscura's corners (board point (j·s, i·s, 0))
+//! right02.jpg - - -                 an image without a board: one row of `-`
+//! ```
+//! The rows of one image are consecutive. A `-` coordinate or weight, a negative coordinate, or
+//! (for a `weight` column) a weight ≤ 0 marks a corner that was not detected — mrcal's rules
+//! (`mrcal.compute_chessboard_corners`). The fourth column is a `weight` (what [`to_vnl`]
+//! writes; pass `--corners-cache-has-weights` to mrcal) or a decimation `level`
+//! (weight = 2^−level, what mrgingham writes); [`parse_vnl`] reads either, as the header says,
+//! and rows of only `filename x y` (weight 1).
+//!
+//! The reader is strict: a row with the wrong number of fields, a number that is not finite,
+//! an image whose rows are not W·H (or one `-` row), an image that appears in two separate
+//! runs of rows, is an error naming the file, the line, the column and the problem.
+//!
+//! ```
+//! use obscura::corners_vnl::{parse_vnl, to_vnl};
+//! use obscura::corners_json::{CornersFile, ImageEntry};
+//! use obscura::detect::{BoardCorners, BoardSize, Corner, NotFound, RefineStatus};
+//! let board = BoardSize::new(2, 2).unwrap();
+//! let corner = |x: f64, y: f64| Corner { position: [x, y], sigma: 0.01, residual: 0.0,
+//!                                        status: RefineStatus::Ok };
+//! let file = CornersFile { board, images: vec![
+//!     ImageEntry { image: "a.png".into(), image_size: Some([64, 48]), outcome: Ok(BoardCorners {
+//!         board, corners: vec![corner(10.0, 10.0), corner(20.0, 10.0),
+//!                              corner(10.0, 20.0), corner(20.5, 20.25)] }) },
+//!     ImageEntry { image: "b.png".into(), image_size: Some([64, 48]),
+//!                  outcome: Err(NotFound::NoBoard) },
+//! ]};
+//! let text = to_vnl(&file).unwrap();
+//! assert!(text.starts_with("# filename x y weight\na.png 10 10 1\n"));
+//! let back = parse_vnl(&text, "corners.vnl".as_ref(), board).unwrap();
+//! assert_eq!(back.images[0].image, "a.png");
+//! assert_eq!(back.images[0].corners.as_ref().unwrap()[3], Some(([20.5, 20.25], 1.0)));
+//! assert!(back.images[1].corners.is_none());
+//! let e = parse_vnl(&text.replace("20.25", "nan"), "corners.vnl".as_ref(), board).unwrap_err();
+//! assert_eq!(e.to_string(), "corners.vnl:5: y: \"nan\" is not a finite number");
+//! ```
+
+use std::collections::HashMap;
+use std::fmt::{self, Write as _};
+use std::path::{Path, PathBuf};
+
+use crate::corners_json::CornersFile;
+use crate::detect::BoardSize;
+
+/// Largest `corners.vnl` read (bytes): 1 GiB, some ten million corners.
+pub const MAX_VNL_BYTES: u64 = 1 << 30;
+
+/// What the fourth column holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WeightColumn {
+    /// A weight (> 0 used, ≤ 0 or `-` not detected).
+    Weight,
+    /// A decimation level ℓ: weight 2^−ℓ (< 0 or `-` not detected).
+    Level,
+    /// No fourth column: weight 1.
+    Absent,
+}
+
+/// One image of a `corners.vnl`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VnlImage {
+    /// The file name as written.
+    pub image: String,
+    /// W·H corners, row-major: `Some((position, weight))` or `None` for an undetected corner;
+    /// `None` for an image without a board (one `-` row).
+    pub corners: Option<Vec<Option<([f64; 2], f64)>>>,
+}
+
+/// A parsed `corners.vnl`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VnlFile {
+    /// The fourth column's meaning (from the header).
+    pub weight_column: WeightColumn,
+    /// The images in file order.
+    pub images: Vec<VnlImage>,
+}
+
+/// A `corners.vnl` that cannot be read or written: `file[:line]: column: problem`.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub struct VnlError {
+    /// The file.
+    pub file: PathBuf,
+    /// 1-based line.
+    pub line: Option<usize>,
+    /// The column (`filename`, `x`, `y`, `weight`, `level`), empty for the whole row.
+    pub column: String,
+    /// What is wrong.
+    pub problem: String,
+}
+
+impl fmt::Display for VnlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(l) = self.line {
+            write!(f, ":{l}")?;
+        }
+        if !self.column.is_empty() {
+            write!(f, ": {}", self.column)?;
+        }
+        write!(f, ": {}", self.problem)
+    }
+}
+
+/// The `corners.vnl` text of a corners file: a `weight` column of 1 for every corner of a
+/// found board, one `- - -` row per image without one (module docs).
+///
+/// # Errors
+/// [`VnlError`] for an image name that a vnlog row cannot hold (empty, white space, a leading
+/// `#`) or a non-finite corner.
+pub fn to_vnl(file: &CornersFile) -> Result<String, VnlError> {
+    let err = |image: &str, problem: String| VnlError {
+        file: PathBuf::from(image),
+        line: None,
+        column: "filename".into(),
+        problem,
+    };
+    let mut s = String::from("# filename x y weight\n");
+    for e in &file.images {
+        let name = e.image.as_str();
+        if name.is_empty() || name.starts_with('#') || name.chars().any(char::is_whitespace) {
+            return Err(err(
+                name,
+                "a corners.vnl file name cannot be empty, contain white space or start with #"
+                    .into(),
+            ));
+        }
+        match &e.outcome {
+            Ok(b) => {
+                for c in &b.corners {
+                    let [x, y] = c.position;
+                    if !(x.is_finite() && y.is_finite()) {
+                        return Err(err(name, format!("corner ({x}, {y}) is not finite")));
+                    }
+                    let _ = writeln!(s, "{name} {x} {y} 1");
+                }
+            }
+            Err(_) => {
+                let _ = writeln!(s, "{name} - - -");
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// Reads a `corners.vnl` of a `board` (module docs).
+///
+/// # Errors
+/// [`VnlError`] naming the file, the line, the column and the problem.
+pub fn read_vnl(path: &Path, board: BoardSize) -> Result<VnlFile, VnlError> {
+    let err = |problem: String| VnlError {
+        file: path.to_path_buf(),
+        line: None,
+        column: String::new(),
+        problem,
+    };
+    let len = std::fs::metadata(path)
+        .map_err(|e| err(e.to_string()))?
+        .len();
+    if len > MAX_VNL_BYTES {
+        return Err(err(format!(
+            "file of {len} bytes is larger than the limit of {MAX_VNL_BYTES}"
+        )));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    parse_vnl(&text, path, board)
+}
+
+/// Parses `corners.vnl` text of a `board`; `file` names it in errors.
+///
+/// # Errors
+/// [`VnlError`] naming the file, the line, the column and the problem.
+pub fn parse_vnl(text: &str, file: &Path, board: BoardSize) -> Result<VnlFile, VnlError> {
+    let at = |line: usize, column: &str, problem: String| VnlError {
+        file: file.to_path_buf(),
+        line: Some(line),
+        column: column.to_owned(),
+        problem,
+    };
+    let n = board.corner_count();
+    let mut weight_column = None;
+    let mut images: Vec<VnlImage> = Vec::new();
+    // Per image: the rows so far and the line of its first row.
+    let mut current: Option<(String, usize, Vec<Option<([f64; 2], f64)>>, bool)> = None;
+    let mut seen: HashMap<String, usize> = HashMap::new();
+    let finish = |cur: Option<(String, usize, Vec<Option<([f64; 2], f64)>>, bool)>,
+                  images: &mut Vec<VnlImage>|
+     -> Result<(), VnlError> {
+        let Some((image, first, rows, blank)) = cur else {
+            return Ok(());
+        };
+        let corners = if rows.len() == 1 && blank {
+            None
+        } else if rows.len() == n {
+            Some(rows)
+        } else {
+            return Err(at(
+                first,
+                "filename",
+                format!(
+                    "image {image:?} has {} rows from this line on; a {board} board needs {n} \
+                     (or one `- - -` row for an image without a board)",
+                    rows.len()
+                ),
+            ));
+        };
+        images.push(VnlImage { image, corners });
+        Ok(())
+    };
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let t = raw.trim();
+        if t.is_empty() {
+            continue;
+        }
+        if let Some(comment) = t.strip_prefix('#') {
+            if weight_column.is_none() && images.is_empty() && current.is_none() {
+                let cols: Vec<&str> = comment.split_whitespace().collect();
+                if cols.first() == Some(&"filename") {
+                    weight_column = Some(match cols.as_slice() {
+                        ["filename", "x", "y"] => WeightColumn::Absent,
+                        ["filename", "x", "y", "weight"] => WeightColumn::Weight,
+                        ["filename", "x", "y", "level"] => WeightColumn::Level,
+                        _ => {
+                            return Err(at(
+                                line,
+                                "",
+                                format!(
+                                    "header {t:?}: expected `# filename x y weight`, \
+                                     `# filename x y level` or `# filename x y`"
+                                ),
+                            ));
+                        }
+                    });
+                }
+            }
+            continue;
+        }
+        let kind = *weight_column.get_or_insert(WeightColumn::Level);
+        let fields: Vec<&str> = t.split_whitespace().collect();
+        let expected = if kind == WeightColumn::Absent { 3 } else { 4 };
+        if fields.len() != expected && !(kind != WeightColumn::Absent && fields.len() == 3) {
+            return Err(at(
+                line,
+                "",
+                format!(
+                    "{} fields, expected {expected} (filename x y{})",
+                    fields.len(),
+                    match kind {
+                        WeightColumn::Weight => " weight",
+                        WeightColumn::Level => " level",
+                        WeightColumn::Absent => "",
+                    }
+                ),
+            ));
+        }
+        let name = fields[0];
+        let value = |k: usize, column: &str| -> Result<Option<f64>, VnlError> {
+            match fields.get(k) {
+                None => Ok(None),
+                Some(&"-") => Ok(None),
+                Some(s) => match s.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(Some(v)),
+                    _ => Err(at(line, column, format!("{s:?} is not a finite number"))),
+                },
+            }
+        };
+        let x = value(1, "x")?;
+        let y = value(2, "y")?;
+        let w_name = if kind == WeightColumn::Weight {
+            "weight"
+        } else {
+            "level"
+        };
+        let w = value(3, w_name)?;
+        let dash = |k: usize| fields.get(k).is_none_or(|s| *s == "-");
+        let blank = fields.get(1) == Some(&"-") && fields.get(2) == Some(&"-") && dash(3);
+        let weight = match (kind, w, fields.get(3)) {
+            (WeightColumn::Absent, _, _) | (_, None, None) => Some(1.0),
+            (_, None, Some(_)) => None,
+            (WeightColumn::Weight, Some(w), _) => (w > 0.0).then_some(w),
+            (WeightColumn::Level, Some(l), _) => {
+                if l > f64::from(f64::MAX_EXP) {
+                    return Err(at(line, "level", format!("{l} is too large")));
+                }
+                (l >= 0.0).then(|| (-l).exp2())
+            }
+        };
+        let corner = match (x, y, weight) {
+            (Some(x), Some(y), Some(w)) if x >= 0.0 && y >= 0.0 => Some(([x, y], w)),
+            _ => None,
+        };
+        let same = current.as_ref().is_some_and(|(img, ..)| img == name);
+        if !same {
+            finish(current.take(), &mut images)?;
+            if let Some(first) = seen.get(name) {
+                return Err(at(
+                    line,
+                    "filename",
+                    format!(
+                        "image {name:?} appears again (its rows started on line {first}); the rows of an image must be consecutive"
+                    ),
+                ));
+            }
+            seen.insert(name.to_owned(), line);
+            current = Some((name.to_owned(), line, Vec::new(), blank));
+        }
+        if let Some((_, first, rows, all_blank)) = current.as_mut() {
+            if rows.len() >= n {
+                return Err(at(
+                    line,
+                    "filename",
+                    format!(
+                        "image {name:?} (from line {first}) has more than the {n} rows of a {board} board"
+                    ),
+                ));
+            }
+            *all_blank &= blank;
+            rows.push(corner);
+        }
+    }
+    finish(current.take(), &mut images)?;
+    Ok(VnlFile {
+        weight_column: weight_column.unwrap_or(WeightColumn::Level),
+        images,
+    })
+}
