@@ -138,6 +138,7 @@ fn of_error(e: &(dyn std::error::Error + 'static)) -> Option<Code> {
     if let Some(d) = e.downcast_ref::<DetectCommandError>() {
         return Some(match d {
             DetectCommandError::Output(w) => of_write(w),
+            DetectCommandError::Inputs(_) => Code::Usage,
             _ => Code::Failure,
         });
     }

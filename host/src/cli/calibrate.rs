@@ -25,13 +25,15 @@ use crate::calibrate::{
     calibrate_with_progress, mrcal_model, opencv_yaml, output,
 };
 use crate::cli::detect::{describe, detect_file};
+use crate::cli::inputs::{expand_inputs, find_duplicates};
 use crate::corners_json::{CornersFile, CornersJsonError, ImageEntry, read_corners, to_json};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
 
 /// Arguments of `obscura calibrate`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct CalibrateArgs {
-    /// Images to detect the board in (PNG or JPEG); or use --corners.
+    /// Images to detect the board in (PNG or JPEG); a directory stands for its files; or use
+    /// --corners.
     #[arg(
         value_name = "IMAGES",
         required_unless_present = "corners",
@@ -156,10 +158,16 @@ fn output_paths(args: &CalibrateArgs) -> Vec<&Path> {
     .collect()
 }
 
+/// An image left out before calibration, and why.
+struct Unused {
+    image: String,
+    reason: String,
+}
+
 fn detect_images(
     args: &CalibrateArgs,
     board: BoardSize,
-) -> Result<CornersFile, CalibrateCommandError> {
+) -> Result<(CornersFile, Vec<Unused>), CalibrateCommandError> {
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
@@ -171,10 +179,25 @@ fn detect_images(
             jobs,
             message: e.to_string(),
         })?;
-    let n = args.images.len();
+    let paths =
+        expand_inputs(&args.images).map_err(|e| CalibrateCommandError::Arguments(e.to_string()))?;
+    // The same photo twice would count as two views: identical files are used once.
+    let duplicates = find_duplicates(&paths);
+    let mut unused = Vec::new();
+    let mut unique = Vec::with_capacity(paths.len());
+    for (p, dup) in paths.iter().zip(&duplicates) {
+        match dup.and_then(|k| paths.get(k)) {
+            Some(original) => unused.push(Unused {
+                image: p.display().to_string(),
+                reason: format!("duplicate of {} (identical content)", original.display()),
+            }),
+            None => unique.push(p),
+        }
+    }
+    let n = unique.len();
     let done = AtomicUsize::new(0);
     let images: Vec<ImageEntry> = pool.install(|| {
-        args.images
+        unique
             .par_iter()
             .map_init(
                 || Detector::new(DetectorSettings::default()),
@@ -189,7 +212,40 @@ fn detect_images(
             )
             .collect()
     });
-    Ok(CornersFile { board, images })
+    // One camera, one size: boards in images of another size than most are left out.
+    let mut sizes: Vec<([usize; 2], usize)> = Vec::new();
+    for s in images
+        .iter()
+        .filter(|e| e.outcome.is_ok())
+        .filter_map(|e| e.image_size)
+    {
+        match sizes.iter_mut().find(|(t, _)| *t == s) {
+            Some((_, c)) => *c += 1,
+            None => sizes.push((s, 1)),
+        }
+    }
+    let common = sizes.iter().max_by_key(|(_, c)| *c).map(|(s, _)| *s);
+    let mut kept = Vec::with_capacity(images.len());
+    for e in images {
+        match (common, e.image_size, &e.outcome) {
+            (Some(c), Some(s), Ok(_)) if s != c => unused.push(Unused {
+                image: e.image.clone(),
+                reason: format!(
+                    "image size {}x{} differs from the {}x{} of the other images (one camera, \
+                     one size)",
+                    s[0], s[1], c[0], c[1]
+                ),
+            }),
+            _ => kept.push(e),
+        }
+    }
+    Ok((
+        CornersFile {
+            board,
+            images: kept,
+        },
+        unused,
+    ))
 }
 
 /// The calibration options of the arguments.
@@ -239,6 +295,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
     for p in output_paths(args) {
         check_writable(p, Overwrite::from_force(args.force))?;
     }
+    let mut unused = Vec::new();
     let file = match (&args.corners, args.board) {
         (Some(path), board) => {
             let f = read_corners(path)?;
@@ -254,10 +311,11 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
             f
         }
         (None, Some(board)) => {
-            let f = detect_images(args, board)?;
+            let (f, left_out) = detect_images(args, board)?;
             if let Some(p) = &args.save_corners {
                 write_file(p, &to_json(&f), args.force)?;
             }
+            unused = left_out;
             f
         }
         (None, None) => {
@@ -271,10 +329,13 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         for s in &skipped {
             eprintln!("calibrate: skipping {}: {}", s.image, s.reason);
         }
+        for u in &unused {
+            eprintln!("calibrate: skipping {}: {}", u.image, u.reason);
+        }
         eprintln!(
-            "calibrate: {} of {} images have a board; model {}",
+            "calibrate: {} of {} images usable; model {}",
             obs.views.len(),
-            file.images.len(),
+            file.images.len() + unused.len(),
             opts.model
         );
     }

@@ -14,6 +14,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
+use crate::cli::inputs::{InputsError, expand_inputs};
 use crate::corners_json::{CornersFile, ImageEntry, to_json};
 use crate::detect::{BoardSize, Detector, DetectorSettings, NotFound};
 use crate::imageio::{ImageIoError, load_grey};
@@ -21,7 +22,8 @@ use crate::imageio::{ImageIoError, load_grey};
 /// Arguments of `obscura detect`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct DetectArgs {
-    /// Images to search (PNG or JPEG; 8/16-bit; grey or colour).
+    /// Images to search (PNG or JPEG; 8/16-bit; grey or colour); a directory stands for its
+    /// files.
     #[arg(required = true, value_name = "IMAGES")]
     pub images: Vec<PathBuf>,
     /// Inner corners of the board, W (per row) x H (rows), e.g. 9x6.
@@ -75,6 +77,9 @@ pub enum DetectCommandError {
     /// The output file exists (without `--force`) or could not be written atomically.
     #[error(transparent)]
     Output(#[from] WriteError),
+    /// A directory argument could not be listed, or there are too many images.
+    #[error(transparent)]
+    Inputs(#[from] InputsError),
 }
 
 /// Detects `board` in one image file.
@@ -125,10 +130,11 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
             jobs,
             message: e.to_string(),
         })?;
-    let n = args.images.len();
+    let images = expand_inputs(&args.images)?;
+    let n = images.len();
     let done = AtomicUsize::new(0);
     let entries: Vec<ImageEntry> = pool.install(|| {
-        args.images
+        images
             .par_iter()
             .map_init(
                 || Detector::new(DetectorSettings::default()),

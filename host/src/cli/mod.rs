@@ -3,4 +3,5 @@
 
 pub mod calibrate;
 pub mod detect;
+pub mod inputs;
 pub mod render;

@@ -95,8 +95,17 @@ fn decode_named(bytes: &[u8], path: &Path) -> Result<LoadedImage, ImageIoError> 
             .with_guessed_format()
             .map_err(|e| decode_err(e.to_string()))
     };
-    if reader()?.format().is_none() {
-        return Err(decode_err("unknown image format".to_owned()));
+    let format = reader()?.format();
+    match format {
+        None => return Err(decode_err("unknown image format".to_owned())),
+        Some(image::ImageFormat::Jpeg) if !jpeg_is_complete(bytes) => {
+            // The JPEG decoder fills a truncated file with grey and reports no error; a
+            // half-grey photo would then pass for a partial board.
+            return Err(decode_err(
+                "truncated JPEG (no end-of-image marker after the image data)".to_owned(),
+            ));
+        }
+        Some(_) => {}
     }
     // The size in the header, checked before the decoder allocates anything: an absurd header
     // (a 100 000 × 100 000 PNG of a few bytes) is refused here.
@@ -117,6 +126,22 @@ fn decode_named(bytes: &[u8], path: &Path) -> Result<LoadedImage, ImageIoError> 
     limited.limits(limits);
     let dynamic = limited.decode().map_err(|e| decode_err(e.to_string()))?;
     Ok(grey_from_dynamic(&dynamic))
+}
+
+/// Whether a JPEG holds its end-of-image marker (`FF D9`) after its last start-of-scan marker
+/// (`FF DA`). Entropy-coded data never contains `FF D9` (a data byte `FF` is followed by a
+/// stuffed `00`), so a file cut anywhere in or before its last scan fails this test; data a
+/// camera appends after the marker does not matter.
+///
+/// ```
+/// let jpeg = std::fs::read("../calib-data/photos/opencv-right/right01.jpg").unwrap();
+/// assert!(obscura::imageio::decode_grey(&jpeg).is_ok());
+/// let cut = obscura::imageio::decode_grey(&jpeg[..jpeg.len() - 100]).unwrap_err();
+/// assert!(cut.to_string().contains("truncated JPEG"), "{cut}");
+/// ```
+fn jpeg_is_complete(bytes: &[u8]) -> bool {
+    let last_scan = bytes.windows(2).rposition(|w| w == [0xFF, 0xDA]);
+    last_scan.is_some_and(|s| bytes[s..].windows(2).any(|w| w == [0xFF, 0xD9]))
 }
 
 /// Grey conversion of every pixel layout the decoder produces.

@@ -1,0 +1,17 @@
+%YAML:1.0
+---
+image_width: 640
+image_height: 480
+distortion_model: fisheye
+obscura_model: kannala_brandt4
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 5.37018554801584173e2, 0.00000000000000000e0, 3.27053008400977433e2, 0.00000000000000000e0, 5.36552356496750917e2, 2.49093168376506895e2, 0.00000000000000000e0, 0.00000000000000000e0, 1.00000000000000000e0 ]
+distortion_coefficients: !!opencv-matrix
+   rows: 4
+   cols: 1
+   dt: d
+   data: [ 5.04955739242711477e-2, -1.83175605519283663e-1, 7.06088474694800627e-1, -9.95494678202361705e-1 ]
+avg_reprojection_error: 1.61728658559284505e-1

@@ -1,0 +1,128 @@
+//! The image inputs of `detect` and `calibrate`: directories expanded to their files, a bound
+//! on the number of images, and duplicates found by content.
+//!
+//! * An argument that is a directory stands for its regular files, sorted by name, not
+//!   recursively, hidden files (`.name`) left out — `obscura calibrate photos/` works on a
+//!   folder as a camera or a script left it.
+//! * At most [`MAX_IMAGES`] images per run (a corners file of that many 9×6 boards is already
+//!   ≈ 1 GB): more is refused before anything is read.
+//! * [`find_duplicates`]: files with identical bytes (FNV-1a 64 digest, then a byte comparison)
+//!   are one image; the later ones are reported as duplicates of the first and not used twice.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Most images one run takes.
+pub const MAX_IMAGES: usize = 100_000;
+
+/// Why the inputs cannot be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum InputsError {
+    /// A directory argument could not be listed.
+    #[error("cannot list directory {path}: {source}")]
+    Directory {
+        /// The directory.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// More than [`MAX_IMAGES`] images.
+    #[error("{count} images is more than the limit of {limit} per run")]
+    TooMany {
+        /// Images given (after expanding directories).
+        count: usize,
+        /// [`MAX_IMAGES`].
+        limit: usize,
+    },
+}
+
+/// The arguments with directories replaced by their files (module docs).
+///
+/// # Errors
+/// [`InputsError`] for an unlistable directory or more than [`MAX_IMAGES`] images.
+pub fn expand_inputs(args: &[PathBuf]) -> Result<Vec<PathBuf>, InputsError> {
+    let mut out = Vec::new();
+    for a in args {
+        if a.is_dir() {
+            let list = std::fs::read_dir(a).map_err(|source| InputsError::Directory {
+                path: a.clone(),
+                source,
+            })?;
+            let mut files: Vec<PathBuf> = list
+                .filter_map(Result::ok)
+                .filter(|e| e.file_type().is_ok_and(|t| t.is_file() || t.is_symlink()))
+                .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+                .map(|e| e.path())
+                .collect();
+            files.sort();
+            out.extend(files);
+        } else {
+            out.push(a.clone());
+        }
+        if out.len() > MAX_IMAGES {
+            return Err(InputsError::TooMany {
+                count: out.len(),
+                limit: MAX_IMAGES,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// FNV-1a, 64 bits: offset basis and prime of the published parameters.
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+/// FNV-1a 64-bit prime.
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
+/// FNV-1a digest of `bytes`: h ← (h ⊕ byte) · prime (mod 2⁶⁴), from the offset basis.
+#[must_use]
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(FNV_OFFSET, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(FNV_PRIME)
+    })
+}
+
+/// For each input, `Some(k)` if its bytes equal those of the earlier input `k` (the first of
+/// its kind), else `None`. Unreadable files are never duplicates (they are reported when
+/// loaded).
+///
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let p = |n: &str| dir.path().join(n);
+/// std::fs::write(p("a"), b"same").unwrap();
+/// std::fs::write(p("b"), b"other").unwrap();
+/// std::fs::write(p("c"), b"same").unwrap();
+/// let dup = obscura::cli::inputs::find_duplicates(&[p("a"), p("b"), p("c"), p("missing")]);
+/// assert_eq!(dup, vec![None, None, Some(0), None]);
+/// ```
+#[must_use]
+pub fn find_duplicates(paths: &[PathBuf]) -> Vec<Option<usize>> {
+    let mut first_of: HashMap<(u64, u64), Vec<usize>> = HashMap::new();
+    let mut out = vec![None; paths.len()];
+    for (i, p) in paths.iter().enumerate() {
+        let Some(bytes) = read_bounded(p) else {
+            continue;
+        };
+        let key = (bytes.len() as u64, fnv1a64(&bytes));
+        let same = first_of.entry(key).or_default();
+        let original = same
+            .iter()
+            .copied()
+            .find(|&k| paths.get(k).and_then(|q| read_bounded(q)).as_deref() == Some(&bytes[..]));
+        match original {
+            Some(k) => out[i] = Some(k),
+            None => same.push(i),
+        }
+    }
+    out
+}
+
+fn read_bounded(p: &Path) -> Option<Vec<u8>> {
+    let len = std::fs::metadata(p).ok()?.len();
+    if len > crate::imageio::MAX_FILE_BYTES {
+        return None;
+    }
+    std::fs::read(p).ok()
+}
