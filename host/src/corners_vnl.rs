@@ -65,6 +65,18 @@ pub enum WeightColumn {
     Absent,
 }
 
+/// One corner row: `Some((position, weight))`, or `None` for a corner that was not detected.
+pub type VnlCorner = Option<([f64; 2], f64)>;
+
+/// The rows of the image being read: its name, the line of its first row, the corners, and
+/// whether every row so far was a `-` row.
+struct Pending {
+    image: String,
+    first: usize,
+    rows: Vec<VnlCorner>,
+    blank: bool,
+}
+
 /// One image of a `corners.vnl`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VnlImage {
@@ -72,7 +84,7 @@ pub struct VnlImage {
     pub image: String,
     /// W·H corners, row-major: `Some((position, weight))` or `None` for an undetected corner;
     /// `None` for an image without a board (one `-` row).
-    pub corners: Option<Vec<Option<([f64; 2], f64)>>>,
+    pub corners: Option<Vec<VnlCorner>>,
 }
 
 /// A parsed `corners.vnl`.
@@ -189,12 +201,16 @@ pub fn parse_vnl(text: &str, file: &Path, board: BoardSize) -> Result<VnlFile, V
     let mut weight_column = None;
     let mut images: Vec<VnlImage> = Vec::new();
     // Per image: the rows so far and the line of its first row.
-    let mut current: Option<(String, usize, Vec<Option<([f64; 2], f64)>>, bool)> = None;
+    let mut current: Option<Pending> = None;
     let mut seen: HashMap<String, usize> = HashMap::new();
-    let finish = |cur: Option<(String, usize, Vec<Option<([f64; 2], f64)>>, bool)>,
-                  images: &mut Vec<VnlImage>|
-     -> Result<(), VnlError> {
-        let Some((image, first, rows, blank)) = cur else {
+    let finish = |cur: Option<Pending>, images: &mut Vec<VnlImage>| -> Result<(), VnlError> {
+        let Some(Pending {
+            image,
+            first,
+            rows,
+            blank,
+        }) = cur
+        else {
             return Ok(());
         };
         let corners = if rows.len() == 1 && blank {
@@ -298,7 +314,7 @@ pub fn parse_vnl(text: &str, file: &Path, board: BoardSize) -> Result<VnlFile, V
             (Some(x), Some(y), Some(w)) if x >= 0.0 && y >= 0.0 => Some(([x, y], w)),
             _ => None,
         };
-        let same = current.as_ref().is_some_and(|(img, ..)| img == name);
+        let same = current.as_ref().is_some_and(|p| p.image == name);
         if !same {
             finish(current.take(), &mut images)?;
             if let Some(first) = seen.get(name) {
@@ -311,9 +327,20 @@ pub fn parse_vnl(text: &str, file: &Path, board: BoardSize) -> Result<VnlFile, V
                 ));
             }
             seen.insert(name.to_owned(), line);
-            current = Some((name.to_owned(), line, Vec::new(), blank));
+            current = Some(Pending {
+                image: name.to_owned(),
+                first: line,
+                rows: Vec::new(),
+                blank,
+            });
         }
-        if let Some((_, first, rows, all_blank)) = current.as_mut() {
+        if let Some(Pending {
+            first,
+            rows,
+            blank: all_blank,
+            ..
+        }) = current.as_mut()
+        {
             if rows.len() >= n {
                 return Err(at(
                     line,

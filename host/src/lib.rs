@@ -8,6 +8,31 @@
 //!   (row i, col j) is the board point (j·s, i·s, 0) (mrcal's convention). See
 //!   [`detect`] for the ordering rules.
 //! * Errors: `thiserror` enums per module; nothing in the library panics on bad input.
+//!
+//! # Reliability
+//! * **Exit status** — one table for every subcommand, in [`exit_code`] and in `obscura
+//!   --help`: 0 success, 1 runtime failure, 2 usage, 3 bad input, 4 no board found, 5
+//!   insufficient data, 6 an output exists.
+//! * **Outputs** — every file written (corners.json, camera JSON/YAML/.cameramodel, rendered
+//!   PNGs, truth.json) goes through [`atomic_write`]: a temporary file in the same directory,
+//!   flushed, then renamed, so an interrupted run never leaves a half-written file. An existing
+//!   output is never replaced without `--force`; the commands check all their outputs before
+//!   doing any work.
+//! * **Inputs** — every parser ([`scene`], [`corners_json`], [`corners_vnl`],
+//!   [`calibrate::camera_json`], [`calibrate::io`]) rejects a bad file with an error naming the
+//!   file, the line or field, and the problem; they are fuzzed (`host/fuzz/run-bounded.sh`) and
+//!   property-tested (`host/tests/parsers_props.rs`). Images are checked while decoding: an
+//!   empty, truncated or corrupt file is reported per image, never fatal to the run.
+//! * **Resource bounds**, checked before memory is allocated: images of at most
+//!   [`imageio::MAX_PIXELS`] pixels (from the header) and [`imageio::MAX_FILE_BYTES`] bytes;
+//!   at most [`cli::inputs::MAX_IMAGES`] images per run; scenes within [`scene::limits`]
+//!   (image size, 1000 views, 2·10⁶ corners); camera files within
+//!   [`calibrate::io::MAX_CAMERA_FILE_BYTES`]; corners.vnl within
+//!   [`corners_vnl::MAX_VNL_BYTES`].
+//! * **Messy folders** — `obscura calibrate DIR` takes a directory, uses each image once
+//!   (identical files are reported as duplicates), leaves out images of another size than the
+//!   others, reports every unusable image with its reason, and calibrates from the rest
+//!   (`host/tests/messy_folder.rs`).
 
 pub mod atomic_write;
 pub mod calibrate;

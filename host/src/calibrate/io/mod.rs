@@ -1,5 +1,5 @@
 //! Readers of the camera files Obscura exchanges with other tools, each returning the same
-//! [`CameraFile`](super::camera_json::CameraFile) as Obscura's own JSON:
+//! [`CameraFile`] as Obscura's own JSON:
 //! * [`opencv_yaml`] — OpenCV `FileStorage` YAML (what `--opencv-yaml` and OpenCV's
 //!   calibration samples write);
 //! * [`cameramodel`] — mrcal's `.cameramodel` (what `--mrcal` and `mrcal-calibrate-cameras`
