@@ -26,7 +26,7 @@
 //! use obscura::detect::{BoardCorners, BoardSize, Corner, NotFound, RefineStatus};
 //! let board = BoardSize::new(2, 2).unwrap();
 //! let corner = |x: f64, y: f64| Corner { position: [x, y], sigma: 0.01, residual: 0.0,
-//!                                        status: RefineStatus::Ok };
+//!                                        status: RefineStatus::Converged };
 //! let file = CornersFile { board, images: vec![
 //!     ImageEntry { image: "a.png".into(), image_size: Some([64, 48]), outcome: Ok(BoardCorners {
 //!         board, corners: vec![corner(10.0, 10.0), corner(20.0, 10.0),
