@@ -93,6 +93,44 @@ fn demo_command_prints_the_comparison_and_writes_readable_files() {
     let camera = parse_camera(&text).expect("camera.json parses");
     let fx = camera.pinhole().expect("pinhole").fx();
     assert!((fx - 800.0).abs() < 1.0, "{fx}");
+
+    // A second run refuses to replace the files (exit 6) unless --force is given.
+    let again = |force: bool| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_obscura"));
+        cmd.args(["demo", "--view-step", "6", "--quiet", "--out"])
+            .arg(dir.path());
+        if force {
+            cmd.arg("--force");
+        }
+        cmd.output().expect("run obscura")
+    };
+    let refused = again(false);
+    assert_eq!(
+        refused.status.code(),
+        Some(6),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
+    assert_eq!(
+        read_truth(&dir.path().join("truth.json"))
+            .expect("kept")
+            .views
+            .len(),
+        5
+    );
+    let forced = again(true);
+    assert!(
+        forced.status.success(),
+        "{}",
+        String::from_utf8_lossy(&forced.stderr)
+    );
+    assert_eq!(
+        read_truth(&dir.path().join("truth.json"))
+            .expect("replaced")
+            .views
+            .len(),
+        4
+    );
 }
 
 #[test]
@@ -101,13 +139,13 @@ fn demo_rejects_bad_options_with_a_message() {
         .args(["demo", "--model", "opencv7", "--quiet"])
         .output()
         .expect("run obscura");
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(2), "usage error");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("opencv7"), "{stderr}");
     let out = Command::new(env!("CARGO_BIN_EXE_obscura"))
         .args(["demo", "--view-step", "0", "--quiet"])
         .output()
         .expect("run obscura");
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(2), "usage error");
     assert!(String::from_utf8_lossy(&out.stderr).contains("view step"));
 }

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::calibrate::camera_json::{self, CameraFile};
 use crate::calibrate::lens::cli_name;
 use crate::calibrate::lens::parse_model;
@@ -21,6 +22,9 @@ use crate::demo::{self, DEFAULT_SCENE_PATH, DemoError, DemoOptions, DemoProgress
 use crate::detect::BoardSize;
 use crate::scene::{SceneError, load_scene};
 use crate::truth_json;
+
+/// The files `--out` writes.
+const OUTPUT_FILES: [&str; 3] = ["truth.json", "corners.json", "camera.json"];
 
 /// Arguments of `obscura demo`.
 #[derive(Clone, Debug, clap::Args)]
@@ -39,6 +43,10 @@ pub struct DemoArgs {
     /// Also write truth.json, corners.json and camera.json into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Replace existing files in --out (otherwise an existing file is an error and nothing
+    /// is written).
+    #[arg(long)]
+    pub force: bool,
     /// No progress on standard error.
     #[arg(long)]
     pub quiet: bool,
@@ -57,15 +65,12 @@ pub enum DemoCommandError {
     /// An option is invalid.
     #[error("{0}")]
     Arguments(String),
-    /// An output could not be written.
-    #[error("cannot write {path}: {source}")]
-    Write {
-        /// The file, or `-` for standard output.
-        path: PathBuf,
-        /// The operating system's error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// An output file exists (without `--force`) or could not be written atomically.
+    #[error(transparent)]
+    Output(#[from] WriteError),
+    /// Standard output could not be written.
+    #[error("cannot write to standard output: {0}")]
+    Stdout(#[source] std::io::Error),
 }
 
 /// Runs `obscura demo`; returns what it measured.
@@ -77,6 +82,12 @@ pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
         Some(path) => load_scene(path)?,
         None => demo::default_scene()?,
     };
+    // Refuse before the work, not after it, when an output exists.
+    if let Some(dir) = &args.out {
+        for name in OUTPUT_FILES {
+            check_writable(&dir.join(name), Overwrite::from_force(args.force))?;
+        }
+    }
     let mut options = DemoOptions::for_scene(&scene);
     options.view_step = args.view_step;
     if let Some(m) = &args.model {
@@ -135,24 +146,22 @@ pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
     let result = demo::run(&scene, &options, &report)?;
     bar.finish_and_clear();
     if let Some(dir) = &args.out {
-        write_outputs(dir, &result)?;
+        write_outputs(dir, &result, Overwrite::from_force(args.force))?;
     }
     std::io::stdout()
         .lock()
         .write_all(to_text(&result).as_bytes())
-        .map_err(|source| DemoCommandError::Write {
-            path: PathBuf::from("-"),
-            source,
-        })?;
+        .map_err(DemoCommandError::Stdout)?;
     Ok(result)
 }
 
-fn write_outputs(dir: &Path, r: &DemoResult) -> Result<(), DemoCommandError> {
-    let err = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| DemoCommandError::Write { path, source }
-    };
-    std::fs::create_dir_all(dir).map_err(err(dir))?;
+/// Writes truth.json, corners.json and camera.json into `dir` (created if needed), each
+/// atomically (the caller has checked [`OUTPUT_FILES`] against `overwrite` before the work).
+fn write_outputs(dir: &Path, r: &DemoResult, overwrite: Overwrite) -> Result<(), DemoCommandError> {
+    std::fs::create_dir_all(dir).map_err(|source| WriteError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     let board = BoardSize::new(
         r.truth.board.inner_corners[0],
         r.truth.board.inner_corners[1],
@@ -171,8 +180,7 @@ fn write_outputs(dir: &Path, r: &DemoResult) -> Result<(), DemoCommandError> {
         ),
     ];
     for (name, text) in files {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(err(&path))?;
+        write_atomic(&dir.join(name), text.as_bytes(), overwrite)?;
     }
     Ok(())
 }

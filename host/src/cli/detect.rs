@@ -13,6 +13,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
+use crate::cli::inputs::{InputsError, expand_inputs};
 use crate::corners_json::{CornersFile, ImageEntry, to_json};
 use crate::detect::{BoardSize, Detector, DetectorSettings, NotFound};
 use crate::imageio::{ImageIoError, load_grey};
@@ -20,7 +22,8 @@ use crate::imageio::{ImageIoError, load_grey};
 /// Arguments of `obscura detect`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct DetectArgs {
-    /// Images to search (PNG or JPEG; 8/16-bit; grey or colour).
+    /// Images to search (PNG or JPEG; 8/16-bit; grey or colour); a directory stands for its
+    /// files.
     #[arg(required = true, value_name = "IMAGES")]
     pub images: Vec<PathBuf>,
     /// Inner corners of the board, W (per row) x H (rows), e.g. 9x6.
@@ -35,6 +38,9 @@ pub struct DetectArgs {
     /// Do not print a line per image.
     #[arg(long)]
     pub quiet: bool,
+    /// Overwrite an existing --out file (by default it is an error, exit 6).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// What a run did.
@@ -68,6 +74,12 @@ pub enum DetectCommandError {
         /// The thread pool's message.
         message: String,
     },
+    /// The output file exists (without `--force`) or could not be written atomically.
+    #[error(transparent)]
+    Output(#[from] WriteError),
+    /// A directory argument could not be listed, or there are too many images.
+    #[error(transparent)]
+    Inputs(#[from] InputsError),
 }
 
 /// Detects `board` in one image file.
@@ -104,6 +116,9 @@ pub fn detect_file(
 /// # Errors
 /// [`DetectCommandError`] if the output cannot be written or the threads cannot start.
 pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
+    if let Some(p) = &args.out {
+        check_writable(p, Overwrite::from_force(args.force))?;
+    }
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
@@ -115,10 +130,11 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
             jobs,
             message: e.to_string(),
         })?;
-    let n = args.images.len();
+    let images = expand_inputs(&args.images)?;
+    let n = images.len();
     let done = AtomicUsize::new(0);
     let entries: Vec<ImageEntry> = pool.install(|| {
-        args.images
+        images
             .par_iter()
             .map_init(
                 || Detector::new(DetectorSettings::default()),
@@ -140,10 +156,7 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
     };
     let text = to_json(&file);
     match &args.out {
-        Some(path) => std::fs::write(path, text).map_err(|source| DetectCommandError::Write {
-            path: path.clone(),
-            source,
-        })?,
+        Some(path) => write_atomic(path, text.as_bytes(), Overwrite::from_force(args.force))?,
         None => std::io::stdout()
             .lock()
             .write_all(text.as_bytes())

@@ -4,4 +4,5 @@
 pub mod calibrate;
 pub mod demo;
 pub mod detect;
+pub mod inputs;
 pub mod render;

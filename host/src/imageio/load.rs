@@ -14,6 +14,14 @@ const LUMA_G: f32 = 0.587;
 /// BT.601 luma weight of blue.
 const LUMA_B: f32 = 0.114;
 
+/// Most bytes the decoder may allocate for one image: [`MAX_PIXELS`] of 4 channels of 16 bits
+/// (8 bytes per pixel) would be 2 GiB; the decoder refuses more than this.
+const MAX_DECODE_BYTES: u64 = MAX_PIXELS * 8;
+
+/// Largest image file read (bytes): 1 GiB. No PNG or JPEG of [`MAX_PIXELS`] needs more; a
+/// bigger file is refused before it is read into memory.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
 /// A decoded image and what the file held.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedImage {
@@ -39,10 +47,20 @@ pub struct LoadedImage {
 /// # Ok::<(), obscura::imageio::ImageIoError>(())
 /// ```
 pub fn load_grey(path: &Path) -> Result<LoadedImage, ImageIoError> {
-    let bytes = std::fs::read(path).map_err(|source| ImageIoError::Io {
+    let io = |source| ImageIoError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    let len = std::fs::metadata(path).map_err(io)?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(ImageIoError::Decode {
+            path: path.to_path_buf(),
+            message: format!(
+                "file of {len} bytes is larger than the limit of {MAX_FILE_BYTES} bytes"
+            ),
+        });
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
     decode_named(&bytes, path)
 }
 
@@ -72,14 +90,28 @@ fn decode_named(bytes: &[u8], path: &Path) -> Result<LoadedImage, ImageIoError> 
     if bytes.is_empty() {
         return Err(decode_err("empty file".to_owned()));
     }
-    let reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| decode_err(e.to_string()))?;
-    if reader.format().is_none() {
-        return Err(decode_err("unknown image format".to_owned()));
+    let reader = || {
+        image::ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| decode_err(e.to_string()))
+    };
+    let format = reader()?.format();
+    match format {
+        None => return Err(decode_err("unknown image format".to_owned())),
+        Some(image::ImageFormat::Jpeg) if !jpeg_is_complete(bytes) => {
+            // The JPEG decoder fills a truncated file with grey and reports no error; a
+            // half-grey photo would then pass for a partial board.
+            return Err(decode_err(
+                "truncated JPEG (no end-of-image marker after the image data)".to_owned(),
+            ));
+        }
+        Some(_) => {}
     }
-    let dynamic = reader.decode().map_err(|e| decode_err(e.to_string()))?;
-    let (w, h) = (dynamic.width(), dynamic.height());
+    // The size in the header, checked before the decoder allocates anything: an absurd header
+    // (a 100 000 × 100 000 PNG of a few bytes) is refused here.
+    let (w, h) = reader()?
+        .into_dimensions()
+        .map_err(|e| decode_err(e.to_string()))?;
     if u64::from(w) * u64::from(h) > MAX_PIXELS {
         return Err(ImageIoError::TooLarge {
             path: PathBuf::from(path),
@@ -88,7 +120,28 @@ fn decode_named(bytes: &[u8], path: &Path) -> Result<LoadedImage, ImageIoError> 
             limit: MAX_PIXELS,
         });
     }
+    let mut limited = reader()?;
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(MAX_DECODE_BYTES);
+    limited.limits(limits);
+    let dynamic = limited.decode().map_err(|e| decode_err(e.to_string()))?;
     Ok(grey_from_dynamic(&dynamic))
+}
+
+/// Whether a JPEG holds its end-of-image marker (`FF D9`) after its last start-of-scan marker
+/// (`FF DA`). Entropy-coded data never contains `FF D9` (a data byte `FF` is followed by a
+/// stuffed `00`), so a file cut anywhere in or before its last scan fails this test; data a
+/// camera appends after the marker does not matter.
+///
+/// ```
+/// let jpeg = std::fs::read("../calib-data/photos/opencv-right/right01.jpg").unwrap();
+/// assert!(obscura::imageio::decode_grey(&jpeg).is_ok());
+/// let cut = obscura::imageio::decode_grey(&jpeg[..jpeg.len() - 100]).unwrap_err();
+/// assert!(cut.to_string().contains("truncated JPEG"), "{cut}");
+/// ```
+fn jpeg_is_complete(bytes: &[u8]) -> bool {
+    let last_scan = bytes.windows(2).rposition(|w| w == [0xFF, 0xDA]);
+    last_scan.is_some_and(|s| bytes[s..].windows(2).any(|w| w == [0xFF, 0xD9]))
 }
 
 /// Grey conversion of every pixel layout the decoder produces.
