@@ -15,5 +15,6 @@ pub mod corners_json;
 pub mod detect;
 pub mod imageio;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod truth_json;

@@ -24,6 +24,10 @@ enum Command {
     /// Render a scene (calib-data/scenes/*.toml) to PNG images with exact ground truth
     /// (truth.json).
     Render(obscura::cli::render::RenderArgs),
+    /// Measure what accuracy costs in time for every knob (scalar type, math backend,
+    /// undistortion, distortion model, corner refinement, views and noise, LM stopping, render
+    /// effects); write report.md, report.json and SVG plots.
+    Report(obscura::cli::report::ReportArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -37,6 +41,9 @@ fn main() -> anyhow::Result<()> {
         }
         Command::Render(args) => {
             obscura::cli::render::run(&args).context("obscura render")?;
+        }
+        Command::Report(args) => {
+            obscura::cli::report::run(&args).context("obscura report")?;
         }
     }
     Ok(())

@@ -103,6 +103,11 @@ pub struct LmOptions {
     pub max_iterations: usize,
     /// Initial λ.
     pub initial_lambda: f64,
+    /// The SmallStep test's relative step tolerance (module docs); default [`STEP_TOLERANCE`].
+    pub step_tolerance: f64,
+    /// The SmallDecrease test's relative predicted-decrease tolerance (module docs); default
+    /// [`COST_TOLERANCE`].
+    pub cost_tolerance: f64,
 }
 
 impl Default for LmOptions {
@@ -110,6 +115,8 @@ impl Default for LmOptions {
         Self {
             max_iterations: DEFAULT_MAX_ITERATIONS,
             initial_lambda: LAMBDA_INITIAL,
+            step_tolerance: STEP_TOLERANCE,
+            cost_tolerance: COST_TOLERANCE,
         }
     }
 }
@@ -315,9 +322,9 @@ pub fn levenberg_marquardt<P: BlockLeastSquares>(
             }
         };
         let predicted = predicted_decrease(&normal, &scaling, &step, lambda);
-        if predicted <= COST_TOLERANCE * normal.cost
+        if predicted <= options.cost_tolerance * normal.cost
             && let Some((gn, predicted_gn)) = gauss_newton_step(&normal, &scaling)
-            && predicted_gn <= COST_TOLERANCE * normal.cost
+            && predicted_gn <= options.cost_tolerance * normal.cost
             && scaled_step_max(&scaling, &gn) <= POLISH_MAX_STEP * normal.cost.sqrt()
         {
             // Polish: the step is below what the cost can verify; the quadratic model is
@@ -340,7 +347,7 @@ pub fn levenberg_marquardt<P: BlockLeastSquares>(
             ));
         }
         let relative_step = scaled_step_max(&scaling, &step) / normal.cost.sqrt();
-        let small_step = relative_step <= STEP_TOLERANCE;
+        let small_step = relative_step <= options.step_tolerance;
         let trial = problem.apply(&state, &step);
         let evaluated = problem.linearize(&trial).ok();
         let accepted = match evaluated {

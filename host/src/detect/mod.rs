@@ -65,7 +65,9 @@ mod response;
 mod smooth;
 
 pub use board::{BoardSize, BoardSizeError};
-pub use refine::{MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings, RefineStatus};
+pub use refine::{
+    MAX_ITERATIONS, MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings, RefineStatus,
+};
 
 use crate::imageio::ImageF32;
 use candidates::{Buckets, Candidate};
@@ -386,12 +388,13 @@ impl Detector {
         let mut probe = |p: [f32; 2], spacing: f32, want: f32, (ej, ei): ([f32; 2], [f32; 2])| {
             let spacing_full = f64::from(spacing) * sc;
             let half = half_window(spacing_full, &rs);
-            let out = refiner.refine(
+            let out = refiner.refine_capped(
                 source,
                 to_full(p),
                 half,
                 PROBE_MOVE_FRACTION * spacing_full,
                 rs.sigma,
+                rs.max_iterations,
             );
             if out.status != RefineStatus::Converged || out.residual > PROBE_MAX_RESIDUAL {
                 return None;
@@ -493,12 +496,13 @@ fn refine_all(
                 }
             }
             let half = half_window(spacing, rs);
-            let res = refiner.refine(
+            let res = refiner.refine_capped(
                 source,
                 p,
                 half,
                 rs.max_move_fraction.min(0.5) * spacing,
                 rs.sigma,
+                rs.max_iterations,
             );
             out.push(Corner {
                 position: res.pos,
@@ -536,12 +540,13 @@ pub fn refine_corner(
     settings: &RefineSettings,
 ) -> Corner {
     let half = half_window(spacing, settings);
-    let res = Refiner::default().refine(
+    let res = Refiner::default().refine_capped(
         Source::Raw(image),
         initial,
         half,
         settings.max_move_fraction.min(0.5) * spacing,
         settings.sigma,
+        settings.max_iterations,
     );
     Corner {
         position: res.pos,

@@ -62,8 +62,8 @@ pub const MAX_RESIDUAL: f64 = 0.2;
 /// The CORNER-4 singularity test: `det(T) < DEGENERATE_RATIO · trace(T)²` for the structure
 /// tensor `T` of the window means an edge or a flat patch, not a corner.
 const DEGENERATE_RATIO: f64 = 1e-6;
-/// Iteration cap of the damped Gauss–Newton loop.
-const MAX_ITERATIONS: usize = 30;
+/// Default iteration cap of the damped Gauss–Newton loop ([`RefineSettings::max_iterations`]).
+pub const MAX_ITERATIONS: usize = 30;
 /// Convergence: a position step below this (px) ends the loop.
 const STEP_TOLERANCE: f64 = 1e-4;
 /// A converged position farther than this fraction of the move limit from the start is
@@ -162,6 +162,9 @@ pub struct RefineSettings {
     pub window_fraction: f64,
     /// Move limit as a fraction of the smallest neighbour distance (≤ 0.5, CORNER-3).
     pub max_move_fraction: f64,
+    /// Iteration cap of the damped Gauss–Newton fit; a corner that has not converged by then
+    /// is [`RefineStatus::NotConverged`]. Default [`MAX_ITERATIONS`].
+    pub max_iterations: usize,
 }
 
 impl Default for RefineSettings {
@@ -171,6 +174,7 @@ impl Default for RefineSettings {
             max_half_window: 9,
             window_fraction: 0.45,
             max_move_fraction: 0.4,
+            max_iterations: MAX_ITERATIONS,
         }
     }
 }
@@ -273,7 +277,9 @@ pub(crate) struct Refiner {
 
 impl Refiner {
     /// Refines the corner near `init` (full-resolution px) with half-window `half_window` and
-    /// move limit `max_move` (px); `sigma` is the smoothing of a [`Source::Raw`] image.
+    /// move limit `max_move` (px); `sigma` is the smoothing of a [`Source::Raw`] image, with
+    /// the default iteration cap (the unit tests' entry point).
+    #[cfg(test)]
     pub(crate) fn refine(
         &mut self,
         src: Source<'_>,
@@ -281,6 +287,20 @@ impl Refiner {
         half_window: usize,
         max_move: f64,
         sigma: f32,
+    ) -> Refined {
+        self.refine_capped(src, init, half_window, max_move, sigma, MAX_ITERATIONS)
+    }
+
+    /// [`refine`](Self::refine) with an explicit iteration cap (`max_iterations` Gauss–Newton
+    /// steps at most).
+    pub(crate) fn refine_capped(
+        &mut self,
+        src: Source<'_>,
+        init: [f64; 2],
+        half_window: usize,
+        max_move: f64,
+        sigma: f32,
+        max_iterations: usize,
     ) -> Refined {
         let (w, h) = src.dims();
         let fallback = |status, half_window| Refined {
@@ -353,7 +373,7 @@ impl Refiner {
         }
         let mut lambda = INITIAL_DAMPING;
         let mut converged = false;
-        for _ in 0..MAX_ITERATIONS {
+        for _ in 0..max_iterations {
             let mut m = cur.a;
             for (k, row) in m.iter_mut().enumerate() {
                 row[k] *= 1.0 + lambda;

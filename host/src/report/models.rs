@@ -1,0 +1,465 @@
+//! Knob: distortion model order (opencv4, opencv5, opencv8, opencv12, kb4) on each bundled
+//! scene — reprojection RMS, error against the true camera across the whole image, over-fitting
+//! on held-back views, and solve time.
+//!
+//! Per scene: the rendered views' detected corners are split into training views (3 of every
+//! 4) and held-back views (every 4th). Each model is calibrated on the training views
+//! (`obscura calibrate`'s defaults: robust stage on, unobservable coefficients fixed).
+//! * **training RMS**: the calibration's reprojection RMS;
+//! * **held-back RMS**: for each held-back view, the board pose alone is fitted with the
+//!   calibrated camera (homography of the undistorted corners, then Gauss–Newton on the 6 pose
+//!   parameters) and its reprojection RMS taken — a model that fits the training views' noise
+//!   does worse here than on its training views;
+//! * **error vs truth**: on a grid over the whole image (not only where corners were), the true
+//!   camera's ray of each pixel projected through the calibrated camera: the distance to the
+//!   pixel (RMS and max; pixels the calibrated model cannot project are counted apart);
+//! * **solve time**: median wall time of repeated calibrations.
+
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use obscura_core::camera::distortion::LensModel;
+use obscura_core::linalg::{Point2, Point3};
+use obscura_core::{AnyDistortion, Pinhole};
+use serde::Serialize;
+
+use crate::calibrate::observations::board_point;
+use crate::calibrate::pose::Pose;
+use crate::calibrate::zhang::{pose_from_homography, view_homography};
+use crate::calibrate::{Calibration, CalibrationOptions, Observations, calibrate};
+use crate::scene::SceneCamera;
+
+use super::capture::Capture;
+use super::stats::ErrorStats;
+use super::table::{Cell, Knob, Row};
+use super::timing::median_seconds;
+
+/// The models compared, in order of increasing number of coefficients (kb4 last).
+pub const MODELS: [LensModel; 5] = [
+    LensModel::OpenCv4,
+    LensModel::OpenCv5,
+    LensModel::OpenCv8,
+    LensModel::OpenCv12,
+    LensModel::KannalaBrandt4,
+];
+/// Every `HOLD_BACK_EVERY`-th detected view is held back.
+pub const HOLD_BACK_EVERY: usize = 4;
+/// Grid over the image for the error against the true camera (columns; rows keep the aspect).
+pub const TRUTH_GRID_COLS: usize = 64;
+/// Gauss–Newton iterations of the held-back pose fit (converges in 3–5 from the homography).
+const POSE_ITERATIONS: usize = 20;
+/// Central-difference step of the pose Jacobian (rad, and m × the board's distance scale).
+const POSE_STEP: f64 = 1e-7;
+/// Square size used for the calibration's board points (m; only scales translations).
+const SQUARE_FALLBACK: f64 = 1.0;
+
+/// One model on one scene.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelPoint {
+    /// Scene name.
+    pub scene: String,
+    /// The scene's true lens model.
+    pub true_model: String,
+    /// Model name (`opencv5`, …).
+    pub model: String,
+    /// Training views used.
+    pub train_views: usize,
+    /// Held-back views evaluated.
+    pub held_views: usize,
+    /// Reprojection RMS on the training views (px).
+    pub train_rms_px: f64,
+    /// Reprojection RMS on the held-back views with their poses fitted (px).
+    pub held_rms_px: f64,
+    /// Error against the true camera over the image grid (px).
+    pub truth_error: ErrorStats,
+    /// Fraction of grid pixels the calibrated model could not project.
+    pub unprojectable_fraction: f64,
+    /// Median solve time (ms).
+    pub solve_ms: f64,
+    /// LM iterations of the final run.
+    pub iterations: usize,
+    /// Why the calibration failed, if it did.
+    pub failure: Option<String>,
+    /// Calibrated raw intrinsics (fx, fy, cx, cy, skew, distortion…).
+    pub intrinsics: Vec<f64>,
+}
+
+/// A residual arrow of the vector-field plot: a corner position and its residual (px).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Residual {
+    /// Observed corner (px).
+    pub at: [f64; 2],
+    /// Observed − reprojected (px).
+    pub residual: [f64; 2],
+}
+
+/// How far each pixel moves under a camera's distortion, on a grid.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DistortionMap {
+    /// What camera (e.g. `default: opencv5 fit`).
+    pub label: String,
+    /// Grid columns.
+    pub cols: usize,
+    /// Grid rows.
+    pub rows: usize,
+    /// Image size.
+    pub image_size: [usize; 2],
+    /// |p − K·undistort(p)| (px) per grid cell, row-major; NaN where undefined.
+    pub displacement_px: Vec<f64>,
+}
+
+/// The calibrated camera as a [`SceneCamera`].
+#[must_use]
+pub fn calibrated_camera(cal: &Calibration) -> Option<SceneCamera> {
+    let p = Pinhole::try_new(cal.fx(), cal.fy(), cal.cx(), cal.cy(), cal.skew()).ok()?;
+    let d = AnyDistortion::try_new(cal.model, cal.distortion()).ok()?;
+    Some(SceneCamera::new(p, d))
+}
+
+/// Grid pixel centres over an image (`cols` × rows with the image's aspect).
+fn grid(size: [usize; 2], cols: usize) -> (usize, Vec<Point2<f64>>) {
+    let rows = (cols * size[1] / size[0].max(1)).max(2);
+    let mut v = Vec::with_capacity(cols * rows);
+    for r in 0..rows {
+        for c in 0..cols {
+            v.push(Point2::new(
+                (c as f64 + 0.5) / cols as f64 * size[0] as f64 - 0.5,
+                (r as f64 + 0.5) / rows as f64 * size[1] as f64 - 0.5,
+            ));
+        }
+    }
+    (rows, v)
+}
+
+/// Error of `fitted` against `truth` over the image grid, and the unprojectable fraction.
+fn truth_error(truth: &SceneCamera, fitted: &SceneCamera, size: [usize; 2]) -> (ErrorStats, f64) {
+    let (_, pixels) = grid(size, TRUTH_GRID_COLS);
+    let (mut errors, mut failed, mut total) = (Vec::new(), 0usize, 0usize);
+    for p in &pixels {
+        let Ok(ray) = truth.ray(p) else { continue };
+        total += 1;
+        match fitted.project(&Point3::from(ray)) {
+            Ok(q) if q.x.is_finite() && q.y.is_finite() => {
+                errors.push((q.x - p.x).hypot(q.y - p.y));
+            }
+            _ => failed += 1,
+        }
+    }
+    (ErrorStats::of(errors), failed as f64 / total.max(1) as f64)
+}
+
+/// Reprojection residuals (px) of board points under `pose` and `cam`; `None` if any fails.
+fn pose_residuals(
+    cam: &SceneCamera,
+    pose: &Pose,
+    points: &[Point3<f64>],
+    pixels: &[[f64; 2]],
+) -> Option<DVector<f64>> {
+    let mut r = DVector::zeros(2 * points.len());
+    for (i, (p, q)) in points.iter().zip(pixels).enumerate() {
+        let x = cam.project(&pose.transform(p)).ok()?;
+        r[2 * i] = x.x - q[0];
+        r[2 * i + 1] = x.y - q[1];
+    }
+    r.iter().all(|v| v.is_finite()).then_some(r)
+}
+
+/// Fits the board pose of one view with the camera fixed and returns its reprojection RMS.
+fn held_back_rms(cam: &SceneCamera, obs: &Observations, pixels: &[[f64; 2]]) -> Option<f64> {
+    let n = obs.board.corner_count();
+    let points: Vec<Point3<f64>> = (0..n)
+        .map(|i| board_point(obs.board, obs.square, i))
+        .collect();
+    // Start: the homography of the undistorted normalised corners (K = I).
+    let mut normalised = Vec::with_capacity(n);
+    for q in pixels {
+        let ray = cam.ray(&Point2::new(q[0], q[1])).ok()?;
+        if !(ray.z > 0.0) {
+            return None;
+        }
+        normalised.push([ray.x / ray.z, ray.y / ray.z]);
+    }
+    let mut single = Observations::new(obs.board, obs.square, obs.image_size).ok()?;
+    single.push_full_view("held-back", &normalised).ok()?;
+    let h = view_homography(single.views.first()?).ok()?;
+    let mut pose = pose_from_homography(&Matrix3::identity(), &h).ok()?;
+    let mut r = pose_residuals(cam, &pose, &points, pixels)?;
+    let mut lambda = 1e-6;
+    for _ in 0..POSE_ITERATIONS {
+        let scale = pose.translation.norm().max(1e-3);
+        let mut jac = DMatrix::zeros(r.len(), 6);
+        for k in 0..6 {
+            let h = if k < 3 { POSE_STEP } else { POSE_STEP * scale };
+            let mut d = [0.0; 6];
+            d[k] = h;
+            let plus = pose.updated(&Vector3::new(d[0], d[1], d[2]), &Vector3::new(d[3], d[4], d[5]));
+            let minus =
+                pose.updated(&Vector3::new(-d[0], -d[1], -d[2]), &Vector3::new(-d[3], -d[4], -d[5]));
+            let rp = pose_residuals(cam, &plus, &points, pixels)?;
+            let rm = pose_residuals(cam, &minus, &points, pixels)?;
+            jac.set_column(k, &((rp - rm) / (2.0 * h)));
+        }
+        let jtj = jac.transpose() * &jac;
+        let g = jac.transpose() * &r;
+        let mut improved = false;
+        for _ in 0..10 {
+            let mut a = jtj.clone();
+            for k in 0..6 {
+                a[(k, k)] *= 1.0 + lambda;
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&(-&g))) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = pose.updated(
+                &Vector3::new(step[0], step[1], step[2]),
+                &Vector3::new(step[3], step[4], step[5]),
+            );
+            if let Some(rt) = pose_residuals(cam, &trial, &points, pixels)
+                && rt.norm_squared() <= r.norm_squared()
+            {
+                let small = (r.norm_squared() - rt.norm_squared()) <= 1e-14 * r.norm_squared();
+                pose = trial;
+                r = rt;
+                lambda = (lambda * 0.1).max(1e-12);
+                improved = !small;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    Some((r.norm_squared() / n as f64).sqrt())
+}
+
+/// The observations of the detected views whose position in the capture is selected by
+/// `keep(i)`.
+fn observations(cap: &Capture, keep: impl Fn(usize) -> bool) -> Option<Observations> {
+    let square = if cap.scene.board.square > 0.0 {
+        cap.scene.board.square
+    } else {
+        SQUARE_FALLBACK
+    };
+    let size = [cap.scene.camera.width, cap.scene.camera.height];
+    let mut obs = Observations::new(cap.board, square, size).ok()?;
+    for (i, d) in cap.detected.iter().enumerate() {
+        if let Some(c) = d
+            && keep(i)
+        {
+            obs.push_full_view(format!("view {}", cap.views[i]), c).ok()?;
+        }
+    }
+    Some(obs)
+}
+
+/// What one scene contributes: its points, plus (for the scene named `field_scene`) the
+/// residual field of the opencv5 fit and the distortion maps.
+#[derive(Debug, Default)]
+pub struct SceneResult {
+    /// One point per model.
+    pub points: Vec<ModelPoint>,
+    /// Residual arrows of the opencv5 (or first successful) fit.
+    pub residuals: Vec<Residual>,
+    /// Distortion maps: the true camera's and each fitted model's.
+    pub maps: Vec<DistortionMap>,
+}
+
+/// Calibrates every model on one captured scene.
+pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> SceneResult {
+    let detected: Vec<usize> = (0..cap.detected.len())
+        .filter(|&i| cap.detected[i].is_some())
+        .collect();
+    let held: Vec<usize> = detected
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| j % HOLD_BACK_EVERY == HOLD_BACK_EVERY - 1)
+        .map(|(_, &i)| i)
+        .collect();
+    let train_obs = observations(cap, |i| cap.detected[i].is_some() && !held.contains(&i));
+    let size = [cap.scene.camera.width, cap.scene.camera.height];
+    let truth_cam = cap.scene.camera.camera;
+    let mut out = SceneResult::default();
+    if with_figures {
+        out.maps.push(distortion_map(&truth_cam, size, format!("{}: true camera", cap.name)));
+    }
+    for model in MODELS {
+        let name = crate::calibrate::lens::cli_name(model).to_string();
+        let mut point = ModelPoint {
+            scene: cap.name.clone(),
+            true_model: crate::calibrate::lens::cli_name(truth_cam.model()).to_string(),
+            model: name.clone(),
+            train_views: train_obs.as_ref().map_or(0, |o| o.views.len()),
+            held_views: held.len(),
+            train_rms_px: f64::NAN,
+            held_rms_px: f64::NAN,
+            truth_error: ErrorStats { max: f64::NAN, rms: f64::NAN, count: 0 },
+            unprojectable_fraction: f64::NAN,
+            solve_ms: f64::NAN,
+            iterations: 0,
+            failure: None,
+            intrinsics: Vec::new(),
+        };
+        let Some(obs) = &train_obs else {
+            point.failure = Some("no observations".into());
+            out.points.push(point);
+            continue;
+        };
+        let options = CalibrationOptions {
+            model,
+            ..CalibrationOptions::default()
+        };
+        let start = Instant::now();
+        let result = calibrate(obs, &options);
+        let first = start.elapsed().as_secs_f64();
+        let cal = match result {
+            Ok(c) => c,
+            Err(e) => {
+                point.failure = Some(e.to_string());
+                out.points.push(point);
+                continue;
+            }
+        };
+        let seconds = if repeats > 1 {
+            median_seconds(repeats, || calibrate(obs, &options).ok())
+        } else {
+            first
+        };
+        point.solve_ms = 1e3 * seconds;
+        point.train_rms_px = cal.rms_px;
+        point.iterations = cal.solver.total_iterations;
+        point.intrinsics = cal.intrinsics.clone();
+        if let Some(fitted) = calibrated_camera(&cal) {
+            let (e, u) = truth_error(&truth_cam, &fitted, size);
+            point.truth_error = e;
+            point.unprojectable_fraction = u;
+            let (mut sum2, mut n) = (0.0, 0usize);
+            for &i in &held {
+                if let Some(px) = &cap.detected[i]
+                    && let Some(rms) = held_back_rms(&fitted, obs, px)
+                {
+                    sum2 += rms * rms;
+                    n += 1;
+                }
+            }
+            if n > 0 {
+                point.held_rms_px = (sum2 / n as f64).sqrt();
+            }
+            if with_figures {
+                out.maps.push(distortion_map(&fitted, size, format!("{}: {name} fit", cap.name)));
+                if out.residuals.is_empty() && model == LensModel::OpenCv5 {
+                    out.residuals = residual_field(&cal, &fitted, obs);
+                }
+            }
+        }
+        out.points.push(point);
+    }
+    out
+}
+
+/// Residual arrows (observed − reprojected) of a calibration over its training views.
+fn residual_field(cal: &Calibration, cam: &SceneCamera, obs: &Observations) -> Vec<Residual> {
+    let mut out = Vec::new();
+    for view in &cal.views {
+        let Some(v) = obs.views.iter().find(|v| v.image == view.image) else {
+            continue;
+        };
+        let pose = Pose::from_rvec_tvec(&Vector3::from(view.rvec), &Vector3::from(view.tvec));
+        for c in &v.corners {
+            if let Ok(q) = cam.project(&pose.transform(&c.board_point)) {
+                out.push(Residual {
+                    at: c.pixel,
+                    residual: [c.pixel[0] - q.x, c.pixel[1] - q.y],
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Grid columns of the distortion maps.
+pub const MAP_COLS: usize = 64;
+
+/// How far each pixel moves: |p − K·x_u| for the undistorted normalised point x_u of p.
+#[must_use]
+pub fn distortion_map(cam: &SceneCamera, size: [usize; 2], label: String) -> DistortionMap {
+    let (rows, pixels) = grid(size, MAP_COLS);
+    let k = &cam.pinhole;
+    let displacement_px = pixels
+        .iter()
+        .map(|p| match cam.ray(p) {
+            Ok(r) if r.z > 0.0 => {
+                let (x, y) = (r.x / r.z, r.y / r.z);
+                let u = k.fx() * x + k.skew() * y + k.cx();
+                let v = k.fy() * y + k.cy();
+                (u - p.x).hypot(v - p.y)
+            }
+            _ => f64::NAN,
+        })
+        .collect();
+    DistortionMap {
+        label,
+        cols: MAP_COLS,
+        rows,
+        image_size: size,
+        displacement_px,
+    }
+}
+
+/// The knob table, grouped by scene: cost = solve ms, error = RMS error against the true
+/// camera.
+#[must_use]
+pub fn knob(points: &[ModelPoint], quick_note: &str) -> Knob {
+    let rows: Vec<Row> = points
+        .iter()
+        .map(|p| Row {
+            group: format!("{} (true: {})", p.scene, p.true_model),
+            label: p.model.clone(),
+            cost: p.solve_ms,
+            error: p.truth_error.rms,
+            extra: vec![
+                Cell::Num(p.truth_error.max),
+                Cell::Num(p.train_rms_px),
+                Cell::Num(p.held_rms_px),
+                Cell::Num(p.held_rms_px / p.train_rms_px),
+                Cell::Text(format!("{:.1} %", 100.0 * p.unprojectable_fraction)),
+                Cell::from(p.iterations),
+                Cell::Text(format!(
+                    "{}+{}{}",
+                    p.train_views,
+                    p.held_views,
+                    p.failure.as_ref().map_or(String::new(), |f| format!(" ({f})"))
+                )),
+            ],
+        })
+        .collect();
+    Knob::new(
+        "model",
+        "Distortion model order on the bundled scenes",
+        format!(
+            "Each scene `calib-data/scenes/<scene>.toml` rendered, detected with the default \
+             detector, calibrated per model (calibrate's defaults) on 3 of every 4 detected views; \
+             error vs truth = the true camera's ray of each pixel of a {TRUTH_GRID_COLS}-column grid \
+             over the whole image projected through the fit; held-back RMS = reprojection RMS of \
+             the held-back views with only their pose fitted; unprojectable = grid pixels the fit \
+             cannot project (module docs of `host/src/report/models.rs`).{quick_note}"
+        ),
+        "solve ms",
+        "RMS px vs true camera",
+        &[
+            "max px vs truth",
+            "train RMS px",
+            "held-back RMS px",
+            "held/train",
+            "unprojectable",
+            "LM iterations",
+            "views train+held",
+        ],
+        rows,
+        MODEL_GOOD_ENOUGH,
+    )
+}
+
+/// Error against the true camera below this (px) is below what the corner noise can resolve.
+pub const MODEL_GOOD_ENOUGH: f64 = 0.02;
