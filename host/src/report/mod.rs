@@ -212,7 +212,12 @@ pub fn machine_description() -> String {
         })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(0, std::num::NonZero::get);
-    format!("{cpu}, {cores} logical cores, {}", std::env::consts::OS)
+    // The load when the report started: other jobs on a shared machine inflate the times.
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_string))
+        .map_or_else(String::new, |l| format!(", load average {l} at the start"));
+    format!("{cpu}, {cores} logical cores, {}{load}", std::env::consts::OS)
 }
 
 /// The bundled scenes (`calib-data/scenes/*.toml`) sorted by name, `default` first.
@@ -253,7 +258,11 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
     };
     std::fs::create_dir_all(&options.out)
         .map_err(|e| ReportError::Io(options.out.display().to_string(), e))?;
-    let firmware = FirmwareCosts::load(&options.calib_data.join("firmware/costs.json"));
+    let mut firmware = FirmwareCosts::load(&options.calib_data.join("firmware/costs.json"));
+    // Name the file as the repository does, not by this machine's absolute path.
+    firmware.source = firmware
+        .source
+        .replace(&options.calib_data.display().to_string(), "calib-data");
     let [cols, rows] = settings.grid;
     let mut raw = Raw::default();
     let mut knobs = Vec::new();

@@ -1,16 +1,21 @@
 //! Knob: corner refinement settings — the refinement window (largest half-window) and the
-//! Gauss–Newton iteration cap — corner RMS error against the renderer's truth vs ms/image.
+//! Gauss–Newton iteration cap — corner RMS error against the renderer's truth vs time.
 //!
-//! The captured views of a scene are detected with each setting (everything else at the
-//! detector's defaults); the error is the RMS distance of the found corners to `truth.json`'s
-//! over the images where the board was found, and the detection rate is reported beside it (a
-//! cap too low leaves corners unconverged, and the detector then reports the image as
-//! low-quality rather than return them). Time: median over repetitions of detecting all the
-//! images, per image, one thread.
+//! Two measurements per setting (everything else at the detector's defaults), one thread:
+//! * **refinement alone** ([`refine_corner`]): every true corner of the captured views, started
+//!   from its true position rounded to the nearest pixel (≤ 0.71 px off, as a detection-scale
+//!   saddle is), with the local corner spacing from the truth; error = RMS distance of the
+//!   results to the truth, a corner that does not converge counting at its start; cost =
+//!   median µs per corner;
+//! * **whole detection** ([`Detector::detect`]): the boards found (a cap too low leaves corners
+//!   unconverged, and the detector then reports the image as low-quality rather than return
+//!   them), their RMS error, and the median ms per image.
 
 use serde::Serialize;
 
-use crate::detect::{Detector, DetectorSettings, MAX_ITERATIONS, RefineSettings};
+use crate::detect::{
+    Detector, DetectorSettings, MAX_ITERATIONS, RefineSettings, RefineStatus, refine_corner,
+};
 
 use super::capture::{Capture, corner_rms};
 use super::table::{Cell, Knob, Row};
@@ -19,7 +24,7 @@ use super::timing::median_seconds;
 /// Largest half-windows swept (px); the default is 9.
 pub const HALF_WINDOWS: [usize; 5] = [3, 5, 7, 9, 12];
 /// Iteration caps swept; the default is [`MAX_ITERATIONS`] (30).
-pub const ITERATION_CAPS: [usize; 5] = [5, 10, 15, 20, MAX_ITERATIONS];
+pub const ITERATION_CAPS: [usize; 6] = [3, 5, 10, 15, 20, MAX_ITERATIONS];
 
 /// One setting on one scene.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -38,12 +43,59 @@ pub struct RefinePoint {
     pub images: usize,
     /// Median ms per image (detection and refinement).
     pub ms_per_image: f64,
+    /// Refinement alone: RMS error (px) over all true corners, unconverged ones at their start.
+    pub refine_rms_px: f64,
+    /// Refinement alone: fraction of corners converged.
+    pub refine_converged: f64,
+    /// Refinement alone: median µs per corner.
+    pub refine_us_per_corner: f64,
+}
+
+/// A corner to refine: its start, its local spacing and its true position.
+struct Job {
+    start: [f64; 2],
+    spacing: f64,
+    truth: [f64; 2],
+    image: usize,
+}
+
+/// The refinement jobs of a capture: every visible true corner with a visible neighbour.
+fn jobs(cap: &Capture) -> Vec<Job> {
+    let (w, h) = (cap.board.cols(), cap.board.rows());
+    let mut out = Vec::new();
+    for (image, truth) in cap.truth.iter().enumerate().take(cap.images.len()) {
+        for r in 0..h {
+            for c in 0..w {
+                let Some(Some(t)) = truth.get(r * w + c) else { continue };
+                let mut spacing = f64::INFINITY;
+                for (dr, dc) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
+                    let (rr, cc) = (r as i64 + dr, c as i64 + dc);
+                    if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
+                        continue;
+                    }
+                    if let Some(Some(q)) = truth.get(rr as usize * w + cc as usize) {
+                        spacing = spacing.min((q[0] - t[0]).hypot(q[1] - t[1]));
+                    }
+                }
+                if spacing.is_finite() {
+                    out.push(Job {
+                        start: [t[0].round(), t[1].round()],
+                        spacing,
+                        truth: *t,
+                        image,
+                    });
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Sweeps the settings over the captured images of `cap`.
 #[must_use]
 pub fn measure(cap: &Capture, repeats: usize) -> Vec<RefinePoint> {
     let mut out = Vec::new();
+    let work = jobs(cap);
     for &max_iterations in &ITERATION_CAPS {
         for &max_half_window in &HALF_WINDOWS {
             let settings = DetectorSettings {
@@ -72,6 +124,24 @@ pub fn measure(cap: &Capture, repeats: usize) -> Vec<RefinePoint> {
                     let _ = detector.detect(img, cap.board);
                 }
             });
+            let refine = settings.refine;
+            let (mut sum2r, mut converged) = (0.0, 0usize);
+            for j in &work {
+                let c = refine_corner(&cap.images[j.image], j.start, j.spacing, &refine);
+                let at = if c.status == RefineStatus::Converged {
+                    converged += 1;
+                    c.position
+                } else {
+                    j.start
+                };
+                sum2r += (at[0] - j.truth[0]).powi(2) + (at[1] - j.truth[1]).powi(2);
+            }
+            let refine_seconds = median_seconds(repeats, || {
+                for j in &work {
+                    let _ = refine_corner(&cap.images[j.image], j.start, j.spacing, &refine);
+                }
+            });
+            let n_jobs = work.len().max(1) as f64;
             out.push(RefinePoint {
                 scene: cap.name.clone(),
                 max_half_window,
@@ -80,6 +150,9 @@ pub fn measure(cap: &Capture, repeats: usize) -> Vec<RefinePoint> {
                 found,
                 images: cap.images.len(),
                 ms_per_image: 1e3 * seconds / cap.images.len().max(1) as f64,
+                refine_rms_px: (sum2r / n_jobs).sqrt(),
+                refine_converged: converged as f64 / n_jobs,
+                refine_us_per_corner: 1e6 * refine_seconds / n_jobs,
             });
         }
     }
@@ -106,27 +179,29 @@ pub fn knob(points: &[RefinePoint]) -> Knob {
                     ""
                 }
             ),
-            cost: p.ms_per_image,
-            // A setting that loses an image has no error to offer over the whole set.
-            error: if p.found == p.images { p.rms_px } else { f64::NAN },
+            cost: p.refine_us_per_corner,
+            error: p.refine_rms_px,
             extra: vec![
-                Cell::Num(p.rms_px),
+                Cell::Text(format!("{:.1} %", 100.0 * p.refine_converged)),
+                Cell::Num(p.ms_per_image),
                 Cell::Text(format!("{}/{}", p.found, p.images)),
+                Cell::Num(p.rms_px),
             ],
         })
         .collect();
     Knob::new(
         "refine",
         "Corner refinement window and iterations",
-        "The rendered views of each scene detected with each (largest half-window, iteration \
-         cap), other settings at their defaults; error = RMS corner distance to truth.json when \
-         the board was found in every image (a setting that loses an image has no error and is \
-         off the front; the found-images RMS is beside it); time = median ms per 1280×960 \
-         image (detection and refinement), one thread."
+        "Each (largest half-window, iteration cap), other settings at their defaults, one \
+         thread. Refinement alone: every true corner of the scene's captured views refined from \
+         its true position rounded to the nearest pixel; error = RMS distance to truth.json (an \
+         unconverged corner counts at its start); cost = median µs per corner. Whole detection \
+         of the same 1280×960 views: ms per image, boards found, and their corner RMS (module \
+         docs of `host/src/report/refine.rs`)."
             .into(),
-        "ms/image",
+        "refine µs/corner",
         "corner RMS px",
-        &["corner RMS px (found images)", "boards found"],
+        &["converged", "detect ms/image", "boards found", "detected corner RMS px"],
         rows,
         CORNER_GOOD_ENOUGH,
     )
