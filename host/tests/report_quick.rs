@@ -37,11 +37,24 @@ fn quick_report_files_and_structural_claims() {
     assert_eq!(json["quick"], Value::Bool(true));
     for f in &report.figures {
         let svg = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
-        assert!(svg.contains("<svg") && svg.contains("</svg>"), "{f} is not an SVG document");
-        assert!(md.contains(&format!("]({f})")), "report.md does not embed {f}");
+        assert!(
+            svg.contains("<svg") && svg.contains("</svg>"),
+            "{f} is not an SVG document"
+        );
+        assert!(
+            md.contains(&format!("]({f})")),
+            "report.md does not embed {f}"
+        );
     }
-    for expected in ["residuals.svg", "distortion-opencv5.svg", "distortion-kb4.svg"] {
-        assert!(report.figures.iter().any(|f| f == expected), "missing {expected}");
+    for expected in [
+        "residuals.svg",
+        "distortion-opencv5.svg",
+        "distortion-kb4.svg",
+    ] {
+        assert!(
+            report.figures.iter().any(|f| f == expected),
+            "missing {expected}"
+        );
     }
 
     // Every knob of the spec has its table in report.md and report.json.
@@ -50,6 +63,8 @@ fn quick_report_files_and_structural_claims() {
     for id in [
         "backend-project",
         "backend-undistort",
+        "backend-firmware-project",
+        "backend-firmware-undistort",
         "undistort-cap",
         "undistort-tolerance",
         "model",
@@ -58,21 +73,33 @@ fn quick_report_files_and_structural_claims() {
         "lm-tolerance",
         "render",
     ] {
-        assert!(ids.contains(&id), "knob {id} missing from report.json: {ids:?}");
-        assert!(md.contains(&format!("<a id=\"{id}\"></a>")), "knob {id} missing from report.md");
+        assert!(
+            ids.contains(&id),
+            "knob {id} missing from report.json: {ids:?}"
+        );
+        assert!(
+            md.contains(&format!("<a id=\"{id}\"></a>")),
+            "knob {id} missing from report.md"
+        );
     }
     for k in knobs {
         let rows = k["rows"].as_array().expect("rows");
         assert!(!rows.is_empty(), "{} has no rows", k["id"]);
         let title = k["title"].as_str().unwrap_or_default();
-        assert!(md.contains(&format!("## {title}")), "no section for {title}");
+        assert!(
+            md.contains(&format!("## {title}")),
+            "no section for {title}"
+        );
     }
 
     // f64 is more accurate than f32 (undistortion: a genuine round trip for both; projection:
     // f64 is the reference), for every model and every f32 backend.
     let backends = json["raw"]["backends"].as_array().expect("backends");
     let models: Vec<&str> = {
-        let mut m: Vec<&str> = backends.iter().filter_map(|b| b["model"].as_str()).collect();
+        let mut m: Vec<&str> = backends
+            .iter()
+            .filter_map(|b| b["model"].as_str())
+            .collect();
         m.dedup();
         m
     };
@@ -92,9 +119,15 @@ fn quick_report_files_and_structural_claims() {
                 f64_undistort < of(f32_like, "undistort"),
                 "{model}: f64 undistortion {f64_undistort} not below {f32_like}"
             );
-            assert!(f64_project < of(f32_like, "project"), "{model}: projection {f32_like}");
+            assert!(
+                f64_project < of(f32_like, "project"),
+                "{model}: projection {f32_like}"
+            );
         }
-        assert!(f64_undistort < 1e-9, "{model}: f64 round trip {f64_undistort} px");
+        assert!(
+            f64_undistort < 1e-9,
+            "{model}: f64 round trip {f64_undistort} px"
+        );
     }
 
     // More undistortion iterations never increase the error (max and RMS), per series.
@@ -151,8 +184,18 @@ fn quick_report_files_and_structural_claims() {
                 .iter()
                 .filter_map(|i| i.as_u64().map(|i| i as usize))
                 .collect();
-            assert!(!idx.is_empty(), "{} group {}: empty Pareto front", k["id"], f["group"]);
-            assert!(is_monotone(&points, &idx), "{} group {}: {idx:?}", k["id"], f["group"]);
+            assert!(
+                !idx.is_empty(),
+                "{} group {}: empty Pareto front",
+                k["id"],
+                f["group"]
+            );
+            assert!(
+                is_monotone(&points, &idx),
+                "{} group {}: {idx:?}",
+                k["id"],
+                f["group"]
+            );
             let members: Vec<usize> = (0..rows.len())
                 .filter(|&i| rows[i]["group"] == f["group"])
                 .collect();
@@ -160,7 +203,11 @@ fn quick_report_files_and_structural_claims() {
             let expected: Vec<usize> = pareto_front(&sub).into_iter().map(|j| members[j]).collect();
             assert_eq!(idx, expected, "{} group {}", k["id"], f["group"]);
             let sweet = f["sweet_spot"].as_u64().map(|i| i as usize);
-            assert!(sweet.is_some_and(|s| idx.contains(&s)), "{}: sweet spot off the front", k["id"]);
+            assert!(
+                sweet.is_some_and(|s| idx.contains(&s)),
+                "{}: sweet spot off the front",
+                k["id"]
+            );
         }
     }
 

@@ -157,9 +157,11 @@ where
         }))
     }));
     let options = UndistortOptions::default();
-    let undistort = ErrorStats::of(pixels.iter().map(|q| {
-        undistort_error(cam, reference, q, &options).unwrap_or(f64::INFINITY)
-    }));
+    let undistort = ErrorStats::of(
+        pixels
+            .iter()
+            .map(|q| undistort_error(cam, reference, q, &options).unwrap_or(f64::INFINITY)),
+    );
     let project_ns = ns_per_item(repeats, inputs.len(), || {
         for p in &inputs {
             black_box(cam.project(black_box(p)).ok());
@@ -286,12 +288,7 @@ pub fn knobs(points: &[BackendPoint], cols: usize, rows: usize) -> Vec<Knob> {
              `calib-data/firmware/costs.json` (not re-run)."
         )
     };
-    let columns = [
-        "RMS px",
-        "M4F instr.",
-        "M3 instr.",
-        "× f64 host time",
-    ];
+    let columns = ["RMS px", "M4F instr.", "M3 instr.", "× f64 host time"];
     let make = |undistort: bool| {
         let rows_: Vec<Row> = points
             .iter()
@@ -299,7 +296,13 @@ pub fn knobs(points: &[BackendPoint], cols: usize, rows: usize) -> Vec<Knob> {
                 let f64_ns = points
                     .iter()
                     .find(|q| q.model == p.model && q.scalar == "f64/libm")
-                    .map_or(f64::NAN, |q| if undistort { q.undistort_ns } else { q.project_ns });
+                    .map_or(f64::NAN, |q| {
+                        if undistort {
+                            q.undistort_ns
+                        } else {
+                            q.project_ns
+                        }
+                    });
                 let (stats, ns, m4, m3) = if undistort {
                     (p.undistort, p.undistort_ns, p.undistort_m4f, p.undistort_m3)
                 } else {
@@ -321,7 +324,53 @@ pub fn knobs(points: &[BackendPoint], cols: usize, rows: usize) -> Vec<Knob> {
             .collect();
         rows_
     };
+    let firmware = |undistort: bool| -> Vec<Row> {
+        points
+            .iter()
+            .filter_map(|p| {
+                let (stats, m4, m3) = if undistort {
+                    (p.undistort, p.undistort_m4f?, p.undistort_m3)
+                } else {
+                    (p.project, p.project_m4f?, p.project_m3)
+                };
+                Some(Row {
+                    group: p.model.clone(),
+                    label: p.scalar.clone(),
+                    cost: m4,
+                    error: stats.max,
+                    extra: vec![Cell::Num(stats.rms), opt(m3)],
+                })
+            })
+            .collect()
+    };
+    let fw_method = |what: &str| {
+        format!(
+            "{what}: the same errors as the host table, against the firmware's cost — \
+             instructions per call on the Cortex-M4F (QEMU `-icount`, mean over the firmware's \
+             input set) from `calib-data/firmware/costs.json`; the Cortex-M3 (no FPU) beside it."
+        )
+    };
     vec![
+        Knob::new(
+            "backend-firmware-project",
+            "Scalar type and math backend on the Cortex-M4F: projection",
+            fw_method("project + distort"),
+            "M4F instructions",
+            "max px error",
+            &["RMS px", "M3 instr."],
+            firmware(false),
+            PIXEL_GOOD_ENOUGH,
+        ),
+        Knob::new(
+            "backend-firmware-undistort",
+            "Scalar type and math backend on the Cortex-M4F: undistortion",
+            fw_method("undistort"),
+            "M4F instructions",
+            "max px error",
+            &["RMS px", "M3 instr."],
+            firmware(true),
+            PIXEL_GOOD_ENOUGH,
+        ),
         Knob::new(
             "backend-project",
             "Scalar type and math backend: projection",

@@ -49,9 +49,10 @@ pub fn capture(
     keep_images: bool,
     detect: bool,
 ) -> Result<Capture, ReportError> {
-    let name = path
-        .file_stem()
-        .map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned());
+    let name = path.file_stem().map_or_else(
+        || path.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
     let scene = load_scene(path).map_err(|e| ReportError::Scene(name.clone(), e.to_string()))?;
     let renderer =
         Renderer::new(&scene).map_err(|e| ReportError::Render(name.clone(), e.to_string()))?;
@@ -120,5 +121,12 @@ pub fn corner_rms(found: &[[f64; 2]], truth: &[Option<[f64; 2]>]) -> (f64, usize
             n += 1;
         }
     }
-    (if n > 0 { (sum / n as f64).sqrt() } else { f64::NAN }, n)
+    (
+        if n > 0 {
+            (sum / n as f64).sqrt()
+        } else {
+            f64::NAN
+        },
+        n,
+    )
 }

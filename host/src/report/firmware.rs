@@ -89,9 +89,14 @@ mod tests {
         assert!(!c.is_empty(), "{}", c.source);
         // The M4F's FPU square root is a handful of instructions, libm's f64 one is not.
         let fpu = c.instructions("sqrt", "M4F", "f32/fpu").unwrap_or(f64::NAN);
-        let f64_libm = c.instructions("sqrt", "M4F", "f64/libm").unwrap_or(f64::NAN);
+        let f64_libm = c
+            .instructions("sqrt", "M4F", "f64/libm")
+            .unwrap_or(f64::NAN);
         assert!(fpu < f64_libm, "{fpu} {f64_libm}");
-        assert!(c.instructions("project_opencv5", "M3", "f32/libm").is_some());
+        assert!(
+            c.instructions("project_opencv5", "M3", "f32/libm")
+                .is_some()
+        );
     }
 
     #[test]

@@ -52,7 +52,9 @@ pub struct LmPoint {
 }
 
 fn options(cost_tolerance: f64, max_iterations: usize) -> CalibrationOptions {
-    let mut o = CalibrationOptions::plain_least_squares(obscura_core::camera::distortion::LensModel::OpenCv5);
+    let mut o = CalibrationOptions::plain_least_squares(
+        obscura_core::camera::distortion::LensModel::OpenCv5,
+    );
     o.lm = LmOptions {
         max_iterations,
         cost_tolerance,
@@ -85,7 +87,11 @@ pub fn measure(repeats: usize) -> Option<Vec<LmPoint>> {
     let mut settings: Vec<(String, f64, usize)> = COST_TOLERANCES
         .iter()
         .map(|&t| {
-            let default = if t == COST_TOLERANCE { " (default)" } else { "" };
+            let default = if t == COST_TOLERANCE {
+                " (default)"
+            } else {
+                ""
+            };
             (format!("tolerance {t:e}{default}"), t, default_cap)
         })
         .collect();
@@ -152,7 +158,13 @@ pub fn knob(points: &[LmPoint]) -> Knob {
         ),
         "solve ms",
         "max |Δp|/σ from converged",
-        &["final cost px²", "excess cost (rel.)", "|Δfx| vs truth px", "iterations", "stop"],
+        &[
+            "final cost px²",
+            "excess cost (rel.)",
+            "|Δfx| vs truth px",
+            "iterations",
+            "stop",
+        ],
         rows,
         LM_GOOD_ENOUGH,
     )

@@ -63,7 +63,8 @@ pub fn knob_table(k: &Knob) -> String {
 /// knob, the fastest and slowest settings).
 #[must_use]
 pub fn summary_table(report: &Report) -> String {
-    let mut s = String::from("| knob | group | sweet spot | error | cost |\n|---|---|---|---:|---:|\n");
+    let mut s =
+        String::from("| knob | group | sweet spot | error | cost |\n|---|---|---|---:|---:|\n");
     for k in &report.knobs {
         if !k.has_error() {
             let mut rows: Vec<&super::table::Row> =
@@ -118,7 +119,11 @@ pub fn render(report: &Report) -> String {
         report.command,
         report.obscura_version,
         report.machine,
-        if report.quick { " (`--quick`: small sample sizes, see `Settings::quick`)" } else { "" },
+        if report.quick {
+            " (`--quick`: small sample sizes, see `Settings::quick`)"
+        } else {
+            ""
+        },
         report.total_seconds,
         report.firmware_source
     );
@@ -131,7 +136,11 @@ pub fn render(report: &Report) -> String {
     );
     let _ = writeln!(s, "## Summary\n\n{}", summary_table(report));
     for k in &report.knobs {
-        let _ = writeln!(s, "<a id=\"{}\"></a>\n## {}\n\n{}\n", k.id, k.title, k.method);
+        let _ = writeln!(
+            s,
+            "<a id=\"{}\"></a>\n## {}\n\n{}\n",
+            k.id, k.title, k.method
+        );
         s.push_str(&knob_table(k));
         let _ = writeln!(s, "\n{}\n", k.verdict);
         if k.has_error() {

@@ -217,13 +217,17 @@ pub fn machine_description() -> String {
         .ok()
         .and_then(|s| s.split_whitespace().next().map(str::to_string))
         .map_or_else(String::new, |l| format!(", load average {l} at the start"));
-    format!("{cpu}, {cores} logical cores, {}{load}", std::env::consts::OS)
+    format!(
+        "{cpu}, {cores} logical cores, {}{load}",
+        std::env::consts::OS
+    )
 }
 
 /// The bundled scenes (`calib-data/scenes/*.toml`) sorted by name, `default` first.
 fn scene_paths(calib_data: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let dir = calib_data.join("scenes");
-    let entries = std::fs::read_dir(&dir).map_err(|e| ReportError::Io(dir.display().to_string(), e))?;
+    let entries =
+        std::fs::read_dir(&dir).map_err(|e| ReportError::Io(dir.display().to_string(), e))?;
     let mut paths: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())
@@ -254,7 +258,10 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
         Settings::full()
     };
     let mut step = |what: &str| {
-        progress(&format!("[{:6.1} s] {what}", started.elapsed().as_secs_f64()));
+        progress(&format!(
+            "[{:6.1} s] {what}",
+            started.elapsed().as_secs_f64()
+        ));
     };
     std::fs::create_dir_all(&options.out)
         .map_err(|e| ReportError::Io(options.out.display().to_string(), e))?;
@@ -299,7 +306,11 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
         };
         step(&format!(
             "scene {name}: render{}",
-            if in_models || in_refine { " + detect" } else { " (rate only)" }
+            if in_models || in_refine {
+                " + detect"
+            } else {
+                " (rate only)"
+            }
         ));
         let cap = capture(path, views.as_deref(), in_refine, in_models || in_refine)?;
         if in_models {
@@ -312,7 +323,9 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
             }
         }
         if in_refine {
-            step(&format!("scene {name}: corner refinement window × iterations"));
+            step(&format!(
+                "scene {name}: corner refinement window × iterations"
+            ));
             let mut sub = Capture {
                 images: Vec::new(),
                 truth: Vec::new(),
@@ -321,7 +334,8 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
             let n = settings.refine_views.unwrap_or(cap.images.len());
             sub.images = cap.images.iter().take(n).cloned().collect();
             sub.truth = cap.truth.iter().take(n).cloned().collect();
-            raw.refine.extend(refine::measure(&sub, settings.solve_repeats.max(1)));
+            raw.refine
+                .extend(refine::measure(&sub, settings.solve_repeats.max(1)));
         }
         captures.push(Capture {
             images: Vec::new(),
@@ -355,9 +369,9 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
         figures.push(file);
     }
     if !residuals.is_empty() {
-        let size = captures
-            .first()
-            .map_or([1280, 960], |c| [c.scene.camera.width, c.scene.camera.height]);
+        let size = captures.first().map_or([1280, 960], |c| {
+            [c.scene.camera.width, c.scene.camera.height]
+        });
         let file = "residuals.svg".to_string();
         plots::residual_field_svg(
             &residuals,

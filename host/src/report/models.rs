@@ -12,7 +12,9 @@
 //!   does worse here than on its training views;
 //! * **error vs truth**: on a grid over the whole image (not only where corners were), the true
 //!   camera's ray of each pixel projected through the calibrated camera: the distance to the
-//!   pixel (RMS and max; pixels the calibrated model cannot project are counted apart);
+//!   pixel (RMS and max; pixels the calibrated model cannot project are counted apart), after
+//!   the rotation of the camera frame that fits best (the calibration's gauge freedom, see
+//!   `truth_error`) and without it;
 //! * **solve time**: median wall time of repeated calibrations.
 
 use std::time::Instant;
@@ -70,8 +72,10 @@ pub struct ModelPoint {
     pub train_rms_px: f64,
     /// Reprojection RMS on the held-back views with their poses fitted (px).
     pub held_rms_px: f64,
-    /// Error against the true camera over the image grid (px).
+    /// Error against the true camera over the image grid after the best rotation (px).
     pub truth_error: ErrorStats,
+    /// The same without the rotation (px).
+    pub truth_error_raw: ErrorStats,
     /// Fraction of grid pixels the calibrated model could not project.
     pub unprojectable_fraction: f64,
     /// Median solve time (ms).
@@ -131,21 +135,109 @@ fn grid(size: [usize; 2], cols: usize) -> (usize, Vec<Point2<f64>>) {
     (rows, v)
 }
 
-/// Error of `fitted` against `truth` over the image grid, and the unprojectable fraction.
-fn truth_error(truth: &SceneCamera, fitted: &SceneCamera, size: [usize; 2]) -> (ErrorStats, f64) {
+/// Error of `fitted` against `truth` over the image grid: (after the best rotation, raw,
+/// unprojectable fraction).
+///
+/// Raw: each grid pixel's true ray projected through the fit, the distance to the pixel. A
+/// calibration determines the camera frame only up to a small rotation that the poses absorb
+/// (a principal-point shift against a tilt of every view — nearly free for a narrow lens), so,
+/// as mrcal's `projection_diff` does, the main figure is taken after the rotation R that
+/// minimises Σ‖project_fit(R·ray_true(p)) − p‖² over the grid (Gauss–Newton on exp(δ)·R).
+fn truth_error(
+    truth: &SceneCamera,
+    fitted: &SceneCamera,
+    size: [usize; 2],
+) -> (ErrorStats, ErrorStats, f64) {
     let (_, pixels) = grid(size, TRUTH_GRID_COLS);
-    let (mut errors, mut failed, mut total) = (Vec::new(), 0usize, 0usize);
+    let (mut rays, mut targets, mut raw, mut failed) = (Vec::new(), Vec::new(), Vec::new(), 0usize);
     for p in &pixels {
         let Ok(ray) = truth.ray(p) else { continue };
-        total += 1;
         match fitted.project(&Point3::from(ray)) {
             Ok(q) if q.x.is_finite() && q.y.is_finite() => {
-                errors.push((q.x - p.x).hypot(q.y - p.y));
+                raw.push((q.x - p.x).hypot(q.y - p.y));
+                rays.push(Point3::from(ray));
+                targets.push([p.x, p.y]);
             }
             _ => failed += 1,
         }
     }
-    (ErrorStats::of(errors), failed as f64 / total.max(1) as f64)
+    let total = raw.len() + failed;
+    let unprojectable = failed as f64 / total.max(1) as f64;
+    let identity = Pose::from_rvec_tvec(&Vector3::zeros(), &Vector3::zeros());
+    let residuals = |pose: &Pose| pose_residuals(fitted, pose, &rays, &targets);
+    let aligned = fit_pose(&residuals, identity, 3)
+        .and_then(|pose| residuals(&pose))
+        .map(|r| ErrorStats::of((0..rays.len()).map(|i| r[2 * i].hypot(r[2 * i + 1]))))
+        .unwrap_or(ErrorStats {
+            max: f64::NAN,
+            rms: f64::NAN,
+            count: 0,
+        });
+    (aligned, ErrorStats::of(raw), unprojectable)
+}
+
+/// Damped Gauss–Newton on a pose with numeric (central-difference) derivatives: the first
+/// `dof` of (rotation δ, translation δ) are free (3: rotation only; 6: the whole pose).
+/// Returns `None` if the start cannot be evaluated.
+fn fit_pose(
+    residuals: &dyn Fn(&Pose) -> Option<DVector<f64>>,
+    start: Pose,
+    dof: usize,
+) -> Option<Pose> {
+    let mut pose = start;
+    let mut r = residuals(&pose)?;
+    let mut lambda = 1e-6;
+    let split = |d: &[f64]| {
+        (
+            Vector3::new(d[0], d[1], d[2]),
+            Vector3::new(d[3], d[4], d[5]),
+        )
+    };
+    for _ in 0..POSE_ITERATIONS {
+        let scale = pose.translation.norm().max(1e-3);
+        let mut jac = DMatrix::zeros(r.len(), dof);
+        for k in 0..dof {
+            let h = if k < 3 { POSE_STEP } else { POSE_STEP * scale };
+            let mut d = [0.0; 6];
+            d[k] = h;
+            let (a, b) = split(&d);
+            let rp = residuals(&pose.updated(&a, &b))?;
+            let rm = residuals(&pose.updated(&-a, &-b))?;
+            jac.set_column(k, &((rp - rm) / (2.0 * h)));
+        }
+        let jtj = jac.transpose() * &jac;
+        let g = jac.transpose() * &r;
+        let mut improved = false;
+        for _ in 0..10 {
+            let mut a = jtj.clone();
+            for k in 0..dof {
+                a[(k, k)] *= 1.0 + lambda;
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&(-&g))) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let mut d = [0.0; 6];
+            d[..dof].copy_from_slice(step.as_slice());
+            let (da, db) = split(&d);
+            let trial = pose.updated(&da, &db);
+            if let Some(rt) = residuals(&trial)
+                && rt.norm_squared() <= r.norm_squared()
+            {
+                let small = r.norm_squared() - rt.norm_squared() <= 1e-14 * r.norm_squared();
+                pose = trial;
+                r = rt;
+                lambda = (lambda * 0.1).max(1e-12);
+                improved = !small;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    Some(pose)
 }
 
 /// Reprojection residuals (px) of board points under `pose` and `cam`; `None` if any fails.
@@ -182,55 +274,10 @@ fn held_back_rms(cam: &SceneCamera, obs: &Observations, pixels: &[[f64; 2]]) -> 
     let mut single = Observations::new(obs.board, obs.square, obs.image_size).ok()?;
     single.push_full_view("held-back", &normalised).ok()?;
     let h = view_homography(single.views.first()?).ok()?;
-    let mut pose = pose_from_homography(&Matrix3::identity(), &h).ok()?;
-    let mut r = pose_residuals(cam, &pose, &points, pixels)?;
-    let mut lambda = 1e-6;
-    for _ in 0..POSE_ITERATIONS {
-        let scale = pose.translation.norm().max(1e-3);
-        let mut jac = DMatrix::zeros(r.len(), 6);
-        for k in 0..6 {
-            let h = if k < 3 { POSE_STEP } else { POSE_STEP * scale };
-            let mut d = [0.0; 6];
-            d[k] = h;
-            let plus = pose.updated(&Vector3::new(d[0], d[1], d[2]), &Vector3::new(d[3], d[4], d[5]));
-            let minus =
-                pose.updated(&Vector3::new(-d[0], -d[1], -d[2]), &Vector3::new(-d[3], -d[4], -d[5]));
-            let rp = pose_residuals(cam, &plus, &points, pixels)?;
-            let rm = pose_residuals(cam, &minus, &points, pixels)?;
-            jac.set_column(k, &((rp - rm) / (2.0 * h)));
-        }
-        let jtj = jac.transpose() * &jac;
-        let g = jac.transpose() * &r;
-        let mut improved = false;
-        for _ in 0..10 {
-            let mut a = jtj.clone();
-            for k in 0..6 {
-                a[(k, k)] *= 1.0 + lambda;
-            }
-            let Some(step) = a.cholesky().map(|c| c.solve(&(-&g))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let trial = pose.updated(
-                &Vector3::new(step[0], step[1], step[2]),
-                &Vector3::new(step[3], step[4], step[5]),
-            );
-            if let Some(rt) = pose_residuals(cam, &trial, &points, pixels)
-                && rt.norm_squared() <= r.norm_squared()
-            {
-                let small = (r.norm_squared() - rt.norm_squared()) <= 1e-14 * r.norm_squared();
-                pose = trial;
-                r = rt;
-                lambda = (lambda * 0.1).max(1e-12);
-                improved = !small;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
-    }
+    let start = pose_from_homography(&Matrix3::identity(), &h).ok()?;
+    let residuals = |pose: &Pose| pose_residuals(cam, pose, &points, pixels);
+    let pose = fit_pose(&residuals, start, 6)?;
+    let r = residuals(&pose)?;
     Some((r.norm_squared() / n as f64).sqrt())
 }
 
@@ -248,7 +295,8 @@ fn observations(cap: &Capture, keep: impl Fn(usize) -> bool) -> Option<Observati
         if let Some(c) = d
             && keep(i)
         {
-            obs.push_full_view(format!("view {}", cap.views[i]), c).ok()?;
+            obs.push_full_view(format!("view {}", cap.views[i]), c)
+                .ok()?;
         }
     }
     Some(obs)
@@ -282,7 +330,11 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
     let truth_cam = cap.scene.camera.camera;
     let mut out = SceneResult::default();
     if with_figures {
-        out.maps.push(distortion_map(&truth_cam, size, format!("{}: true camera", cap.name)));
+        out.maps.push(distortion_map(
+            &truth_cam,
+            size,
+            format!("{}: true camera", cap.name),
+        ));
     }
     for model in MODELS {
         let name = crate::calibrate::lens::cli_name(model).to_string();
@@ -294,7 +346,16 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
             held_views: held.len(),
             train_rms_px: f64::NAN,
             held_rms_px: f64::NAN,
-            truth_error: ErrorStats { max: f64::NAN, rms: f64::NAN, count: 0 },
+            truth_error: ErrorStats {
+                max: f64::NAN,
+                rms: f64::NAN,
+                count: 0,
+            },
+            truth_error_raw: ErrorStats {
+                max: f64::NAN,
+                rms: f64::NAN,
+                count: 0,
+            },
             unprojectable_fraction: f64::NAN,
             solve_ms: f64::NAN,
             iterations: 0,
@@ -331,8 +392,9 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
         point.iterations = cal.solver.total_iterations;
         point.intrinsics = cal.intrinsics.clone();
         if let Some(fitted) = calibrated_camera(&cal) {
-            let (e, u) = truth_error(&truth_cam, &fitted, size);
+            let (e, raw, u) = truth_error(&truth_cam, &fitted, size);
             point.truth_error = e;
+            point.truth_error_raw = raw;
             point.unprojectable_fraction = u;
             let (mut sum2, mut n) = (0.0, 0usize);
             for &i in &held {
@@ -347,7 +409,11 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
                 point.held_rms_px = (sum2 / n as f64).sqrt();
             }
             if with_figures {
-                out.maps.push(distortion_map(&fitted, size, format!("{}: {name} fit", cap.name)));
+                out.maps.push(distortion_map(
+                    &fitted,
+                    size,
+                    format!("{}: {name} fit", cap.name),
+                ));
                 if out.residuals.is_empty() && model == LensModel::OpenCv5 {
                     out.residuals = residual_field(&cal, &fitted, obs);
                 }
@@ -420,6 +486,7 @@ pub fn knob(points: &[ModelPoint], quick_note: &str) -> Knob {
             error: p.truth_error.rms,
             extra: vec![
                 Cell::Num(p.truth_error.max),
+                Cell::Num(p.truth_error_raw.rms),
                 Cell::Num(p.train_rms_px),
                 Cell::Num(p.held_rms_px),
                 Cell::Num(p.held_rms_px / p.train_rms_px),
@@ -429,7 +496,9 @@ pub fn knob(points: &[ModelPoint], quick_note: &str) -> Knob {
                     "{}+{}{}",
                     p.train_views,
                     p.held_views,
-                    p.failure.as_ref().map_or(String::new(), |f| format!(" ({f})"))
+                    p.failure
+                        .as_ref()
+                        .map_or(String::new(), |f| format!(" ({f})"))
                 )),
             ],
         })
@@ -441,7 +510,8 @@ pub fn knob(points: &[ModelPoint], quick_note: &str) -> Knob {
             "Each scene `calib-data/scenes/<scene>.toml` rendered, detected with the default \
              detector, calibrated per model (calibrate's defaults) on 3 of every 4 detected views; \
              error vs truth = the true camera's ray of each pixel of a {TRUTH_GRID_COLS}-column grid \
-             over the whole image projected through the fit; held-back RMS = reprojection RMS of \
+             over the whole image projected through the fit, after the best-fitting rotation of \
+             the camera frame (which the poses absorb; as mrcal's projection_diff) and without it; held-back RMS = reprojection RMS of \
              the held-back views with only their pose fitted; unprojectable = grid pixels the fit \
              cannot project (module docs of `host/src/report/models.rs`).{quick_note}"
         ),
@@ -449,6 +519,7 @@ pub fn knob(points: &[ModelPoint], quick_note: &str) -> Knob {
         "RMS px vs true camera",
         &[
             "max px vs truth",
+            "RMS px without rotation",
             "train RMS px",
             "held-back RMS px",
             "held/train",

@@ -18,9 +18,7 @@
 #[must_use]
 pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
     let valid = |&(c, e): &(f64, f64)| c.is_finite() && e.is_finite() && c >= 0.0 && e >= 0.0;
-    let mut order: Vec<usize> = (0..points.len())
-        .filter(|&i| valid(&points[i]))
-        .collect();
+    let mut order: Vec<usize> = (0..points.len()).filter(|&i| valid(&points[i])).collect();
     // By cost, then by error, then by index: the first of equal-cost points is the most
     // accurate one, and a sweep keeps a point only if it improves on every cheaper point.
     order.sort_by(|&a, &b| {
@@ -77,7 +75,8 @@ mod tests {
         for _ in 0..50 {
             let pts: Vec<(f64, f64)> = (0..30).map(|_| (next(), next())).collect();
             let front = pareto_front(&pts);
-            let mut expected: Vec<usize> = (0..pts.len()).filter(|&i| !dominated(&pts, i)).collect();
+            let mut expected: Vec<usize> =
+                (0..pts.len()).filter(|&i| !dominated(&pts, i)).collect();
             expected.sort_by(|&a, &b| pts[a].0.total_cmp(&pts[b].0));
             assert_eq!(front, expected, "{pts:?}");
             assert!(is_monotone(&pts, &front));
@@ -86,7 +85,13 @@ mod tests {
 
     #[test]
     fn skips_failed_measurements_and_keeps_first_duplicate() {
-        let pts = [(1.0, f64::NAN), (2.0, 1.0), (2.0, 1.0), (f64::INFINITY, 0.0), (3.0, 0.5)];
+        let pts = [
+            (1.0, f64::NAN),
+            (2.0, 1.0),
+            (2.0, 1.0),
+            (f64::INFINITY, 0.0),
+            (3.0, 0.5),
+        ];
         assert_eq!(pareto_front(&pts), vec![1, 4]);
         assert!(pareto_front(&[]).is_empty());
         assert_eq!(pareto_front(&[(5.0, 5.0)]), vec![0]);

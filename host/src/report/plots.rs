@@ -8,7 +8,10 @@ use plotters::prelude::*;
 
 use super::ReportError;
 use super::models::{DistortionMap, Residual};
-use super::table::Knob;
+use super::table::{Knob, format_number};
+
+/// Labels per axis (plotters picks round values on the log axes).
+const AXIS_LABELS: usize = 8;
 
 /// Figure size (px).
 const SIZE: (u32, u32) = (860, 600);
@@ -73,8 +76,13 @@ pub fn pareto_svg(knob: &Knob, path: &Path) -> Result<(), ReportError> {
         .configure_mesh()
         .x_desc(knob.cost_name.as_str())
         .y_desc(knob.error_name.as_str())
-        .x_label_formatter(&|v| format!("{v:.2e}"))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_labels(AXIS_LABELS)
+        .y_labels(AXIS_LABELS)
+        .max_light_lines(1)
+        .x_label_formatter(&|v| format_number(*v))
+        .y_label_formatter(&|v| format_number(*v))
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 15))
         .draw()
         .map_err(|e| plot_error(path, e))?;
     let label_fronts = knob.fronts.len() <= LABELLED_GROUPS;
@@ -93,7 +101,11 @@ pub fn pareto_svg(knob: &Knob, path: &Path) -> Result<(), ReportError> {
             front.group.clone()
         };
         chart
-            .draw_series(members.iter().map(|&p| Circle::new(p, 4, colour.mix(0.5).filled())))
+            .draw_series(
+                members
+                    .iter()
+                    .map(|&p| Circle::new(p, 4, colour.mix(0.5).filled())),
+            )
             .map_err(|e| plot_error(path, e))?
             .label(name)
             .legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
@@ -149,7 +161,11 @@ pub fn residual_field_svg(
         .iter()
         .map(|r| r.residual[0].hypot(r.residual[1]))
         .fold(0.0, f64::max);
-    let scale = if largest > 0.0 { 0.06 * w / largest } else { 1.0 };
+    let scale = if largest > 0.0 {
+        0.06 * w / largest
+    } else {
+        1.0
+    };
     let root = SVGBackend::new(path, (860, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     let mut chart = ChartBuilder::on(&root)
@@ -173,7 +189,10 @@ pub fn residual_field_svg(
             PathElement::new(
                 vec![
                     (r.at[0], r.at[1]),
-                    (r.at[0] + scale * r.residual[0], r.at[1] + scale * r.residual[1]),
+                    (
+                        r.at[0] + scale * r.residual[0],
+                        r.at[1] + scale * r.residual[1],
+                    ),
                 ],
                 RED.stroke_width(1),
             )
@@ -191,7 +210,11 @@ pub fn residual_field_svg(
 
 /// A colour for `t` ∈ [0, 1]: blue (0) through green to red (1).
 fn heat(t: f64) -> HSLColor {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     HSLColor((1.0 - t) * 0.66, 0.85, 0.5)
 }
 
@@ -210,7 +233,7 @@ pub fn distortion_map_svg(map: &DistortionMap, path: &Path) -> Result<(), Report
         .fold(0.0, f64::max);
     let root = SVGBackend::new(path, (860, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-    let (main, bar) = root.split_horizontally(760);
+    let (main, bar) = root.split_horizontally(740);
     let mut chart = ChartBuilder::on(&main)
         .caption(
             format!("{} — |p − K·undistort(p)|, max {largest:.1} px", map.label),
@@ -245,7 +268,8 @@ pub fn distortion_map_svg(map: &DistortionMap, path: &Path) -> Result<(), Report
     let mut bar_chart = ChartBuilder::on(&bar)
         .margin_top(50)
         .margin_bottom(50)
-        .y_label_area_size(55)
+        .margin_right(30)
+        .y_label_area_size(70)
         .build_cartesian_2d(0.0..1.0, 0.0..largest.max(1e-12))
         .map_err(|e| plot_error(path, e))?;
     bar_chart
@@ -253,16 +277,15 @@ pub fn distortion_map_svg(map: &DistortionMap, path: &Path) -> Result<(), Report
         .disable_mesh()
         .disable_x_axis()
         .y_desc("px")
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
         .draw()
         .map_err(|e| plot_error(path, e))?;
     let steps = 50;
     bar_chart
         .draw_series((0..steps).map(|k| {
             let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-            Rectangle::new(
-                [(0.0, a * largest), (1.0, b * largest)],
-                heat(a).filled(),
-            )
+            Rectangle::new([(0.0, a * largest), (1.0, b * largest)], heat(a).filled())
         }))
         .map_err(|e| plot_error(path, e))?;
     root.present().map_err(|e| plot_error(path, e))

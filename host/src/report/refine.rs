@@ -66,7 +66,9 @@ fn jobs(cap: &Capture) -> Vec<Job> {
     for (image, truth) in cap.truth.iter().enumerate().take(cap.images.len()) {
         for r in 0..h {
             for c in 0..w {
-                let Some(Some(t)) = truth.get(r * w + c) else { continue };
+                let Some(Some(t)) = truth.get(r * w + c) else {
+                    continue;
+                };
                 let mut spacing = f64::INFINITY;
                 for (dr, dc) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
                     let (rr, cc) = (r as i64 + dr, c as i64 + dc);
@@ -146,7 +148,11 @@ pub fn measure(cap: &Capture, repeats: usize) -> Vec<RefinePoint> {
                 scene: cap.name.clone(),
                 max_half_window,
                 max_iterations,
-                rms_px: if n > 0 { (sum2 / n as f64).sqrt() } else { f64::NAN },
+                rms_px: if n > 0 {
+                    (sum2 / n as f64).sqrt()
+                } else {
+                    f64::NAN
+                },
                 found,
                 images: cap.images.len(),
                 ms_per_image: 1e3 * seconds / cap.images.len().max(1) as f64,
@@ -201,7 +207,12 @@ pub fn knob(points: &[RefinePoint]) -> Knob {
             .into(),
         "refine µs/corner",
         "corner RMS px",
-        &["converged", "detect ms/image", "boards found", "detected corner RMS px"],
+        &[
+            "converged",
+            "detect ms/image",
+            "boards found",
+            "detected corner RMS px",
+        ],
         rows,
         CORNER_GOOD_ENOUGH,
     )

@@ -59,7 +59,11 @@ pub fn format_number(x: f64) -> String {
     } else if x == 0.0 {
         "0".into()
     } else if x.is_infinite() {
-        if x > 0.0 { "∞".into() } else { "−∞".into() }
+        if x > 0.0 {
+            "∞".into()
+        } else {
+            "−∞".into()
+        }
     } else if (1e-3..1e5).contains(&x.abs()) {
         let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
         format!("{x:.digits$}")
@@ -144,10 +148,14 @@ impl Knob {
             .iter()
             .map(|&g| {
                 let members: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].group == g).collect();
-                let points: Vec<(f64, f64)> =
-                    members.iter().map(|&i| (rows[i].cost, rows[i].error)).collect();
-                let indices: Vec<usize> =
-                    pareto_front(&points).into_iter().map(|j| members[j]).collect();
+                let points: Vec<(f64, f64)> = members
+                    .iter()
+                    .map(|&i| (rows[i].cost, rows[i].error))
+                    .collect();
+                let indices: Vec<usize> = pareto_front(&points)
+                    .into_iter()
+                    .map(|j| members[j])
+                    .collect();
                 let best = indices.last().map(|&i| rows[i].error);
                 let sweet_spot = best.and_then(|best| {
                     let limit = (SWEET_ERROR_FACTOR * best).max(good_enough);

@@ -78,7 +78,8 @@ fn sweep<S, D, D64, const N: usize>(
         .map(|q| Point2::new(S::from_f64(q.x), S::from_f64(q.y)))
         .collect();
     for &(cap, tol_px) in settings {
-        let Ok(options) = UndistortOptions::<S>::from_pixels(S::from_f64(tol_px), S::from_f64(K[0]))
+        let Ok(options) =
+            UndistortOptions::<S>::from_pixels(S::from_f64(tol_px), S::from_f64(K[0]))
         else {
             continue;
         };
@@ -88,14 +89,16 @@ fn sweep<S, D, D64, const N: usize>(
             .iter()
             .zip(&pix_s)
             .zip(&starts)
-            .map(|((q, qs), &start)| match cam.undistort_pixel(qs, &options) {
-                Ok(u) => {
-                    converged += 1;
-                    iterations += u64::from(u.iterations);
-                    undistort_error(cam, reference, q, &options).unwrap_or(f64::INFINITY)
-                }
-                Err(_) => start,
-            })
+            .map(
+                |((q, qs), &start)| match cam.undistort_pixel(qs, &options) {
+                    Ok(u) => {
+                        converged += 1;
+                        iterations += u64::from(u.iterations);
+                        undistort_error(cam, reference, q, &options).unwrap_or(f64::INFINITY)
+                    }
+                    Err(_) => start,
+                },
+            )
             .collect();
         let ns = ns_per_item(repeats, pix_s.len(), || {
             for q in &pix_s {
@@ -124,7 +127,9 @@ fn valid<T>(r: obscura_core::Result<T>) -> T {
 
 /// The benchmark opencv5 lens in scalar S.
 fn opencv5<S: Real>() -> OpenCv5<S> {
-    valid(OpenCv5::try_new(core::array::from_fn(|i| S::from_f64(COEFFS[i]))))
+    valid(OpenCv5::try_new(core::array::from_fn(|i| {
+        S::from_f64(COEFFS[i])
+    })))
 }
 
 /// The benchmark fisheye in scalar S.
@@ -147,14 +152,22 @@ pub fn measure_all(cols: usize, rows: usize, repeats: usize) -> Vec<UndistortPoi
     let mut out = Vec::new();
     let reference = Camera::new(pinhole::<f64>(), opencv5::<f64>());
     let pixels = distorted_pixels(&reference, &points);
-    sweep("opencv5", &reference, &reference, &pixels, &settings, repeats, &mut out);
+    sweep(
+        "opencv5", &reference, &reference, &pixels, &settings, repeats, &mut out,
+    );
     let cam = Camera::new(pinhole::<f32>(), opencv5::<f32>());
-    sweep("opencv5", &cam, &reference, &pixels, &settings, repeats, &mut out);
+    sweep(
+        "opencv5", &cam, &reference, &pixels, &settings, repeats, &mut out,
+    );
     let reference = Camera::new(pinhole::<f64>(), kb4::<f64>());
     let pixels = distorted_pixels(&reference, &points);
-    sweep("kb4", &reference, &reference, &pixels, &settings, repeats, &mut out);
+    sweep(
+        "kb4", &reference, &reference, &pixels, &settings, repeats, &mut out,
+    );
     let cam = Camera::new(pinhole::<f32>(), kb4::<f32>());
-    sweep("kb4", &cam, &reference, &pixels, &settings, repeats, &mut out);
+    sweep(
+        "kb4", &cam, &reference, &pixels, &settings, repeats, &mut out,
+    );
     out
 }
 

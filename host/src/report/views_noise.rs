@@ -42,7 +42,12 @@ pub struct ViewsNoisePoint {
 /// errors are root-mean-squared over the seeds, σ averaged, |Δ|/σ the largest, and the solve
 /// time is that of the first seed's scene.
 #[must_use]
-pub fn measure(views: &[usize], noises: &[f64], seeds: usize, repeats: usize) -> Vec<ViewsNoisePoint> {
+pub fn measure(
+    views: &[usize],
+    noises: &[f64],
+    seeds: usize,
+    repeats: usize,
+) -> Vec<ViewsNoisePoint> {
     let mut out = Vec::new();
     for &noise_px in noises {
         for &n in views {
@@ -143,7 +148,14 @@ pub fn knob(points: &[ViewsNoisePoint]) -> Knob {
         ),
         "solve ms",
         "RMS px of fx fy cx cy",
-        &["|Δfx| px", "σ fx px", "|Δcx| px", "σ cx px", "max |Δ|/σ", "failure"],
+        &[
+            "|Δfx| px",
+            "σ fx px",
+            "|Δcx| px",
+            "σ cx px",
+            "max |Δ|/σ",
+            "failure",
+        ],
         rows,
         VIEWS_GOOD_ENOUGH,
     )
