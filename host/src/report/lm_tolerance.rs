@@ -87,7 +87,7 @@ pub fn measure(repeats: usize) -> Option<Vec<LmPoint>> {
     let mut settings: Vec<(String, f64, usize)> = COST_TOLERANCES
         .iter()
         .map(|&t| {
-            let default = if t == COST_TOLERANCE {
+            let default = if t.to_bits() == COST_TOLERANCE.to_bits() {
                 " (default)"
             } else {
                 ""
