@@ -13,7 +13,7 @@
 //! * [`render_rate`] — renderer Mpixel/s per effect plan.
 //!
 //! Shared parts: [`pareto`] (the front), [`table`] (rows, sweet spot), [`timing`] (median of
-//! repeated runs), [`stats`], [`capture`] (render + detect a scene once), [`firmware`]
+//! repeated runs), [`stats`], [`mod@capture`] (render + detect a scene once), [`firmware`]
 //! (`costs.json`), [`plots`] (SVG), [`markdown`] (report.md).
 //!
 //! Output in the chosen directory: `report.md`, `report.json`, `pareto-<knob>.svg`,
