@@ -44,5 +44,6 @@ pub mod detect;
 pub mod exit_code;
 pub mod imageio;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod truth_json;

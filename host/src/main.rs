@@ -27,6 +27,10 @@ enum Command {
     /// Render a scene (calib-data/scenes/*.toml) to PNG images with exact ground truth
     /// (truth.json).
     Render(obscura::cli::render::RenderArgs),
+    /// Measure what accuracy costs in time for every knob (scalar type, math backend,
+    /// undistortion, distortion model, corner refinement, views and noise, LM stopping, render
+    /// effects); write report.md, report.json and SVG plots.
+    Report(obscura::cli::report::ReportArgs),
 }
 
 /// Parses the arguments, runs the subcommand, and exits with the code of
@@ -65,6 +69,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Render(args) => {
             obscura::cli::render::run(&args).context("obscura render")?;
+        }
+        Command::Report(args) => {
+            obscura::cli::report::run(&args).context("obscura report")?;
         }
     }
     Ok(())

@@ -6,3 +6,4 @@ pub mod demo;
 pub mod detect;
 pub mod inputs;
 pub mod render;
+pub mod report;
