@@ -17,3 +17,4 @@ pub mod imageio;
 pub mod render;
 pub mod scene;
 pub mod truth_json;
+pub mod xcheck;

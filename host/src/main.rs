@@ -24,6 +24,9 @@ enum Command {
     /// Render a scene (calib-data/scenes/*.toml) to PNG images with exact ground truth
     /// (truth.json).
     Render(obscura::cli::render::RenderArgs),
+    /// Cross-check a calibration with OpenCV (--opencv, a build with the `opencv` feature)
+    /// and mrcal (--mrcal) on the same corners: parameters, differences in σ, projections.
+    Xcheck(obscura::cli::xcheck::XcheckArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -37,6 +40,9 @@ fn main() -> anyhow::Result<()> {
         }
         Command::Render(args) => {
             obscura::cli::render::run(&args).context("obscura render")?;
+        }
+        Command::Xcheck(args) => {
+            obscura::cli::xcheck::run(&args).context("obscura xcheck")?;
         }
     }
     Ok(())

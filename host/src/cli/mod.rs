@@ -4,3 +4,4 @@
 pub mod calibrate;
 pub mod detect;
 pub mod render;
+pub mod xcheck;
