@@ -192,3 +192,90 @@ pub fn projection_difference(
         skipped,
     })
 }
+
+/// The pixel of board point `p` seen from the pose (rvec, tvec) (OpenCV's camera_from_board)
+/// through the core: P_c = R(r)·p + t, then u = K·D(P_c,x/P_c,z, P_c,y/P_c,z) with the same
+/// operations as `obscura_core::Camera::project`.
+///
+/// # Errors
+/// [`XcheckError::Camera`] for a camera the core rejects or a point it cannot project
+/// (behind the camera, outside the valid region).
+pub fn project_core(
+    camera: &CameraFile,
+    rvec: [f64; 3],
+    tvec: [f64; 3],
+    p: [f64; 3],
+) -> Result<[f64; 2], XcheckError> {
+    use obscura_core::Rigid3;
+    use obscura_core::linalg::{Point3, Vector3};
+    let (k, d) = core_camera("camera", camera)?;
+    let pose = Rigid3::from_rvec_tvec(
+        &Vector3::new(rvec[0], rvec[1], rvec[2]),
+        &Vector3::new(tvec[0], tvec[1], tvec[2]),
+    );
+    let pc = pose.transform_point(&Point3::new(p[0], p[1], p[2]));
+    let err = |e: obscura_core::Error| XcheckError::Camera {
+        which: "projection".into(),
+        reason: e.to_string(),
+    };
+    if !(pc.z > 0.0) {
+        return Err(err(obscura_core::Error::BehindCamera));
+    }
+    let iz = pc.z.recip();
+    let xd = d.distort(&Point2::new(pc.x * iz, pc.y * iz)).map_err(err)?;
+    let u = k.pixel_from_normalized(&xd).map_err(err)?;
+    Ok([u.x, u.y])
+}
+
+/// `candidate` (another detector's corners of the same W×H board) reordered to match
+/// `reference` as well as possible: of the readings of the grid that keep it a W×H grid
+/// (as is, rows reversed, columns reversed, both = 180°), the one with the smallest sum of
+/// squared distances to `reference`; with its name. `None` for a wrong corner count.
+///
+/// ```
+/// use obscura::detect::BoardSize;
+/// use obscura::xcheck::compare::align_corners;
+/// let board = BoardSize::new(3, 2).unwrap();
+/// let ours: Vec<[f64; 2]> = (0..6).map(|k| [(k % 3) as f64, (k / 3) as f64]).collect();
+/// let theirs: Vec<[f64; 2]> = ours.iter().rev().copied().collect();
+/// let (aligned, how) = align_corners(&ours, &theirs, board).unwrap();
+/// assert_eq!(aligned, ours);
+/// assert_eq!(how, "rotated 180°");
+/// ```
+#[must_use]
+pub fn align_corners(
+    reference: &[[f64; 2]],
+    candidate: &[[f64; 2]],
+    board: crate::detect::BoardSize,
+) -> Option<(Vec<[f64; 2]>, &'static str)> {
+    let (w, h) = (board.cols(), board.rows());
+    if reference.len() != w * h || candidate.len() != w * h {
+        return None;
+    }
+    let readings: [(&'static str, bool, bool); 4] = [
+        ("as is", false, false),
+        ("rows reversed", true, false),
+        ("columns reversed", false, true),
+        ("rotated 180°", true, true),
+    ];
+    readings
+        .iter()
+        .map(|&(name, flip_rows, flip_cols)| {
+            let v: Vec<[f64; 2]> = (0..w * h)
+                .map(|k| {
+                    let (i, j) = (k / w, k % w);
+                    let i = if flip_rows { h - 1 - i } else { i };
+                    let j = if flip_cols { w - 1 - j } else { j };
+                    candidate[i * w + j]
+                })
+                .collect();
+            let cost: f64 = v
+                .iter()
+                .zip(reference)
+                .map(|(a, b)| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2))
+                .sum();
+            (cost, v, name)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, v, name)| (v, name))
+}
