@@ -115,7 +115,11 @@ fn detect_images(args: &XcheckArgs, board: BoardSize) -> CornersFile {
     CornersFile { board, images }
 }
 
-fn check_board(given: Option<BoardSize>, found: BoardSize, what: &str) -> Result<(), XcheckCommandError> {
+fn check_board(
+    given: Option<BoardSize>,
+    found: BoardSize,
+    what: &str,
+) -> Result<(), XcheckCommandError> {
     match given {
         Some(b) if b != found => Err(XcheckCommandError::Arguments(format!(
             "--board {b} does not match the board {found} of {what}"
@@ -145,7 +149,10 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         }
     };
     let (input, default_square) = if let Some(scene) = &args.scene {
-        say(&format!("xcheck: rendering and detecting {}", scene.display()));
+        say(&format!(
+            "xcheck: rendering and detecting {}",
+            scene.display()
+        ));
         let r = render_and_detect(scene, &mut say)?;
         check_board(args.board, r.corners.board, &scene.display().to_string())?;
         (

@@ -264,7 +264,13 @@ impl Renderer {
             .iter()
             .map(|g| {
                 if g.rgb {
-                    ShadingAny::Rgb(Box::new(ViewShading::new(board, &scene.lights, bg, pose, 0)))
+                    ShadingAny::Rgb(Box::new(ViewShading::new(
+                        board,
+                        &scene.lights,
+                        bg,
+                        pose,
+                        0,
+                    )))
                 } else {
                     ShadingAny::Mono(Box::new(ViewShading::new(
                         board,

@@ -77,7 +77,11 @@ impl PixelRng {
             return mean + mean.sqrt() * a + read * b;
         }
         let shot = self.poisson(mean);
-        if read > 0.0 { shot + read * self.gaussian() } else { shot }
+        if read > 0.0 {
+            shot + read * self.gaussian()
+        } else {
+            shot
+        }
     }
 
     /// A Poisson deviate of mean `mean` ≥ 0 (see the module docs for the method).

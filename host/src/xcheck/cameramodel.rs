@@ -73,7 +73,9 @@ fn list_field(text: &str, key: &str, file: &Path) -> Result<Vec<f64>, XcheckErro
             s.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| parse_err(file, format!("'{key}'[{i}]: {s:?} is not a finite number")))
+                .ok_or_else(|| {
+                    parse_err(file, format!("'{key}'[{i}]: {s:?} is not a finite number"))
+                })
         })
         .collect()
 }
@@ -121,7 +123,13 @@ pub fn parse_cameramodel(text: &str, file: &Path) -> Result<CameraFile, XcheckEr
     Ok(CameraFile {
         model,
         image_size,
-        pinhole: [intrinsics[0], intrinsics[1], intrinsics[2], intrinsics[3], 0.0],
+        pinhole: [
+            intrinsics[0],
+            intrinsics[1],
+            intrinsics[2],
+            intrinsics[3],
+            0.0,
+        ],
         distortion: intrinsics[4..].to_vec(),
         stddev: None,
         rms_px: None,

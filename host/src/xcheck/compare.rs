@@ -9,9 +9,9 @@
 //! ‖u' − u‖ in pixels. Grid pixels the reference cannot unproject (no preimage inside its
 //! valid region, a fisheye ray at 90° or more) are counted, not compared.
 
+use obscura_core::Pinhole;
 use obscura_core::camera::distortion::{AnyDistortion, UndistortOptions};
 use obscura_core::linalg::Point2;
-use obscura_core::Pinhole;
 
 use super::error::XcheckError;
 use crate::calibrate::camera_json::CameraFile;

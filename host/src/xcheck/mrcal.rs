@@ -100,11 +100,9 @@ pub struct MrcalRun {
 /// [`XcheckError::Unsupported`] for kb4 (mrcal has no Kannala-Brandt model).
 pub fn mrcal_lensmodel(model: LensModel) -> Result<&'static str, XcheckError> {
     match model {
-        LensModel::OpenCv4 | LensModel::OpenCv5 | LensModel::OpenCv8 | LensModel::OpenCv12 => {
-            model.mrcal_name().ok_or_else(|| {
-                XcheckError::Unsupported(format!("mrcal has no name for {model}"))
-            })
-        }
+        LensModel::OpenCv4 | LensModel::OpenCv5 | LensModel::OpenCv8 | LensModel::OpenCv12 => model
+            .mrcal_name()
+            .ok_or_else(|| XcheckError::Unsupported(format!("mrcal has no name for {model}"))),
         other => Err(XcheckError::Unsupported(format!(
             "--mrcal: mrcal has no {other} model (it fits opencv4, opencv5, opencv8, opencv12)"
         ))),

@@ -138,9 +138,15 @@ fn flags(options: &CalibrationOptions) -> Result<(i32, Vec<&'static str>), Xchec
     }
     let fisheye = options.model == LensModel::KannalaBrandt4;
     if fisheye {
-        add(calib3d::Fisheye_CALIB_RECOMPUTE_EXTRINSIC, "fisheye::CALIB_RECOMPUTE_EXTRINSIC");
+        add(
+            calib3d::Fisheye_CALIB_RECOMPUTE_EXTRINSIC,
+            "fisheye::CALIB_RECOMPUTE_EXTRINSIC",
+        );
         add(calib3d::Fisheye_CALIB_FIX_SKEW, "fisheye::CALIB_FIX_SKEW");
-        add(calib3d::Fisheye_CALIB_USE_INTRINSIC_GUESS, "fisheye::CALIB_USE_INTRINSIC_GUESS");
+        add(
+            calib3d::Fisheye_CALIB_USE_INTRINSIC_GUESS,
+            "fisheye::CALIB_USE_INTRINSIC_GUESS",
+        );
     }
     match options.model {
         LensModel::OpenCv4 => add(calib3d::CALIB_FIX_K3, "CALIB_FIX_K3"),
@@ -157,7 +163,10 @@ fn flags(options: &CalibrationOptions) -> Result<(i32, Vec<&'static str>), Xchec
             (Fix::Skew, _) => {}
             (Fix::Aspect, false) => add(calib3d::CALIB_FIX_ASPECT_RATIO, "CALIB_FIX_ASPECT_RATIO"),
             (Fix::PrincipalPoint, false) => {
-                add(calib3d::CALIB_FIX_PRINCIPAL_POINT, "CALIB_FIX_PRINCIPAL_POINT");
+                add(
+                    calib3d::CALIB_FIX_PRINCIPAL_POINT,
+                    "CALIB_FIX_PRINCIPAL_POINT",
+                );
             }
             (Fix::PrincipalPoint, true) => add(
                 calib3d::Fisheye_CALIB_FIX_PRINCIPAL_POINT,
@@ -175,7 +184,17 @@ fn flags(options: &CalibrationOptions) -> Result<(i32, Vec<&'static str>), Xchec
                     5 => calib3d::CALIB_FIX_K5,
                     _ => calib3d::CALIB_FIX_K6,
                 };
-                add(flag, ["CALIB_FIX_K1", "CALIB_FIX_K2", "CALIB_FIX_K3", "CALIB_FIX_K4", "CALIB_FIX_K5", "CALIB_FIX_K6"][usize::from(n.clamp(1, 6) - 1)]);
+                add(
+                    flag,
+                    [
+                        "CALIB_FIX_K1",
+                        "CALIB_FIX_K2",
+                        "CALIB_FIX_K3",
+                        "CALIB_FIX_K4",
+                        "CALIB_FIX_K5",
+                        "CALIB_FIX_K6",
+                    ][usize::from(n.clamp(1, 6) - 1)],
+                );
             }
             (Fix::K(n @ 1..=4), true) => {
                 let flag = match n {
@@ -184,7 +203,15 @@ fn flags(options: &CalibrationOptions) -> Result<(i32, Vec<&'static str>), Xchec
                     3 => calib3d::Fisheye_CALIB_FIX_K3,
                     _ => calib3d::Fisheye_CALIB_FIX_K4,
                 };
-                add(flag, ["fisheye::CALIB_FIX_K1", "fisheye::CALIB_FIX_K2", "fisheye::CALIB_FIX_K3", "fisheye::CALIB_FIX_K4"][usize::from(n - 1)]);
+                add(
+                    flag,
+                    [
+                        "fisheye::CALIB_FIX_K1",
+                        "fisheye::CALIB_FIX_K2",
+                        "fisheye::CALIB_FIX_K3",
+                        "fisheye::CALIB_FIX_K4",
+                    ][usize::from(n - 1)],
+                );
             }
             (Fix::S(_), false) => {
                 // OpenCV fixes the four thin-prism coefficients together only.
@@ -247,10 +274,36 @@ pub fn calibrate(
     obs: &Observations,
     options: &CalibrationOptions,
 ) -> Result<OpenCvCalibration, XcheckError> {
+    calibrate_with(
+        obs,
+        options,
+        criteria(CALIBRATION_MAX_ITERATIONS, CALIBRATION_EPS)?,
+        true,
+    )
+}
+
+/// OpenCV's default termination of `calibrateCamera`: (COUNT + EPS, 30, DBL_EPSILON).
+///
+/// # Errors
+/// [`XcheckError::OpenCv`].
+pub fn default_calibration_criteria() -> Result<TermCriteria, XcheckError> {
+    criteria(30, f64::EPSILON)
+}
+
+/// [`calibrate`] with other termination `crit`, and with `extended` false the plain
+/// `calibrateCamera` (no standard deviations, no per-view errors; the fisheye ignores it).
+///
+/// # Errors
+/// As [`calibrate`].
+pub fn calibrate_with(
+    obs: &Observations,
+    options: &CalibrationOptions,
+    crit: TermCriteria,
+    extended: bool,
+) -> Result<OpenCvCalibration, XcheckError> {
     let (flag_bits, flag_names) = flags(options)?;
     let (objs, imgs) = points(obs)?;
     let size = size_of(obs);
-    let crit = criteria(CALIBRATION_MAX_ITERATIONS, CALIBRATION_EPS)?;
     let mut rvecs = Vector::<Mat>::new();
     let mut tvecs = Vector::<Mat>::new();
     let [w, h] = obs.image_size.map(|v| v as f64);
@@ -268,7 +321,10 @@ pub fn calibrate(
                 .iter()
                 .map(|p| Point3d::new(p.x.into(), p.y.into(), p.z.into()))
                 .collect();
-            let i: Vec<Point2d> = i.iter().map(|p| Point2d::new(p.x.into(), p.y.into())).collect();
+            let i: Vec<Point2d> = i
+                .iter()
+                .map(|p| Point2d::new(p.x.into(), p.y.into()))
+                .collect();
             obj64.push(
                 Mat::from_slice(&o)
                     .and_then(|m| m.try_clone())
@@ -281,28 +337,28 @@ pub fn calibrate(
             );
         }
         let rms = calib3d::calibrate(
-            &obj64,
-            &img64,
-            size,
-            &mut k,
-            &mut d,
-            &mut rvecs,
-            &mut tvecs,
-            flag_bits,
-            crit,
+            &obj64, &img64, size, &mut k, &mut d, &mut rvecs, &mut tvecs, flag_bits, crit,
         )
         .map_err(cv_err("fisheye::calibrate"))?;
         (rms, k, d, Vec::new())
     } else {
         let mut k = camera_matrix(&[1.0, options.fixes.aspect_ratio, 0.0, 0.0, 0.0])?;
         let mut d = Mat::default();
-        let (mut si, mut se, mut pv) = (Mat::default(), Mat::default(), Mat::default());
-        let rms = calib3d::calibrate_camera_extended(
-            &objs, &imgs, size, &mut k, &mut d, &mut rvecs, &mut tvecs, &mut si, &mut se,
-            &mut pv, flag_bits, crit,
-        )
-        .map_err(cv_err("calibrateCameraExtended"))?;
-        (rms, k, d, mat_f64(&pv, "calibrateCameraExtended")?)
+        if extended {
+            let (mut si, mut se, mut pv) = (Mat::default(), Mat::default(), Mat::default());
+            let rms = calib3d::calibrate_camera_extended(
+                &objs, &imgs, size, &mut k, &mut d, &mut rvecs, &mut tvecs, &mut si, &mut se,
+                &mut pv, flag_bits, crit,
+            )
+            .map_err(cv_err("calibrateCameraExtended"))?;
+            (rms, k, d, mat_f64(&pv, "calibrateCameraExtended")?)
+        } else {
+            let rms = calib3d::calibrate_camera(
+                &objs, &imgs, size, &mut k, &mut d, &mut rvecs, &mut tvecs, flag_bits, crit,
+            )
+            .map_err(cv_err("calibrateCamera"))?;
+            (rms, k, d, Vec::new())
+        }
     };
     let kk = mat_f64(&k, "camera matrix")?;
     let mut dist = mat_f64(&d, "distortion")?;
@@ -464,7 +520,11 @@ pub fn undistort_points(
 ) -> Result<Vec<[f64; 2]>, XcheckError> {
     let cam = CvCamera::new(camera)?;
     let mut out = Vector::<Point2d>::new();
-    cam.undistort_into(&points2(pixels), criteria(max_iterations, eps_px)?, &mut out)?;
+    cam.undistort_into(
+        &points2(pixels),
+        criteria(max_iterations, eps_px)?,
+        &mut out,
+    )?;
     Ok(out.iter().map(|p| [p.x, p.y]).collect())
 }
 

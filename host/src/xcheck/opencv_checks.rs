@@ -36,7 +36,15 @@ fn max_rms(pairs: impl Iterator<Item = ([f64; 2], [f64; 2])>) -> (f64, f64, usiz
         sum += d2;
         n += 1;
     }
-    (max, if n > 0 { (sum / n as f64).sqrt() } else { f64::NAN }, n)
+    (
+        max,
+        if n > 0 {
+            (sum / n as f64).sqrt()
+        } else {
+            f64::NAN
+        },
+        n,
+    )
 }
 
 /// The projection check: OpenCV's camera and poses through `cv::projectPoints` and the core.
@@ -217,7 +225,8 @@ pub fn run(
     let ours = calibrate(&obs32, plain)?;
     say("xcheck: OpenCV calibration");
     let theirs = cv::calibrate(&obs32, plain)?;
-    let call = if theirs.camera.model == obscura_core::camera::distortion::LensModel::KannalaBrandt4 {
+    let call = if theirs.camera.model == obscura_core::camera::distortion::LensModel::KannalaBrandt4
+    {
         "cv::fisheye::calibrate"
     } else {
         "cv::calibrateCameraExtended"

@@ -66,13 +66,19 @@ pub struct XcheckOptions {
     pub work_dir: PathBuf,
 }
 
-/// The observations with every corner rounded to `f32`, as `calibrateCamera` stores them.
+/// The observations with every corner and every board point rounded to `f32`, as
+/// `calibrateCamera` stores them (`CV_32FC2` image points, `CV_32FC3` object points): with a
+/// square that `f32` does not represent exactly (0.035 m), the board points alone move the
+/// optimum by ≈ 2e-5 px at 1280×960.
 #[must_use]
 pub fn round_to_f32(obs: &Observations) -> Observations {
+    let round = |x: f64| f64::from(x as f32);
     let mut out = obs.clone();
     for v in &mut out.views {
         for c in &mut v.corners {
-            c.pixel = c.pixel.map(|x| f64::from(x as f32));
+            c.pixel = c.pixel.map(round);
+            let p = c.board_point;
+            c.board_point = obscura_core::linalg::Point3::new(round(p.x), round(p.y), round(p.z));
         }
     }
     out
@@ -186,10 +192,23 @@ pub fn cross_check(
                 ),
             ] {
                 say(&format!("xcheck: mrcal-calibrate-cameras, {}", mode.name()));
-                let run = run_mrcal(&obs, model, focal, mode, &options.work_dir.join(mode.name()))?;
-                let mut notes = vec![format!("{}: {:.2} s wall", run.command.join(" "), run.seconds)];
+                let run = run_mrcal(
+                    &obs,
+                    model,
+                    focal,
+                    mode,
+                    &options.work_dir.join(mode.name()),
+                )?;
+                let mut notes = vec![format!(
+                    "{}: {:.2} s wall",
+                    run.command.join(" "),
+                    run.seconds
+                )];
                 if let Some(n) = run.outliers {
-                    notes.push(format!("mrcal rejected {n} outlier corner(s); Obscura {}", cal.outliers.len()));
+                    notes.push(format!(
+                        "mrcal rejected {n} outlier corner(s); Obscura {}",
+                        cal.outliers.len()
+                    ));
                 }
                 if let Some([a, b]) = run.calobject_warp {
                     notes.push(format!(

@@ -88,7 +88,8 @@ pub fn render_and_detect(
     let board = BoardSize::new(scene.board.cols, scene.board.rows)
         .map_err(|e| scene_err(path, e.to_string()))?;
     let names: Vec<String> = (0..scene.views.len()).map(image_name).collect();
-    let truth = build(&scene, renderer.plan(), &names).map_err(|e| scene_err(path, e.to_string()))?;
+    let truth =
+        build(&scene, renderer.plan(), &names).map_err(|e| scene_err(path, e.to_string()))?;
     let tc = &truth.camera;
     let model = LensModel::from_name(&tc.model)
         .map_err(|_| scene_err(path, format!("unknown lens model {}", tc.model)))?;
