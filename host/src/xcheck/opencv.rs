@@ -237,11 +237,14 @@ fn flags(options: &CalibrationOptions) -> Result<(i32, Vec<&'static str>), Xchec
     Ok((f, names))
 }
 
-/// The board points (f32 and f64) and the corners (f32) of every view; a view must list every
-/// corner (OpenCV takes no weights).
-fn points(
-    obs: &Observations,
-) -> Result<(Vector<Vector<Point3f>>, Vector<Vector<Point2f>>), XcheckError> {
+/// Board points of every view, as `calibrateCamera` takes them.
+type ObjectPoints = Vector<Vector<Point3f>>;
+/// Corners of every view, as `calibrateCamera` takes them.
+type ImagePoints = Vector<Vector<Point2f>>;
+
+/// The board points and the corners (f32) of every view's used corners; every used corner
+/// must have weight 1 (OpenCV takes no weights).
+fn points(obs: &Observations) -> Result<(ObjectPoints, ImagePoints), XcheckError> {
     let mut objs = Vector::<Vector<Point3f>>::new();
     let mut imgs = Vector::<Vector<Point2f>>::new();
     for v in &obs.views {
