@@ -47,3 +47,4 @@ pub mod render;
 pub mod report;
 pub mod scene;
 pub mod truth_json;
+pub mod xcheck;

@@ -31,6 +31,9 @@ enum Command {
     /// undistortion, distortion model, corner refinement, views and noise, LM stopping, render
     /// effects); write report.md, report.json and SVG plots.
     Report(obscura::cli::report::ReportArgs),
+    /// Cross-check a calibration with OpenCV (--opencv, a build with the `opencv` feature)
+    /// and mrcal (--mrcal) on the same corners: parameters, differences in σ, projections.
+    Xcheck(obscura::cli::xcheck::XcheckArgs),
 }
 
 /// Parses the arguments, runs the subcommand, and exits with the code of
@@ -72,6 +75,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Report(args) => {
             obscura::cli::report::run(&args).context("obscura report")?;
+        }
+        Command::Xcheck(args) => {
+            obscura::cli::xcheck::run(&args).context("obscura xcheck")?;
         }
     }
     Ok(())

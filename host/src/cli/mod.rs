@@ -7,3 +7,4 @@ pub mod detect;
 pub mod inputs;
 pub mod render;
 pub mod report;
+pub mod xcheck;
