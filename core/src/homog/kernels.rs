@@ -138,6 +138,46 @@ pub(crate) fn scale_by_exponent_of<S: Real, const N: usize>(v: [S; N], m: S) -> 
     v.map(|x| mul_pow2(x, -e))
 }
 
+/// The smallest non-zero magnitude of the entries (`MAX` if all are zero).
+#[inline]
+fn smallest_nonzero<S: Real>(v: &[S]) -> S {
+    v.iter()
+        .map(|x| x.abs())
+        .filter(|&a| a > S::ZERO)
+        .fold(S::MAX, |m, a| m.min(a))
+}
+
+/// `true` when a product of one non-zero entry from each of `vectors` can fall below
+/// `MIN_POSITIVE/ε`: such products may underflow into the subnormal range (or to 0), where
+/// rounding is absolute rather than relative, so neither the wedge components made of them nor
+/// the degeneracy test on those components can be trusted. It happens only for vectors whose
+/// entries span more than ≈ the safe range of [`rescale`] (a point with a subnormal w joined
+/// with its own point at infinity gave a line of the wrong direction; nearly collinear points
+/// with entries spanning 2¹²⁹ gave a plane through only two of them). Such results are
+/// recomputed from [`lift`]ed inputs; every other result is left exactly as computed.
+#[inline]
+pub(crate) fn products_may_underflow<S: Real>(vectors: &[&[S]]) -> bool {
+    let floor = S::MIN_POSITIVE / S::EPSILON;
+    let product = vectors
+        .iter()
+        .fold(S::ONE, |p, v| p * smallest_nonzero(v));
+    product < floor
+}
+
+/// `v` (finite, not all zero) scaled by a power of two so that its largest entry lies in
+/// [2ᵀ, 2ᵀ⁺¹) with T = ⌊(E − s − 2)/`factors`⌋ (E = ⌊log₂ MAX⌋, s the bits of
+/// [`Real::SPLITTER`]): products of `factors` such entries stay below `MAX / SPLITTER`, so the
+/// error-free products stay exact, while the entries far below the largest are lifted as high
+/// as the range allows (496 binades in f64, 56 in f32, for products of two). Exact; used only
+/// after [`products_may_underflow`].
+#[inline]
+pub(crate) fn lift<S: Real, const N: usize>(v: [S; N], factors: i32) -> [S; N] {
+    let splitter_bits = (S::MANTISSA_DIGITS as i32 + 1) / 2 + 1;
+    let target = (max_exponent::<S>() - splitter_bits - 2) / factors.max(1);
+    let e = exponent(max_abs(&v));
+    v.map(|x| mul_pow2(x, target - e))
+}
+
 /// Euclidean norm of a short vector, scaled by its largest entry so that squaring neither
 /// overflows nor underflows. 0 for the zero vector.
 #[inline]
@@ -196,13 +236,23 @@ pub(crate) fn dot2<S: Real, const N: usize>(a: [S; N], b: [S; N]) -> S {
 }
 
 /// `true` when every component of a wedge product `r` is zero to working precision:
-/// `|rₖ| ≤ DEGENERATE_FACTOR · ε · bₖ`, where `bₖ` is the sum of the magnitudes of the products
-/// that make up `rₖ` (see [`DEGENERATE_FACTOR`]). The inputs must have been scaled into the safe
-/// range of [`rescale`], so the bounds neither overflow nor underflow for the largest products.
+/// `|rₖ| ≤ DEGENERATE_FACTOR · ε · bₖ + MIN_POSITIVE`, where `bₖ` is the sum of the magnitudes of
+/// the products that make up `rₖ` (see [`DEGENERATE_FACTOR`]). The inputs must have been scaled
+/// into the safe range of [`rescale`], so the bounds neither overflow nor underflow for the
+/// largest products.
+///
+/// The absolute term `MIN_POSITIVE` is the rounding noise of products that underflowed even
+/// after [`lift`] (entries spanning more than the exponent range, e.g. a triple product of
+/// three entries each 2⁻¹²⁰ below their vector's largest in f32): such a component is noise,
+/// not a coordinate. Whenever no product can underflow ([`products_may_underflow`] is false)
+/// every bₖ with a non-zero product is ≥ `MIN_POSITIVE/ε`, so the term raises the threshold by
+/// at most a quarter, and only at the very bottom of the range.
 #[inline]
 pub(crate) fn negligible<S: Real>(r: &[S], bound: &[S]) -> bool {
     let k = S::from_f64(DEGENERATE_FACTOR) * S::EPSILON;
-    r.iter().zip(bound.iter()).all(|(&x, &b)| x.abs() <= k * b)
+    r.iter()
+        .zip(bound.iter())
+        .all(|(&x, &b)| x.abs() <= k * b + S::MIN_POSITIVE)
 }
 
 /// The componentwise bounds of u × v for [`negligible`]: `bₖ = |uᵢvⱼ| + |uⱼvᵢ|`.
@@ -269,10 +319,16 @@ pub(crate) fn wedge3<S: Real>(
 ) -> Result<([S; 3], [S; 3], [S; 3])> {
     let u = rescale(u)?;
     let v = rescale(v)?;
-    let r = match kernel {
+    let cross = |u, v| match kernel {
         CrossKernel::Accurate => cross_accurate(u, v),
         CrossKernel::Plain => cross_plain(u, v),
     };
+    let (u, v) = if products_may_underflow(&[&u, &v]) {
+        (lift(u, 2), lift(v, 2))
+    } else {
+        (u, v)
+    };
+    let r = cross(u, v);
     if negligible(&r, &cross_bound(u, v)) {
         return Err(Error::Degenerate);
     }
@@ -397,6 +453,26 @@ pub(crate) fn triple_wedge<S: Real>(
     let p = rescale(p)?;
     let q = rescale(q)?;
     let r = rescale(r)?;
+    let risk = products_may_underflow(&[&p, &q, &r])
+        || products_may_underflow(&[&p, &q])
+        || products_may_underflow(&[&p, &r])
+        || products_may_underflow(&[&q, &r]);
+    let (p, q, r) = if risk {
+        (lift(p, 3), lift(q, 3), lift(r, 3))
+    } else {
+        (p, q, r)
+    };
+    let (wedge, bound) = triple_wedge_of(p, q, r);
+    if negligible(&wedge, &bound) {
+        return Err(Error::Degenerate);
+    }
+    Ok((wedge, [p, q, r]))
+}
+
+/// The four triple products of [`triple_wedge`] and their componentwise bounds, for inputs
+/// already scaled.
+#[inline]
+fn triple_wedge_of<S: Real>(p: [S; 4], q: [S; 4], r: [S; 4]) -> ([S; 4], [S; 4]) {
     let ([dx, dy, dz], [mx, my, mz], [bdx, bdy, bdz], [bmx, bmy, bmz]) = plucker_of_points(p, q);
     let [rx, ry, rz, rw] = r;
     // Plane through the line (d, m) and the point (r̃, r_w): (r_w m + d × r̃, −r̃·m).
@@ -413,8 +489,5 @@ pub(crate) fn triple_wedge<S: Real>(
         aw * bmz + bdx * ay + bdy * ax,
         ax * bmx + ay * bmy + az * bmz,
     ];
-    if negligible(&wedge, &bound) {
-        return Err(Error::Degenerate);
-    }
-    Ok((wedge, [p, q, r]))
+    (wedge, bound)
 }

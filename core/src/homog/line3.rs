@@ -108,6 +108,11 @@ impl<S: Real> Line3<S> {
     pub fn through(p: &Homog3<S>, q: &Homog3<S>) -> Result<Self> {
         let p = kernels::rescale(p.to_array())?;
         let q = kernels::rescale(q.to_array())?;
+        let (p, q) = if kernels::products_may_underflow(&[&p, &q]) {
+            (kernels::lift(p, 2), kernels::lift(q, 2))
+        } else {
+            (p, q)
+        };
         let (d, m, bd, bm) = kernels::plucker_of_points(p, q);
         let [dx, dy, dz] = d;
         let [mx, my, mz] = m;
@@ -373,22 +378,12 @@ impl<S: Real> Line3<S> {
     pub fn meet_plane(&self, plane: &Plane3<S>) -> Result<Homog3<S>> {
         let l = kernels::rescale(self.to_array())?;
         let pl = kernels::rescale(plane.to_array())?;
-        let [dx, dy, dz, mx, my, mz] = l;
-        let [nx, ny, nz, delta] = pl;
-        let x = [
-            kernels::dot2([ny, -nz, -delta], [mz, my, dx]),
-            kernels::dot2([nz, -nx, -delta], [mx, mz, dy]),
-            kernels::dot2([nx, -ny, -delta], [my, mx, dz]),
-            kernels::dot2([nx, ny, nz], [dx, dy, dz]),
-        ];
-        let [adx, ady, adz, amx, amy, amz] = l.map(Real::abs);
-        let [anx, any, anz, ad] = pl.map(Real::abs);
-        let bound = [
-            any * amz + anz * amy + ad * adx,
-            anz * amx + anx * amz + ad * ady,
-            anx * amy + any * amx + ad * adz,
-            anx * adx + any * ady + anz * adz,
-        ];
+        let (l, pl) = if kernels::products_may_underflow(&[&l, &pl]) {
+            (kernels::lift(l, 2), kernels::lift(pl, 2))
+        } else {
+            (l, pl)
+        };
+        let (x, bound) = line_plane_meet(l, pl);
         if kernels::negligible(&x, &bound) {
             return Err(Error::Degenerate);
         }
@@ -410,6 +405,29 @@ impl<S: Real> Line3<S> {
     pub fn is_same_line(&self, other: &Self, tol: S) -> bool {
         kernels::same_up_to_scale(self.to_array(), other.to_array(), tol)
     }
+}
+
+/// The meet (n × m − δ·d, n·d) of a scaled line and a scaled plane with its componentwise
+/// bounds ([`Line3::meet_plane`]).
+#[inline]
+fn line_plane_meet<S: Real>(l: [S; 6], pl: [S; 4]) -> ([S; 4], [S; 4]) {
+    let [dx, dy, dz, mx, my, mz] = l;
+    let [nx, ny, nz, delta] = pl;
+    let x = [
+        kernels::dot2([ny, -nz, -delta], [mz, my, dx]),
+        kernels::dot2([nz, -nx, -delta], [mx, mz, dy]),
+        kernels::dot2([nx, -ny, -delta], [my, mx, dz]),
+        kernels::dot2([nx, ny, nz], [dx, dy, dz]),
+    ];
+    let [adx, ady, adz, amx, amy, amz] = l.map(Real::abs);
+    let [anx, any, anz, ad] = pl.map(Real::abs);
+    let bound = [
+        any * amz + anz * amy + ad * adx,
+        anz * amx + anx * amz + ad * ady,
+        anx * amy + any * amx + ad * adz,
+        anx * adx + any * ady + anz * adz,
+    ];
+    (x, bound)
 }
 
 /// A point, or [`Error::NotFinite`] if a coordinate overflowed.

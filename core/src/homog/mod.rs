@@ -25,7 +25,12 @@
 //! - **Scale.** Homogeneous vectors are defined up to scale, so inputs whose largest entry is
 //!   outside [2^−E, 2^(E+1)) (E = 31 for f32, 255 for f64) are first multiplied by a power of two,
 //!   exactly. Products then neither overflow nor underflow; results are the textbook formula up
-//!   to a positive power-of-two factor (exactly the formula for inputs in that range).
+//!   to a positive power-of-two factor (exactly the formula for inputs in that range). Entries
+//!   far below the largest one of their vector can still give products below the normal
+//!   range; when a product of the smallest non-zero entries could fall below `MIN_POSITIVE/ε`
+//!   (where subnormal rounding is absolute, not relative), the inputs are lifted by a further
+//!   power of two towards the top of the safe range first, so that the result keeps its
+//!   relative accuracy and the degeneracy test below stays meaningful.
 //!   Normalisations scale by the power of two of the largest entry before squaring
 //!   (HARD-CASES HOMO-4).
 //! - **Degeneracy is decided relative to the inputs.** A join or meet returns

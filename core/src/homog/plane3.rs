@@ -197,22 +197,12 @@ impl<S: Real> Plane3<S> {
     pub fn through_line_point(line: &Line3<S>, point: &Homog3<S>) -> Result<Self> {
         let l = kernels::rescale(line.to_array())?;
         let r = kernels::rescale(point.to_array())?;
-        let [dx, dy, dz, mx, my, mz] = l;
-        let [rx, ry, rz, rw] = r;
-        let plane = [
-            kernels::dot2([rw, dy, -dz], [mx, rz, ry]),
-            kernels::dot2([rw, dz, -dx], [my, rx, rz]),
-            kernels::dot2([rw, dx, -dy], [mz, ry, rx]),
-            -kernels::dot2([rx, ry, rz], [mx, my, mz]),
-        ];
-        let [adx, ady, adz, amx, amy, amz] = l.map(Real::abs);
-        let [ax, ay, az, aw] = r.map(Real::abs);
-        let bound = [
-            aw * amx + ady * az + adz * ay,
-            aw * amy + adz * ax + adx * az,
-            aw * amz + adx * ay + ady * ax,
-            ax * amx + ay * amy + az * amz,
-        ];
+        let (l, r) = if kernels::products_may_underflow(&[&l, &r]) {
+            (kernels::lift(l, 2), kernels::lift(r, 2))
+        } else {
+            (l, r)
+        };
+        let (plane, bound) = line_point_join(l, r);
         if kernels::negligible(&plane, &bound) {
             return Err(Error::Degenerate);
         }
@@ -386,24 +376,17 @@ impl<S: Real> Plane3<S> {
     /// assert_eq!(z1.meet(&Plane3::new(0.0, 0.0, 1.0, -1.0)), Err(Error::Degenerate));
     /// ```
     pub fn meet(&self, other: &Self) -> Result<Line3<S>> {
-        let [ax, ay, az, ad] = kernels::rescale(self.to_array())?;
-        let [bx, by, bz, bd] = kernels::rescale(other.to_array())?;
-        let n1 = [ax, ay, az];
-        let n2 = [bx, by, bz];
-        let [dx, dy, dz] = kernels::cross_accurate(n1, n2);
-        let [bdx, bdy, bdz] = kernels::cross_bound(n1, n2);
-        let m = [
-            diff_of_products(ad, bx, bd, ax),
-            diff_of_products(ad, by, bd, ay),
-            diff_of_products(ad, bz, bd, az),
-        ];
-        let (aad, abd) = (ad.abs(), bd.abs());
-        let bm = [
-            aad * bx.abs() + abd * ax.abs(),
-            aad * by.abs() + abd * ay.abs(),
-            aad * bz.abs() + abd * az.abs(),
-        ];
+        let a = kernels::rescale(self.to_array())?;
+        let b = kernels::rescale(other.to_array())?;
+        let (a, b) = if kernels::products_may_underflow(&[&a, &b]) {
+            (kernels::lift(a, 2), kernels::lift(b, 2))
+        } else {
+            (a, b)
+        };
+        let (d, m, bd, bm) = plane_meet(a, b);
+        let [dx, dy, dz] = d;
         let [mx, my, mz] = m;
+        let [bdx, bdy, bdz] = bd;
         let [bmx, bmy, bmz] = bm;
         if kernels::negligible(&[dx, dy, dz, mx, my, mz], &[bdx, bdy, bdz, bmx, bmy, bmz]) {
             return Err(Error::Degenerate);
@@ -451,4 +434,52 @@ impl<S: Real> Plane3<S> {
     pub fn is_same_plane(&self, other: &Self, tol: S) -> bool {
         kernels::same_up_to_scale(self.to_array(), other.to_array(), tol)
     }
+}
+
+/// The plane (w·m + d × x̃, −x̃·m) through a scaled line and a scaled point with its
+/// componentwise bounds ([`Plane3::through_line_point`]).
+#[inline]
+fn line_point_join<S: Real>(l: [S; 6], r: [S; 4]) -> ([S; 4], [S; 4]) {
+    let [dx, dy, dz, mx, my, mz] = l;
+    let [rx, ry, rz, rw] = r;
+    let plane = [
+        kernels::dot2([rw, dy, -dz], [mx, rz, ry]),
+        kernels::dot2([rw, dz, -dx], [my, rx, rz]),
+        kernels::dot2([rw, dx, -dy], [mz, ry, rx]),
+        -kernels::dot2([rx, ry, rz], [mx, my, mz]),
+    ];
+    let [adx, ady, adz, amx, amy, amz] = l.map(Real::abs);
+    let [ax, ay, az, aw] = r.map(Real::abs);
+    let bound = [
+        aw * amx + ady * az + adz * ay,
+        aw * amy + adz * ax + adx * az,
+        aw * amz + adx * ay + ady * ax,
+        ax * amx + ay * amy + az * amz,
+    ];
+    (plane, bound)
+}
+
+/// The Plücker coordinates (n₁ × n₂, d₁n₂ − d₂n₁) of the meet of two scaled planes and their
+/// componentwise bounds ([`Plane3::meet`]).
+#[inline]
+#[allow(clippy::type_complexity)]
+fn plane_meet<S: Real>(a: [S; 4], b: [S; 4]) -> ([S; 3], [S; 3], [S; 3], [S; 3]) {
+    let [ax, ay, az, ad] = a;
+    let [bx, by, bz, bd] = b;
+    let n1 = [ax, ay, az];
+    let n2 = [bx, by, bz];
+    let d = kernels::cross_accurate(n1, n2);
+    let bdir = kernels::cross_bound(n1, n2);
+    let m = [
+        diff_of_products(ad, bx, bd, ax),
+        diff_of_products(ad, by, bd, ay),
+        diff_of_products(ad, bz, bd, az),
+    ];
+    let (aad, abd) = (ad.abs(), bd.abs());
+    let bm = [
+        aad * bx.abs() + abd * ax.abs(),
+        aad * by.abs() + abd * ay.abs(),
+        aad * bz.abs() + abd * az.abs(),
+    ];
+    (d, m, bdir, bm)
 }

@@ -34,18 +34,23 @@ pub struct Svd<S: Real, const N: usize> {
 }
 
 impl<S: Real, const N: usize> Svd<S, N> {
-    /// σ_min / σ_max (0 for a rank-deficient or zero matrix).
+    /// σ_min / σ_max (0 for a rank-deficient or zero matrix, and for N = 0).
     #[must_use]
     pub fn inverse_condition(&self) -> S {
-        let hi = self.singular_values[0];
-        let lo = self.singular_values[N - 1];
-        if hi > S::ZERO { lo / hi } else { S::ZERO }
+        match (self.singular_values.first(), self.singular_values.last()) {
+            (Some(&hi), Some(&lo)) if hi > S::ZERO => lo / hi,
+            _ => S::ZERO,
+        }
     }
 
-    /// The right singular vector of the smallest singular value (a unit vector).
+    /// The right singular vector of the smallest singular value (a unit vector; the empty
+    /// vector for N = 0).
     #[must_use]
     pub fn null_vector(&self) -> nalgebra::SVector<S, N> {
-        self.v.column(N - 1).into_owned()
+        match N.checked_sub(1) {
+            Some(last) => self.v.column(last).into_owned(),
+            None => nalgebra::SVector::zeros(),
+        }
     }
 }
 
