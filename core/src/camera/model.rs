@@ -180,7 +180,8 @@ impl<S: Real, D> Camera<S, D> {
     /// # Errors
     /// [`Error::NotFinite`] for a non-finite pixel, [`Error::OutsideValidRegion`] when the pixel
     /// has no preimage inside the valid region, [`Error::NotConverged`] when the iteration cap is
-    /// hit.
+    /// hit, and the other errors of the model's [`Distortion::undistort`] ([`Error::BehindCamera`]
+    /// for a fisheye pixel whose ray is at 90° or more).
     #[inline]
     pub fn undistort_pixel<const N: usize>(
         &self,

@@ -16,7 +16,7 @@
 use crate::camera::distortion::Distortion;
 use crate::camera::model::{Camera, N_PINHOLE, ProjectionJacobians};
 use crate::error::{Error, Result};
-use crate::linalg::{Matrix3, Point2, Point3, SMatrix, Vector3, skew};
+use crate::linalg::{Matrix3, Point2, Point3, SMatrix, Vector3, all_finite, skew};
 use crate::math::Real;
 use crate::rotation::Rotation3;
 use crate::transform3::Rigid3;
@@ -77,8 +77,8 @@ impl<S: Real, D> Camera<S, D> {
     /// convention, with the Jacobians of every parameter (see the module docs for the chain).
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for a non-finite r, t or point; otherwise as
-    /// [`Camera::project_with_jacobians`].
+    /// [`Error::NotFinite`] for a non-finite r, t or point, or when a Jacobian overflows;
+    /// otherwise as [`Camera::project_with_jacobians`].
     pub fn project_world_with_jacobians<const N: usize>(
         &self,
         rvec: &Vector3<S>,
@@ -96,13 +96,20 @@ impl<S: Real, D> Camera<S, D> {
         let j: ProjectionJacobians<S, N> = self.project_with_jacobians(&camera_point)?;
         let r: &Matrix3<S> = rotation.matrix();
         let d_local = -(r * skew(&p.coords));
+        let (d_rvec, d_local_rotation, d_world_point) =
+            (j.d_point * d_rotated_d_r, j.d_point * d_local, j.d_point * r);
+        // The chain-rule products overflow for a point far from the origin seen at a tiny
+        // depth (|P_w|·f/Z beyond MAX), even when every factor is finite.
+        if !(all_finite(&d_rvec) && all_finite(&d_local_rotation) && all_finite(&d_world_point)) {
+            return Err(Error::NotFinite);
+        }
         Ok(WorldProjectionJacobians {
             pixel: j.pixel,
             camera_point,
-            d_rvec: j.d_point * d_rotated_d_r,
+            d_rvec,
             d_tvec: j.d_point,
-            d_local_rotation: j.d_point * d_local,
-            d_world_point: j.d_point * r,
+            d_local_rotation,
+            d_world_point,
             d_pinhole: j.d_pinhole,
             d_distortion: j.d_distortion,
         })

@@ -147,21 +147,51 @@ fn smallest_nonzero<S: Real>(v: &[S]) -> S {
         .fold(S::MAX, |m, a| m.min(a))
 }
 
-/// `true` when a product of one non-zero entry from each of `vectors` can fall below
-/// `MIN_POSITIVE/ε`: such products may underflow into the subnormal range (or to 0), where
-/// rounding is absolute rather than relative, so neither the wedge components made of them nor
-/// the degeneracy test on those components can be trusted. It happens only for vectors whose
-/// entries span more than ≈ the safe range of [`rescale`] (a point with a subnormal w joined
-/// with its own point at infinity gave a line of the wrong direction; nearly collinear points
-/// with entries spanning 2¹²⁹ gave a plane through only two of them). Such results are
-/// recomputed from [`lift`]ed inputs; every other result is left exactly as computed.
+/// `true` when, after [`rescale`], a product of one non-zero entry from each of `vectors`
+/// (the inputs as given, finite and non-zero) could fall below `MIN_POSITIVE/ε`: such products
+/// may underflow into the subnormal range (or to 0), where rounding is absolute rather than
+/// relative, so neither the wedge components made of them nor the degeneracy test on those
+/// components could be trusted. Decided from the exponents of the smallest and largest
+/// non-zero entries (scale-invariant, no arithmetic that could itself underflow). It happens
+/// only for vectors whose entries span more than ≈ the safe range of [`rescale`] (a point with
+/// a subnormal w joined with its own point at infinity gave a line of the wrong direction;
+/// nearly collinear points with entries spanning 2¹²⁹ gave a plane through only two of them);
+/// the kernels then compute from [`lift`]ed inputs instead, and every other result is
+/// exactly as before.
 #[inline]
 pub(crate) fn products_may_underflow<S: Real>(vectors: &[&[S]]) -> bool {
-    let floor = S::MIN_POSITIVE / S::EPSILON;
-    let product = vectors
-        .iter()
-        .fold(S::ONE, |p, v| p * smallest_nonzero(v));
-    product < floor
+    let limit = max_exponent::<S>() / SAFE_RANGE_DIVISOR;
+    let floor = exponent(S::MIN_POSITIVE / S::EPSILON);
+    let mut total = 0i32;
+    for v in vectors {
+        let hi = exponent(max_abs(v));
+        let lo = exponent(smallest_nonzero(v));
+        // The exponent the largest entry has after `rescale`.
+        let top = if (-limit..=limit).contains(&hi) { hi } else { 0 };
+        total += lo - hi + top;
+    }
+    // Each exponent is a floor: the product is below 2^(total + n).
+    total < floor + vectors.len() as i32
+}
+
+/// The inputs of a kernel with products of `factors` entries, checked and scaled: by
+/// [`rescale`], or — when [`products_may_underflow`] — by [`lift`] from the inputs as given (so
+/// that no entry is first flushed into the subnormal range by the rescaling).
+///
+/// # Errors
+/// As [`checked_max_abs`] for either input.
+#[inline]
+pub(crate) fn scaled_pair<S: Real, const N: usize, const M: usize>(
+    u: [S; N],
+    v: [S; M],
+    factors: i32,
+) -> Result<([S; N], [S; M])> {
+    let (su, sv) = (rescale(u)?, rescale(v)?);
+    if products_may_underflow(&[&u, &v]) {
+        Ok((lift(u, factors), lift(v, factors)))
+    } else {
+        Ok((su, sv))
+    }
 }
 
 /// `v` (finite, not all zero) scaled by a power of two so that its largest entry lies in
@@ -317,18 +347,11 @@ pub(crate) fn wedge3<S: Real>(
     v: [S; 3],
     kernel: CrossKernel,
 ) -> Result<([S; 3], [S; 3], [S; 3])> {
-    let u = rescale(u)?;
-    let v = rescale(v)?;
-    let cross = |u, v| match kernel {
+    let (u, v) = scaled_pair(u, v, 2)?;
+    let r = match kernel {
         CrossKernel::Accurate => cross_accurate(u, v),
         CrossKernel::Plain => cross_plain(u, v),
     };
-    let (u, v) = if products_may_underflow(&[&u, &v]) {
-        (lift(u, 2), lift(v, 2))
-    } else {
-        (u, v)
-    };
-    let r = cross(u, v);
     if negligible(&r, &cross_bound(u, v)) {
         return Err(Error::Degenerate);
     }
@@ -450,9 +473,7 @@ pub(crate) fn triple_wedge<S: Real>(
     q: [S; 4],
     r: [S; 4],
 ) -> Result<([S; 4], [[S; 4]; 3])> {
-    let p = rescale(p)?;
-    let q = rescale(q)?;
-    let r = rescale(r)?;
+    let (sp, sq, sr) = (rescale(p)?, rescale(q)?, rescale(r)?);
     let risk = products_may_underflow(&[&p, &q, &r])
         || products_may_underflow(&[&p, &q])
         || products_may_underflow(&[&p, &r])
@@ -460,7 +481,7 @@ pub(crate) fn triple_wedge<S: Real>(
     let (p, q, r) = if risk {
         (lift(p, 3), lift(q, 3), lift(r, 3))
     } else {
-        (p, q, r)
+        (sp, sq, sr)
     };
     let (wedge, bound) = triple_wedge_of(p, q, r);
     if negligible(&wedge, &bound) {

@@ -106,13 +106,7 @@ impl<S: Real> Line3<S> {
     /// assert!(Line3::through(&p, &p).is_err());
     /// ```
     pub fn through(p: &Homog3<S>, q: &Homog3<S>) -> Result<Self> {
-        let p = kernels::rescale(p.to_array())?;
-        let q = kernels::rescale(q.to_array())?;
-        let (p, q) = if kernels::products_may_underflow(&[&p, &q]) {
-            (kernels::lift(p, 2), kernels::lift(q, 2))
-        } else {
-            (p, q)
-        };
+        let (p, q) = kernels::scaled_pair(p.to_array(), q.to_array(), 2)?;
         let (d, m, bd, bm) = kernels::plucker_of_points(p, q);
         let [dx, dy, dz] = d;
         let [mx, my, mz] = m;
@@ -376,13 +370,7 @@ impl<S: Real> Line3<S> {
     /// assert_eq!(inside.meet_plane(&z0), Err(Error::Degenerate));
     /// ```
     pub fn meet_plane(&self, plane: &Plane3<S>) -> Result<Homog3<S>> {
-        let l = kernels::rescale(self.to_array())?;
-        let pl = kernels::rescale(plane.to_array())?;
-        let (l, pl) = if kernels::products_may_underflow(&[&l, &pl]) {
-            (kernels::lift(l, 2), kernels::lift(pl, 2))
-        } else {
-            (l, pl)
-        };
+        let (l, pl) = kernels::scaled_pair(self.to_array(), plane.to_array(), 2)?;
         let (x, bound) = line_plane_meet(l, pl);
         if kernels::negligible(&x, &bound) {
             return Err(Error::Degenerate);

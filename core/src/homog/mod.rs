@@ -53,7 +53,7 @@ mod conditioning;
 mod defmt_impls;
 mod homog2;
 mod homog3;
-mod kernels;
+pub(crate) mod kernels;
 mod line2;
 mod line3;
 mod parametric3;

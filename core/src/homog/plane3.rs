@@ -195,13 +195,7 @@ impl<S: Real> Plane3<S> {
     /// assert!(p.is_same_plane(&Plane3::new(0.0, 1.0, 0.0, 0.0), 1e-15));
     /// ```
     pub fn through_line_point(line: &Line3<S>, point: &Homog3<S>) -> Result<Self> {
-        let l = kernels::rescale(line.to_array())?;
-        let r = kernels::rescale(point.to_array())?;
-        let (l, r) = if kernels::products_may_underflow(&[&l, &r]) {
-            (kernels::lift(l, 2), kernels::lift(r, 2))
-        } else {
-            (l, r)
-        };
+        let (l, r) = kernels::scaled_pair(line.to_array(), point.to_array(), 2)?;
         let (plane, bound) = line_point_join(l, r);
         if kernels::negligible(&plane, &bound) {
             return Err(Error::Degenerate);
@@ -376,13 +370,7 @@ impl<S: Real> Plane3<S> {
     /// assert_eq!(z1.meet(&Plane3::new(0.0, 0.0, 1.0, -1.0)), Err(Error::Degenerate));
     /// ```
     pub fn meet(&self, other: &Self) -> Result<Line3<S>> {
-        let a = kernels::rescale(self.to_array())?;
-        let b = kernels::rescale(other.to_array())?;
-        let (a, b) = if kernels::products_may_underflow(&[&a, &b]) {
-            (kernels::lift(a, 2), kernels::lift(b, 2))
-        } else {
-            (a, b)
-        };
+        let (a, b) = kernels::scaled_pair(self.to_array(), other.to_array(), 2)?;
         let (d, m, bd, bm) = plane_meet(a, b);
         let [dx, dy, dz] = d;
         let [mx, my, mz] = m;

@@ -258,6 +258,61 @@ where
     try_inverse_with_rcond(m).map(|(inv, _)| inv)
 }
 
+/// A positive power-of-two multiple of adj(m), with its largest entry in [1, 2), computed on
+/// the equilibrated matrix e = D_r·m·D_c (D_r, D_c powers of two scaling every row, then every
+/// column, to a largest entry in [1, 2); exact) and scaled back exactly:
+/// adj(m) = det(D_r)·det(D_c)·D_c·adj(e)·D_r.
+///
+/// The minors of e are products of entries of comparable size, so they do not underflow where
+/// those of m would (a regular homography whose entries span 10⁻⁴⁵ to 1 in f32 lost whole rows
+/// of its adjugate to underflow); every product of a minor carries the same power-of-two factor,
+/// so for a matrix without such underflow the result is bit for bit adj(m) times a power of two.
+/// A matrix with a zero row or column (singular) gives `adj(m)` unscaled. Finite input.
+pub(crate) fn equilibrated_adjugate<S: Real, const N: usize>(m: &SMatrix<S, N, N>) -> SMatrix<S, N, N>
+where
+    SquareKernels: Adjugate<S, N>,
+{
+    use crate::homog::kernels::{exponent, mul_pow2};
+    let mut e = *m;
+    let mut row_shift = [0i32; N];
+    let mut col_shift = [0i32; N];
+    for (i, shift) in row_shift.iter_mut().enumerate() {
+        let a = e.row(i).iter().fold(S::ZERO, |acc, x| acc.max(x.abs()));
+        if !(a > S::ZERO) {
+            return SquareKernels::adjugate_det(m).0;
+        }
+        *shift = -exponent(a);
+        for x in e.row_mut(i).iter_mut() {
+            *x = mul_pow2(*x, *shift);
+        }
+    }
+    for (j, shift) in col_shift.iter_mut().enumerate() {
+        let a = e.column(j).iter().fold(S::ZERO, |acc, x| acc.max(x.abs()));
+        if !(a > S::ZERO) {
+            return SquareKernels::adjugate_det(m).0;
+        }
+        *shift = -exponent(a);
+        for x in e.column_mut(j).iter_mut() {
+            *x = mul_pow2(*x, *shift);
+        }
+    }
+    let adj = SquareKernels::adjugate_det(&e).0;
+    // adj(m) ∝ D_c·adj(e)·D_r: entry (i, j) carries 2^(col_shift[i] + row_shift[j]).
+    let mut top = i32::MIN;
+    for i in 0..N {
+        for j in 0..N {
+            let x = adj[(i, j)];
+            if x != S::ZERO {
+                top = top.max(exponent(x) + col_shift[i] + row_shift[j]);
+            }
+        }
+    }
+    if top == i32::MIN {
+        return adj;
+    }
+    SMatrix::from_fn(|i, j| mul_pow2(adj[(i, j)], col_shift[i] + row_shift[j] - top))
+}
+
 /// The determinant of `m / max|mᵢⱼ|`: a scale-invariant measure of singularity for matrices
 /// defined up to scale (homographies). 0 for the zero matrix, NaN for non-finite input.
 #[must_use]

@@ -19,6 +19,7 @@ use crate::error::{Error, Result};
 use crate::linalg::{Matrix3, Vector3, all_finite, norm, skew};
 use crate::math::{Real, c};
 use crate::rotation::Rotation3;
+use crate::rotation::rotation3_exp_log::angle_axis;
 use crate::rotation::coefficients::{
     SERIES_MAX_ANGLE, half_cot_half, jr_inv_coef, sinc, sine_defect, versine_sq,
 };
@@ -49,13 +50,14 @@ impl<S: Real> Rotation3<S> {
     /// ```
     #[must_use]
     pub fn right_jacobian(r: &Vector3<S>) -> Matrix3<S> {
-        let theta = norm(r);
+        // θ = MAX for a finite r whose length overflows, as in `Rotation3::exp`.
+        let (theta, axis) = angle_axis(r);
         if theta <= c::<S>(SERIES_MAX_ANGLE) {
             // A·I + C·rrᵀ − B·[r]ₓ
             iso_outer_skew(r, sinc(theta), sine_defect(theta), -versine_sq(theta))
         } else {
             // A·I + (1 − A)·nnᵀ − (1 − cos θ)/θ·[n]ₓ, n = r/θ.
-            let n = r.map(|x| x / theta);
+            let n = axis;
             let a = sinc(theta);
             let s_half = (theta * S::HALF).sin();
             let b_theta = S::TWO * s_half * s_half / theta;

@@ -131,9 +131,18 @@ impl<S: Real> UnitQuaternion<S> {
     /// let q = UnitQuaternion::exp(&Vector3::new(0.0, 0.0, core::f64::consts::PI));
     /// assert!(q.w().abs() < 1e-16 && (q.z() - 1.0).abs() < 1e-16);
     /// ```
+    ///
+    /// A finite r whose length overflows is the rotation by `MAX` about r/|r|, as in
+    /// [`Rotation3::exp`].
     #[must_use]
     pub fn exp(r: &Vector3<S>) -> Self {
         let theta = norm(r);
+        if !theta.is_finite() {
+            if let Ok(n) = try_normalize(r) {
+                let (s, c) = (S::MAX * S::HALF).sin_cos();
+                return Self::new_unchecked(c, n.x * s, n.y * s, n.z * s);
+            }
+        }
         let half = theta * S::HALF;
         let k = S::HALF * sinc(half);
         Self::new_unchecked(half.cos(), r.x * k, r.y * k, r.z * k)

@@ -13,6 +13,25 @@ pub(crate) fn identity_axis<S: Real>() -> Vector3<S> {
     Vector3::new(S::ONE, S::ZERO, S::ZERO)
 }
 
+/// θ = |r| and, for θ > [`SERIES_MAX_ANGLE`], the unit axis r/θ (θ > 2, so the division is safe
+/// and exact to rounding); for small θ the axis is unused and returned as r itself. A finite r
+/// whose length overflows gets θ = `MAX` and the axis of [`try_normalize`] (see
+/// [`Rotation3::exp`]); a non-finite r propagates NaN.
+#[inline]
+pub(crate) fn angle_axis<S: Real>(r: &Vector3<S>) -> (S, Vector3<S>) {
+    let theta = norm(r);
+    if theta <= c::<S>(SERIES_MAX_ANGLE) {
+        (theta, *r)
+    } else if theta.is_finite() {
+        (theta, r.map(|x| x / theta))
+    } else {
+        match try_normalize(r) {
+            Ok(axis) => (S::MAX, axis),
+            Err(_) => (theta, r.map(|x| x / theta)),
+        }
+    }
+}
+
 /// I + a·\[u\]ₓ + b·\[u\]ₓ², with \[u\]ₓ² = uuᵀ − |u|²I written without the |u|² cancellation on the
 /// diagonal: (uuᵀ − |u|²I)ᵢᵢ = −(uⱼ² + uₖ²).
 #[inline]
@@ -65,14 +84,18 @@ impl<S: Real> Rotation3<S> {
     /// let r = Rotation3::exp(&Vector3::new(0.0, 0.0, core::f64::consts::PI / 3.0));
     /// assert!((r.matrix()[(1, 0)] - 0.75f64.sqrt()).abs() < 1e-15);
     /// ```
+    ///
+    /// A finite r whose length overflows (|r| > `MAX`, possible for components near `MAX`) is
+    /// the rotation by `MAX` about r/|r|: the length itself is not representable, and at that
+    /// magnitude θ mod 2π has no significant digit, so every angle is within its rounding; the
+    /// result is still a rotation, never NaN.
     #[must_use]
     pub fn exp(r: &Vector3<S>) -> Self {
-        let theta = norm(r);
+        let (theta, axis) = angle_axis(r);
         let matrix = if theta <= c::<S>(SERIES_MAX_ANGLE) {
             rodrigues(r, sinc(theta), versine_sq(theta))
         } else {
-            // θ > 2, so the division is safe and exact to rounding.
-            rodrigues_unit_axis(&r.map(|x| x / theta), theta)
+            rodrigues_unit_axis(&axis, theta)
         };
         Self::from_matrix_unchecked(matrix)
     }

@@ -21,7 +21,8 @@ impl<S: Real> UnitQuaternion<S> {
     ///   up to the final renormalisation.
     ///
     /// The result is renormalised. `t` outside [0, 1] extrapolates along the same great
-    /// circle. Domain: finite t; a NaN t propagates.
+    /// circle; a t so large that tΩ overflows gives a point of that circle at the angle `MAX`
+    /// (no digit of such an angle is known). Domain: finite t; a NaN t propagates.
     ///
     /// ```
     /// use obscura_core::UnitQuaternion;
@@ -42,13 +43,31 @@ impl<S: Real> UnitQuaternion<S> {
         let diff = b - a;
         let omega = S::TWO * norm(&diff).atan2(norm(&(b + a)));
         let mixed = if omega <= S::EPSILON.sqrt() {
-            a + diff * t
+            let m = a + diff * t;
+            if m.iter().all(|x| x.is_finite()) {
+                m
+            } else {
+                scaled_lerp(&a, &b, t)
+            }
         } else {
             let u = S::ONE - t;
-            let s = sinc(omega);
-            let wa = u * sinc(u * omega) / s;
-            let wb = t * sinc(t * omega) / s;
-            a * wa + b * wb
+            let (ua, ta) = (u * omega, t * omega);
+            if ua.is_finite() && ta.is_finite() {
+                let s = sinc(omega);
+                let wa = u * sinc(ua) / s;
+                let wb = t * sinc(ta) / s;
+                a * wa + b * wb
+            } else {
+                // |t|·Ω overflows (a finite t beyond MAX/Ω): the angle along the circle has no
+                // significant digit left, so take φ = ±MAX and the point at angle φ from a,
+                // with weights from the angle-addition formula (cos φ − cos Ω·sin φ/sin Ω,
+                // sin φ/sin Ω), which stay consistent (unit norm) for any φ.
+                let phi = if ta.is_finite() { ta } else { S::MAX.copysign(t) };
+                let (sp, cp) = phi.sin_cos();
+                let (so, co) = omega.sin_cos();
+                let wb = sp / so;
+                a * (cp - co * wb) + b * wb
+            }
         };
         Self::new_unchecked(mixed.x, mixed.y, mixed.z, mixed.w).renormalize()
     }
@@ -70,6 +89,19 @@ impl<S: Real> UnitQuaternion<S> {
         let b = Vector4::new(other.w(), other.x(), other.y(), other.z());
         let b = if a.dot(&b) < S::ZERO { -b } else { b };
         let mixed = a + (b - a) * t;
+        let mixed = if mixed.iter().all(|x| x.is_finite()) {
+            mixed
+        } else {
+            scaled_lerp(&a, &b, t)
+        };
         Self::new_unchecked(mixed.x, mixed.y, mixed.z, mixed.w).renormalize()
     }
+}
+
+/// (1 − t)·a + t·b divided by |t| (> 1 here): the direction of the linear interpolation for a
+/// |t| so large that a + t(b − a) overflows (finite: each weight is at most 2 in magnitude).
+#[inline]
+fn scaled_lerp<S: Real>(a: &Vector4<S>, b: &Vector4<S>, t: S) -> Vector4<S> {
+    let m = t.abs().max(S::ONE);
+    a * ((S::ONE - t) / m) + b * (t / m)
 }

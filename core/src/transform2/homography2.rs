@@ -27,7 +27,7 @@
 use crate::error::{Error, Result};
 use crate::homog::{Homog2, Line2};
 use crate::linalg::{
-    Matrix3, Point2, RCOND_FACTOR, adjugate3, det3, max_abs, norm, normalized_det,
+    Matrix3, Point2, RCOND_FACTOR, det3, equilibrated_adjugate, max_abs, norm, normalized_det,
 };
 use crate::math::compensated::dot3;
 use crate::math::{Real, c};
@@ -115,22 +115,49 @@ fn is_singular<S: Real>(m: &Matrix3<S>) -> bool {
 }
 
 /// `m/‖m‖_F` with the sign making det ≥ 0; `None` for a zero or non-finite matrix.
+///
+/// A finite matrix whose Frobenius norm overflows (entries near `MAX`) or is so small that
+/// its rounding is limited by the subnormal range (below `MIN_POSITIVE/ε`) is divided by its
+/// largest entry first (one rounding per entry), so it still gets a representative of unit
+/// norm to a few ε. The sign is decided by det(u) when that is clear of its rounding error
+/// (16ε for a unit-norm matrix), and otherwise by the equilibrated determinant, whose sign is
+/// that of det m even when det(u) underflows (a regular map in badly scaled units).
 #[inline]
 fn canonical<S: Real>(m: &Matrix3<S>) -> Option<Matrix3<S>> {
-    let n = norm(m);
+    let mut n = norm(m);
+    let mut m = *m;
+    if n == S::INFINITY || (n > S::ZERO && n < S::MIN_POSITIVE / S::EPSILON) {
+        let a = max_abs(&m);
+        if !a.is_finite() {
+            return None;
+        }
+        m = m.map(|x| x / a);
+        n = norm(&m);
+    }
     if !(n > S::ZERO) || !n.is_finite() {
         return None;
     }
     let u = m.map(|x| x / n);
-    Some(if det3(&u) < S::ZERO { -u } else { u })
+    let mut d = det3(&u);
+    if !(d.abs() > c::<S>(SIGN_CLEAR_ULPS) * S::EPSILON) {
+        d = equilibrated_det(&u);
+    }
+    Some(if d < S::ZERO { -u } else { u })
 }
+
+/// det(u) of a unit-Frobenius-norm 3×3 matrix carries an absolute rounding error below ≈ 6ε
+/// (six products of entries ≤ 1, each term of the expansion rounded a few times): beyond 16ε
+/// its sign is certain.
+const SIGN_CLEAR_ULPS: f64 = 16.0;
 
 impl<S: Real> Homography2<S> {
     /// The homography x̃ ↦ Mx̃ for any non-singular `m`, at any scale (stored normalised).
     ///
     /// # Errors
     /// [`Error::NotFinite`] for a non-finite entry; [`Error::Singular`] if m is singular by the
-    /// scale- and units-invariant test of the module docs (the zero matrix included).
+    /// scale- and units-invariant test of the module docs (the zero matrix included), or if its
+    /// unit-norm form is (entries spanning more than the exponent range of `S`, whose smallest
+    /// underflow when divided by the norm: f32 diag(1, 1e-30, 1e-30)).
     ///
     /// ```
     /// use obscura_core::{Error, Homography2, Transform2};
@@ -156,9 +183,13 @@ impl<S: Real> Homography2<S> {
         }
         // Max-abs scaling first so that the Frobenius norm of tiny or huge matrices (1e-120·I)
         // is computed without under- or overflow; `norm` does the same internally.
-        canonical(m)
-            .map(|matrix| Self { matrix })
-            .ok_or(Error::Singular)
+        let matrix = canonical(m).ok_or(Error::Singular)?;
+        // Entries spanning more than the exponent range underflow in the unit-norm form; if
+        // that leaves it singular, the map has no representative in `S`.
+        if is_singular(&matrix) {
+            return Err(Error::Singular);
+        }
+        Ok(Self { matrix })
     }
 
     /// Normalises a matrix the caller knows to be non-singular and finite (a widening from an
@@ -242,7 +273,9 @@ impl<S: Real> Transform2<S> for Homography2<S> {
         if is_singular(&self.matrix) {
             return Err(Error::Singular);
         }
-        canonical(&adjugate3(&self.matrix))
+        // The adjugate of the equilibrated matrix: bit for bit adj(H) up to a power of two
+        // (removed by the normalisation) unless adj(H) would underflow.
+        canonical(&equilibrated_adjugate(&self.matrix))
             .map(|matrix| Self { matrix })
             .ok_or(Error::Singular)
     }

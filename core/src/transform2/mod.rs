@@ -85,7 +85,8 @@ pub trait Transform2<S: Real>: Copy + core::fmt::Debug + Sized {
     ///
     /// # Errors
     /// [`crate::Error::Singular`] or [`crate::Error::IllConditioned`] for a transform that has
-    /// no (accurate) inverse; never for translations and rigid transforms.
+    /// no (accurate) inverse; never for translations. Rigid transforms and similarities report
+    /// [`crate::Error::NotFinite`] when the inverse translation (or scale) overflows.
     fn try_inverse(&self) -> Result<Self>;
     /// Maps a homogeneous point (always defined; may produce a point at infinity).
     fn apply_homog(&self, p: &Homog2<S>) -> Homog2<S>;

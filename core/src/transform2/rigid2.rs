@@ -151,10 +151,17 @@ impl<S: Real> Transform2<S> for Rigid2<S> {
         self.compose(rhs)
     }
 
-    /// Never fails: [`Rigid2::inverse`].
+    /// [`Rigid2::inverse`], checked: [`crate::Error::NotFinite`] when the inverse translation
+    /// −Rᵀt is not finite (|t| within a factor √2 of the overflow threshold, or a non-finite t
+    /// in the public field), never any other error.
     #[inline]
     fn try_inverse(&self) -> Result<Self> {
-        Ok(self.inverse())
+        let inv = self.inverse();
+        if inv.translation.x.is_finite() && inv.translation.y.is_finite() {
+            Ok(inv)
+        } else {
+            Err(crate::Error::NotFinite)
+        }
     }
 
     /// (R(x, y) + t·w, w).

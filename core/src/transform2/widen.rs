@@ -4,7 +4,11 @@
 //! (Translation → Rigid → Similarity) or multiplied by exact factors (sR for Similarity →
 //! Affine, one rounding per entry), and the widening to [`Homography2`] divides by the
 //! Frobenius norm (one rounding per entry; the map is the same up to scale). No widening can
-//! fail: every narrower class satisfies the invariants of every wider one.
+//! fail: every narrower class satisfies the invariants of every wider one — with one limit of
+//! the representation: a map whose matrix entries span more than the exponent range of `S`
+//! (f32 A = 1e-30·I with t = (1e30, 0)) has entries that underflow in the unit-norm form of
+//! [`Homography2`], which is then numerically singular (its `try_inverse` reports
+//! [`crate::Error::Singular`]).
 //!
 //! ```
 //! use obscura_core::{Affine2, Homography2, Rigid2, Rotation2, Transform2, Translation2};

@@ -90,7 +90,8 @@ pub trait Transform3<S: Real>: Copy + core::fmt::Debug + Sized {
     ///
     /// # Errors
     /// [`crate::Error::Singular`] or [`crate::Error::IllConditioned`] for a transform that has
-    /// no (accurate) inverse; never for translations and rigid transforms. Similarities report
+    /// no (accurate) inverse; never for translations. Rigid transforms report
+    /// [`crate::Error::NotFinite`] when the inverse translation overflows; similarities report
     /// [`crate::Error::InvalidParameter`] or [`crate::Error::NotFinite`] when the inverse scale
     /// or translation is out of range.
     fn try_inverse(&self) -> Result<Self>;

@@ -3,7 +3,8 @@
 use crate::error::{Error, Result};
 use crate::homog::{Homog3, Plane3};
 use crate::linalg::{
-    Matrix4, Point3, RCOND_FACTOR, Vector4, adjugate_det4, all_finite, norm, normalized_det,
+    Matrix4, Point3, RCOND_FACTOR, Vector4, adjugate_det4, all_finite, equilibrated_adjugate, norm,
+    normalized_det,
 };
 use crate::math::{Real, c};
 use crate::transform_class::TransformClass;
@@ -36,11 +37,22 @@ impl<S: Real> Default for Projective3<S> {
 }
 
 /// m/‖m‖_F with the largest-magnitude entry made positive. A zero or non-finite matrix (which
-/// no valid transform produces) is returned unchanged.
+/// no valid transform produces) is returned unchanged. A finite matrix whose Frobenius norm
+/// overflows (entries near `MAX`) is divided by its largest entry first, so it still gets a
+/// unit-norm representative; so does one whose norm is below `MIN_POSITIVE/ε`, where the
+/// rounding of the norm is limited by the subnormal range.
 pub(crate) fn normalize_projective<S: Real>(m: &Matrix4<S>) -> Matrix4<S> {
-    let n = norm(m);
+    let mut n = norm(m);
+    let original = *m;
+    let mut m = *m;
+    let extreme = n == S::INFINITY || (n > S::ZERO && n < S::MIN_POSITIVE / S::EPSILON);
+    if extreme && all_finite(&m) {
+        let a = crate::linalg::max_abs(&m);
+        m = m.map(|x| x / a);
+        n = norm(&m);
+    }
     if !(n > S::ZERO) || !n.is_finite() {
-        return *m;
+        return original;
     }
     let mut lead = S::ZERO;
     for &x in m.iter() {
@@ -197,7 +209,9 @@ impl<S: Real> Transform3<S> for Projective3<S> {
         if !is_invertible(&self.matrix) {
             return Err(Error::Singular);
         }
-        let (adj, _) = adjugate_det4(&self.matrix);
+        // The adjugate of the equilibrated matrix: bit for bit adj(H) up to a power of two
+        // (removed by the normalisation) unless adj(H) would underflow.
+        let adj = equilibrated_adjugate(&self.matrix);
         if !all_finite(&adj) {
             return Err(Error::NotFinite);
         }

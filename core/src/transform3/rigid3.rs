@@ -197,10 +197,17 @@ impl<S: Real> Transform3<S> for Rigid3<S> {
         Self::compose(self, rhs)
     }
 
-    /// Always `Ok`: [`Rigid3::inverse`].
+    /// [`Rigid3::inverse`], checked: [`Error::NotFinite`] when the inverse translation −Rᵀt is
+    /// not finite (|t| within a factor √3 of the overflow threshold, or a non-finite t or R in
+    /// the public fields), never any other error.
     #[inline]
     fn try_inverse(&self) -> Result<Self> {
-        Ok(self.inverse())
+        let inv = self.inverse();
+        if all_finite(&inv.translation) {
+            Ok(inv)
+        } else {
+            Err(Error::NotFinite)
+        }
     }
 
     #[inline]

@@ -49,7 +49,10 @@ pub fn config() -> Config {
     Config {
         cases: cases(),
         failure_persistence: None,
-        max_shrink_iters: 2048,
+        max_shrink_iters: std::env::var("OBSCURA_TOTAL_SHRINK")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(1024),
         ..Config::default()
     }
 }
@@ -547,6 +550,14 @@ pub fn finite_m<S: Real, R: nalgebra::Dim, C: nalgebra::Dim, St>(
 /// that diverges, is bounded by its own stall tests in microseconds).
 pub const GUARD: Duration = Duration::from_secs(20);
 
+/// [`GUARD`], or `OBSCURA_TOTAL_GUARD_SECS` seconds.
+pub fn guard() -> Duration {
+    std::env::var("OBSCURA_TOTAL_GUARD_SECS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .map_or(GUARD, Duration::from_secs)
+}
+
 /// Runs `f` on another thread and fails if it does not return within [`GUARD`]: the
 /// termination check of the iterative entry points. A panic inside `f` is re-raised here (so
 /// proptest reports it with the input).
@@ -558,7 +569,8 @@ pub fn guarded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'st
         let _ = tx.send(());
         out
     });
-    match rx.recv_timeout(GUARD) {
+    let limit = guard();
+    match rx.recv_timeout(limit) {
         Ok(()) => match handle.join() {
             Ok(v) => v,
             Err(p) => std::panic::resume_unwind(p),
@@ -568,7 +580,7 @@ pub fn guarded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'st
             Err(p) => std::panic::resume_unwind(p),
         },
         Err(mpsc::RecvTimeoutError::Timeout) => {
-            panic!("{what}: did not return within {GUARD:?} (non-terminating?)")
+            panic!("{what}: did not return within {limit:?} (non-terminating?)")
         }
     }
 }

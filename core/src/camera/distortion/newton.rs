@@ -45,6 +45,21 @@ const ARMIJO: f64 = 1.0e-4;
 /// Maximum halvings of the Newton step in one line search (t ≥ 2⁻⁴⁰ ≈ 1e-12).
 const MAX_BACKTRACKS: u32 = 40;
 
+/// A step that reduces the residual by less than this fraction is *slow*.
+const SLOW_DECREASE: f64 = 1.0 / 16.0;
+
+/// Consecutive slow steps after which either solver gives up as stalled, whatever its
+/// iteration cap (for the 1-D solver: iterations that do not improve its best residual by
+/// [`SLOW_DECREASE`]). Newton's method on a smooth map either converges quadratically or, next to a
+/// fold or a pole, linearly with a rate well below 15/16 (measured: ≤ 15 steps in all); a run
+/// of 64 steps that each gain less than 1/16 is a crawl along the region boundary or through
+/// rounding noise (measured: an f32 rational model with a pole at r = 4e-11 gained nothing in
+/// 10⁷ steps), which would otherwise last until a cap of up to `u32::MAX` steps. The iteration
+/// then ends as at its cap (`OutsideValidRegion` against the boundary, `NotConverged`
+/// otherwise); with caps up to 64 (the default is [`super::DEFAULT_MAX_ITERATIONS`]) it never
+/// triggers.
+const MAX_SLOW_STEPS: u32 = 64;
+
 /// A forward model value with its Jacobian and the magnitude for the rounding floor.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Evaluation<S> {
@@ -106,6 +121,8 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
     let mut residual = max_abs2(f);
     let mut boundary_limited = false;
     let mut iterations = 0;
+    let mut slow_steps = 0;
+    let slow = c::<S>(1.0 - SLOW_DECREASE);
     loop {
         let scale = rounding_scale(&e, x);
         if residual <= tolerance.max(floor * scale) {
@@ -158,6 +175,9 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
         }
         match accepted {
             Some((xt, et, ft, rt)) => {
+                // A long run of steps that gain almost nothing cannot lead anywhere (see
+                // MAX_SLOW_STEPS): end it as the iteration cap would have.
+                slow_steps = if rt > slow * residual { slow_steps + 1 } else { 0 };
                 x = xt;
                 e = et;
                 f = ft;
@@ -165,6 +185,9 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
                 if small_step {
                     // Converged to the resolution of x.
                     return Ok(done(x, iterations, residual));
+                }
+                if slow_steps >= MAX_SLOW_STEPS {
+                    break;
                 }
             }
             None => {
@@ -248,10 +271,15 @@ pub(crate) fn bracketed_newton_1d<S: Real>(
         residual: S::INFINITY,
     };
     let mut iterations = 0;
+    let mut slow_steps = 0;
+    let slow = c::<S>(1.0 - SLOW_DECREASE);
     loop {
         let e = f(x);
         let r = e.value - target;
         let ar = r.abs();
+        // Iterations that do not improve the best residual by SLOW_DECREASE are slow; a run of
+        // MAX_SLOW_STEPS of them ends the solve as the cap would (never with caps ≤ 64).
+        slow_steps = if ar < slow * best.residual { 0 } else { slow_steps + 1 };
         if !(ar >= best.residual) {
             best = Root1 {
                 x,
@@ -267,7 +295,7 @@ pub(crate) fn bracketed_newton_1d<S: Real>(
                 residual: ar,
             });
         }
-        if iterations >= options.max_iterations {
+        if iterations >= options.max_iterations || slow_steps >= MAX_SLOW_STEPS {
             return Err(Error::NotConverged);
         }
         iterations += 1;
