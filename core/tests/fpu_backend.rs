@@ -345,7 +345,11 @@ fn hypot_dense_sweep_error() {
             let a = (rng.uniform(1.0, 2.0) * 2f64.powi(e)) as f32;
             let b = (rng.uniform(0.0, 1.0)
                 * f64::from(a)
-                * if rng.next_u64().is_multiple_of(4) { 1e-10 } else { 1.0 }) as f32;
+                * if rng.next_u64().is_multiple_of(4) {
+                    1e-10
+                } else {
+                    1.0
+                }) as f32;
             let h = FpuF32(a).hypot(FpuF32(b)).0;
             let exact = libm::hypot(f64::from(a), f64::from(b));
             if !h.is_finite() || exact > f64::from(f32::MAX) || exact < f64::from(f32::MIN_POSITIVE)

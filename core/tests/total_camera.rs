@@ -92,16 +92,37 @@ fn unit<S: Real>(what: &str, v: &Vector3<S>) {
 
 fn valid_intrinsics<S: Real>(p: &[S; 5]) -> bool {
     let [fx, fy, cx, cy, s] = *p;
-    fx > S::ZERO && fx.is_finite() && fy > S::ZERO && fy.is_finite() && cx.is_finite() && cy.is_finite() && s.is_finite()
+    fx > S::ZERO
+        && fx.is_finite()
+        && fy > S::ZERO
+        && fy.is_finite()
+        && cx.is_finite()
+        && cy.is_finite()
+        && s.is_finite()
 }
 
-fn pinhole_all<S: Adv>(params: [S; 5], k: Matrix3<S>, n: Point2<S>, px: Point2<S>, p: Point3<S>, wh: [S; 2]) {
+fn pinhole_all<S: Adv>(
+    params: [S; 5],
+    k: Matrix3<S>,
+    n: Point2<S>,
+    px: Point2<S>,
+    p: Point3<S>,
+    wh: [S; 2],
+) {
     let r = Pinhole::try_new(params[0], params[1], params[2], params[3], params[4]);
     allowed("try_new", &r, &[Error::InvalidParameter]);
     assert_eq!(r.is_ok(), valid_intrinsics(&params));
     assert_eq!(Pinhole::try_from_params(params), r);
     let r2 = Pinhole::try_from_matrix(&k);
-    allowed("try_from_matrix", &r2, &[Error::NotFinite, Error::NotRepresentable, Error::InvalidParameter]);
+    allowed(
+        "try_from_matrix",
+        &r2,
+        &[
+            Error::NotFinite,
+            Error::NotRepresentable,
+            Error::InvalidParameter,
+        ],
+    );
     for cam in [r.ok(), r2.ok()].into_iter().flatten() {
         assert!(valid_intrinsics(&cam.params()));
         let _ = (cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.skew());
@@ -137,7 +158,10 @@ fn pinhole_all<S: Adv>(params: [S; 5], k: Matrix3<S>, n: Point2<S>, px: Point2<S
             finite_m("d_normalized_d_params", &m);
         }
         let point_finite = all_finite([p.x, p.y, p.z]);
-        for (what, r) in [("project", cam.project(&p)), ("project_accurate", cam.project_accurate(&p))] {
+        for (what, r) in [
+            ("project", cam.project(&p)),
+            ("project_accurate", cam.project_accurate(&p)),
+        ] {
             allowed(what, &r, &[Error::NotFinite, Error::BehindCamera]);
             if let Ok(q) = r {
                 finite(what, [q.x, q.y]);
@@ -150,7 +174,11 @@ fn pinhole_all<S: Adv>(params: [S; 5], k: Matrix3<S>, n: Point2<S>, px: Point2<S
             }
         }
         let r = cam.project_with_jacobian(&p);
-        allowed("project_with_jacobian", &r, &[Error::NotFinite, Error::BehindCamera]);
+        allowed(
+            "project_with_jacobian",
+            &r,
+            &[Error::NotFinite, Error::BehindCamera],
+        );
         if let Ok((q, j)) = r {
             finite("project_with_jacobian", [q.x, q.y]);
             finite_m("project_with_jacobian J", &j);
@@ -162,7 +190,11 @@ fn pinhole_all<S: Adv>(params: [S; 5], k: Matrix3<S>, n: Point2<S>, px: Point2<S
             assert!(v.z > S::ZERO);
         }
         let r = cam.field_of_view(wh[0], wh[1]);
-        allowed("field_of_view", &r, &[Error::InvalidParameter, Error::NotFinite]);
+        allowed(
+            "field_of_view",
+            &r,
+            &[Error::InvalidParameter, Error::NotFinite],
+        );
         if let Ok(f) = r {
             for a in [f.horizontal, f.vertical, f.diagonal] {
                 assert!(a.is_finite() && a >= S::ZERO && a <= S::PI, "fov {a:?}");
@@ -178,7 +210,11 @@ fn fov_all<S: Adv>(focal: S, extent: S, fov: S, a: Vector3<S>, b: Vector3<S>, th
         assert!(v.is_finite() && v >= S::ZERO && v <= S::PI);
     }
     let r = focal_from_fov(fov, extent);
-    allowed("focal_from_fov", &r, &[Error::InvalidParameter, Error::NotFinite]);
+    allowed(
+        "focal_from_fov",
+        &r,
+        &[Error::InvalidParameter, Error::NotFinite],
+    );
     if let Ok(f) = r {
         assert!(f.is_finite() && f > S::ZERO, "focal {f:?}");
     }
@@ -197,7 +233,11 @@ fn fov_all<S: Adv>(focal: S, extent: S, fov: S, a: Vector3<S>, b: Vector3<S>, th
     let (omc, omcs) = (one_minus_cos(theta), one_minus_cos_over_sq(theta));
     if theta.is_finite() {
         assert!(omc.is_finite() && omc >= S::ZERO && omc <= S::TWO * (S::ONE + S::EPSILON));
-        assert!(omcs.is_finite() && omcs >= S::ZERO && omcs <= S::HALF * (S::ONE + c::<S>(4.0) * S::EPSILON));
+        assert!(
+            omcs.is_finite()
+                && omcs >= S::ZERO
+                && omcs <= S::HALF * (S::ONE + c::<S>(4.0) * S::EPSILON)
+        );
     }
 }
 
@@ -225,10 +265,21 @@ fn thin_lens_all<S: Adv>(f: S, n: S, d: [S; 4]) {
         assert!(c >= S::ZERO);
     }
     let r = lens.depth_of_field(d[1], d[3]);
-    allowed("depth_of_field", &r, &[Error::InvalidParameter, Error::NotFinite]);
+    allowed(
+        "depth_of_field",
+        &r,
+        &[Error::InvalidParameter, Error::NotFinite],
+    );
     if let Ok(dof) = r {
-        assert!(dof.near.is_finite() && dof.near >= S::ZERO, "near {:?}", dof.near);
-        assert!(dof.near <= d[1] * (S::ONE + c::<S>(4.0) * S::EPSILON), "near beyond focus");
+        assert!(
+            dof.near.is_finite() && dof.near >= S::ZERO,
+            "near {:?}",
+            dof.near
+        );
+        assert!(
+            dof.near <= d[1] * (S::ONE + c::<S>(4.0) * S::EPSILON),
+            "near beyond focus"
+        );
         match dof.far {
             FarLimit::Finite(far) => {
                 assert!(far.is_finite() && far >= d[1] * (S::ONE - c::<S>(4.0) * S::EPSILON));
@@ -244,8 +295,14 @@ fn thin_lens_all<S: Adv>(f: S, n: S, d: [S; 4]) {
 /// The region of a model: radii non-negative (∞ allowed), none NaN, angle in (0, π].
 fn check_region<S: Real>(r: &ValidRegion<S>) {
     assert!(r.max_radius > S::ZERO && !r.max_radius.is_nan(), "{r:?}");
-    assert!(r.max_distorted_radius >= S::ZERO && !r.max_distorted_radius.is_nan(), "{r:?}");
-    assert!(r.inner_distorted_radius >= S::ZERO && !r.inner_distorted_radius.is_nan(), "{r:?}");
+    assert!(
+        r.max_distorted_radius >= S::ZERO && !r.max_distorted_radius.is_nan(),
+        "{r:?}"
+    );
+    assert!(
+        r.inner_distorted_radius >= S::ZERO && !r.inner_distorted_radius.is_nan(),
+        "{r:?}"
+    );
     assert!(r.inner_distorted_radius <= r.max_distorted_radius, "{r:?}");
     assert!(r.max_angle > S::ZERO && r.max_angle <= S::PI, "{r:?}");
 }
@@ -264,30 +321,49 @@ fn dist_contract<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, con
     assert_eq!(d.max_valid_radius(), d.valid_region().max_radius);
     let valid = d.is_valid(&x);
     let r = d.distort(&x);
-    allowed("distort", &r, &[Error::NotFinite, Error::OutsideValidRegion]);
+    allowed(
+        "distort",
+        &r,
+        &[Error::NotFinite, Error::OutsideValidRegion],
+    );
     if let Ok(q) = r {
         finite("distort", [q.x, q.y]);
         assert!(valid, "distort Ok outside is_valid");
     }
     let r = d.distort_with_jacobians(&x);
-    allowed("distort_with_jacobians", &r, &[Error::NotFinite, Error::OutsideValidRegion]);
+    allowed(
+        "distort_with_jacobians",
+        &r,
+        &[Error::NotFinite, Error::OutsideValidRegion],
+    );
     if let Ok(j) = r {
         finite("distort_with_jacobians", [j.point.x, j.point.y]);
         finite_m("d_point", &j.d_point);
         finite_m("d_coefficients", &j.d_coefficients);
     }
-    let mut errs = vec![Error::NotFinite, Error::OutsideValidRegion, Error::NotConverged];
+    let mut errs = vec![
+        Error::NotFinite,
+        Error::OutsideValidRegion,
+        Error::NotConverged,
+    ];
     if behind {
         errs.push(Error::BehindCamera);
     }
-    for opts in [options, UndistortOptions::default(), options.with_max_iterations(u32::MAX)] {
+    for opts in [
+        options,
+        UndistortOptions::default(),
+        options.with_max_iterations(u32::MAX),
+    ] {
         let dd = *d;
         let u = guarded("undistort", move || dd.undistort(&xd, &opts));
         allowed("undistort", &u, &errs);
         if let Ok(u) = u {
             finite("undistort", [u.point.x, u.point.y, u.residual]);
             assert!(u.residual >= S::ZERO && u.iterations <= opts.max_iterations);
-            assert!(d.is_valid(&u.point), "undistorted point outside the valid region");
+            assert!(
+                d.is_valid(&u.point),
+                "undistorted point outside the valid region"
+            );
             let back = d.distort(&u.point);
             assert!(back.is_ok(), "distort of an undistorted point: {back:?}");
             if typical && opts.tolerance == S::ZERO {
@@ -297,7 +373,11 @@ fn dist_contract<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, con
                 let err = (b.x - xd.x).abs().max((b.y - xd.y).abs()).to_f64();
                 let lim = 2.0 * u.residual.to_f64()
                     + 256.0 * eps::<S>() * (1.0 + xd.x.abs().max(xd.y.abs()).to_f64());
-                assert!(err <= lim, "round trip error {err:e} > {lim:e} (residual {:e})", u.residual.to_f64());
+                assert!(
+                    err <= lim,
+                    "round trip error {err:e} > {lim:e} (residual {:e})",
+                    u.residual.to_f64()
+                );
             }
         }
     }
@@ -336,7 +416,11 @@ fn options<S: Adv>() -> BoxedStrategy<UndistortOptions<S>> {
     (0u32..64, S::adv(), any::<bool>())
         .prop_map(|(it, tol, big)| {
             let o = UndistortOptions::new(it, tol.abs()).unwrap_or_default();
-            if big { o.with_max_iterations(u32::MAX) } else { o }
+            if big {
+                o.with_max_iterations(u32::MAX)
+            } else {
+                o
+            }
         })
         .boxed()
 }
@@ -360,7 +444,8 @@ fn pinhole_of<S: Adv>() -> BoxedStrategy<Pinhole<S>> {
 }
 
 fn default_pinhole<S: Real>() -> Pinhole<S> {
-    Pinhole::try_new(c(500.0), c(500.0), c(320.0), c(240.0), S::ZERO).unwrap_or_else(|_| unreachable!())
+    Pinhole::try_new(c(500.0), c(500.0), c(320.0), c(240.0), S::ZERO)
+        .unwrap_or_else(|_| unreachable!())
 }
 
 /// The camera pipeline for one model.
@@ -376,7 +461,11 @@ fn camera_all<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, const 
     options: UndistortOptions<S>,
 ) {
     let cam = Camera::new(pin, d);
-    let proj = [Error::BehindCamera, Error::OutsideValidRegion, Error::NotFinite];
+    let proj = [
+        Error::BehindCamera,
+        Error::OutsideValidRegion,
+        Error::NotFinite,
+    ];
     let r = cam.project(&p);
     allowed("Camera::project", &r, &proj);
     if let Ok(q) = r {
@@ -389,12 +478,19 @@ fn camera_all<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, const 
     let r = cam.project_with_jacobians(&p);
     allowed("Camera::project_with_jacobians", &r, &proj);
     if let Ok(j) = r {
-        finite("pixel", [j.pixel.x, j.pixel.y, j.distorted.x, j.distorted.y]);
+        finite(
+            "pixel",
+            [j.pixel.x, j.pixel.y, j.distorted.x, j.distorted.y],
+        );
         finite_m("d_point", &j.d_point);
         finite_m("d_pinhole", &j.d_pinhole);
         finite_m("d_distortion", &j.d_distortion);
     }
-    let mut und = vec![Error::NotFinite, Error::OutsideValidRegion, Error::NotConverged];
+    let mut und = vec![
+        Error::NotFinite,
+        Error::OutsideValidRegion,
+        Error::NotConverged,
+    ];
     if behind {
         und.push(Error::BehindCamera);
     }
@@ -411,7 +507,13 @@ fn camera_all<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, const 
         unit("unproject", &v);
         assert!(v.z > S::ZERO);
     }
-    for (what, r) in [("normalized", normalized(&p)), ("normalized_with_jacobian", normalized_with_jacobian(&p).map(|x| x.0))] {
+    for (what, r) in [
+        ("normalized", normalized(&p)),
+        (
+            "normalized_with_jacobian",
+            normalized_with_jacobian(&p).map(|x| x.0),
+        ),
+    ] {
         allowed(what, &r, &[Error::NotFinite, Error::BehindCamera]);
         if let Ok(q) = r {
             finite(what, [q.x, q.y]);
@@ -438,7 +540,10 @@ fn camera_all<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, const 
     allowed("project_world_with_jacobians", &r, &proj);
     if let Ok(j) = r {
         finite("world pixel", [j.pixel.x, j.pixel.y]);
-        finite("camera_point", [j.camera_point.x, j.camera_point.y, j.camera_point.z]);
+        finite(
+            "camera_point",
+            [j.camera_point.x, j.camera_point.y, j.camera_point.z],
+        );
         for (what, m) in [
             ("d_rvec", &j.d_rvec),
             ("d_tvec", &j.d_tvec),
@@ -452,18 +557,36 @@ fn camera_all<S: Adv + Send, D: Distortion<S, N> + Copy + Send + 'static, const 
     }
 }
 
-fn kb_extras<S: Adv + Send>(d: KannalaBrandt4<S>, ray: Vector3<S>, xd: Point2<S>, theta: S, opts: UndistortOptions<S>) {
+fn kb_extras<S: Adv + Send>(
+    d: KannalaBrandt4<S>,
+    ray: Vector3<S>,
+    xd: Point2<S>,
+    theta: S,
+    opts: UndistortOptions<S>,
+) {
     let (tm, tdm) = (d.max_angle(), d.max_distorted_angle());
     assert!(tm > S::ZERO && tm <= S::PI && tdm > S::ZERO && tdm.is_finite());
     if theta >= S::ZERO && theta < tm {
         assert!(d.distorted_angle(theta).is_finite());
     }
     let r = d.undistort_angle(theta, &opts);
-    allowed("undistort_angle", &r, &[Error::OutsideValidRegion, Error::NotFinite, Error::NotConverged]);
+    allowed(
+        "undistort_angle",
+        &r,
+        &[
+            Error::OutsideValidRegion,
+            Error::NotFinite,
+            Error::NotConverged,
+        ],
+    );
     if let Ok(t) = r {
         assert!(t.is_finite() && t >= S::ZERO && t < tm, "θ = {t:?}");
     }
-    let errs = [Error::NotFinite, Error::ZeroVector, Error::OutsideValidRegion];
+    let errs = [
+        Error::NotFinite,
+        Error::ZeroVector,
+        Error::OutsideValidRegion,
+    ];
     let r = d.project_ray(&ray);
     allowed("project_ray", &r, &errs);
     if let Ok(q) = r {
@@ -476,14 +599,20 @@ fn kb_extras<S: Adv + Send>(d: KannalaBrandt4<S>, ray: Vector3<S>, xd: Point2<S>
         finite_m("d_ray", &j.d_ray);
         finite_m("d_coefficients", &j.d_coefficients);
     }
-    let ue = [Error::NotFinite, Error::OutsideValidRegion, Error::NotConverged];
+    let ue = [
+        Error::NotFinite,
+        Error::OutsideValidRegion,
+        Error::NotConverged,
+    ];
     let dd = d;
     let r = guarded("unproject_ray", move || dd.unproject_ray(&xd));
     allowed("unproject_ray", &r, &ue);
     if let Ok(v) = r {
         unit("unproject_ray", &v);
     }
-    let r = guarded("unproject_ray_with", move || dd.unproject_ray_with(&xd, &opts.with_max_iterations(u32::MAX)));
+    let r = guarded("unproject_ray_with", move || {
+        dd.unproject_ray_with(&xd, &opts.with_max_iterations(u32::MAX))
+    });
     allowed("unproject_ray_with", &r, &ue);
     if let Ok(v) = r {
         unit("unproject_ray_with", &v);
@@ -498,7 +627,11 @@ fn options_and_models<S: Adv>(it: u32, tol: S, tol_px: S, focal: S, name: String
         assert_eq!(o.with_max_iterations(7).max_iterations, 7);
     }
     let r = UndistortOptions::from_pixels(tol_px, focal);
-    allowed("UndistortOptions::from_pixels", &r, &[Error::InvalidParameter]);
+    allowed(
+        "UndistortOptions::from_pixels",
+        &r,
+        &[Error::InvalidParameter],
+    );
     if let Ok(o) = r {
         assert!(o.tolerance >= S::ZERO && o.tolerance.is_finite());
         assert_eq!(o.max_iterations, DEFAULT_MAX_ITERATIONS);
@@ -509,14 +642,25 @@ fn options_and_models<S: Adv>(it: u32, tol: S, tol_px: S, focal: S, name: String
     let r = LensModel::opencv_with(n);
     allowed("opencv_with", &r, &[Error::InvalidParameter]);
     for m in LensModel::ALL {
-        let _ = (m.name(), m.mrcal_name(), m.can_project_behind_camera(), format!("{m}"));
+        let _ = (
+            m.name(),
+            m.mrcal_name(),
+            m.can_project_behind_camera(),
+            format!("{m}"),
+        );
         assert!(m.n_distortion() <= MAX_DISTORTION_COEFFICIENTS);
         assert_eq!(m.n_intrinsics(), m.n_distortion() + 4);
         assert_eq!(LensModel::from_name(m.name()), Ok(m));
     }
 }
 
-fn any_distortion<S: Adv + Send>(coeffs: Vec<S>, model_index: usize, x: Point2<S>, xd: Point2<S>, opts: UndistortOptions<S>) {
+fn any_distortion<S: Adv + Send>(
+    coeffs: Vec<S>,
+    model_index: usize,
+    x: Point2<S>,
+    xd: Point2<S>,
+    opts: UndistortOptions<S>,
+) {
     let model = LensModel::ALL[model_index % LensModel::ALL.len()];
     let r = AnyDistortion::try_new(model, &coeffs);
     allowed("AnyDistortion::try_new", &r, &[Error::InvalidParameter]);
@@ -529,9 +673,17 @@ fn any_distortion<S: Adv + Send>(coeffs: Vec<S>, model_index: usize, x: Point2<S
     check_region(&d.valid_region());
     let _ = d.is_valid(&x);
     let r = d.distort(&x);
-    allowed("AnyDistortion::distort", &r, &[Error::NotFinite, Error::OutsideValidRegion]);
+    allowed(
+        "AnyDistortion::distort",
+        &r,
+        &[Error::NotFinite, Error::OutsideValidRegion],
+    );
     let r = d.distort_with_jacobians(&x);
-    allowed("AnyDistortion::distort_with_jacobians", &r, &[Error::NotFinite, Error::OutsideValidRegion]);
+    allowed(
+        "AnyDistortion::distort_with_jacobians",
+        &r,
+        &[Error::NotFinite, Error::OutsideValidRegion],
+    );
     if let Ok(j) = r {
         finite_m("d_coefficients", &j.d_coefficients);
     }
@@ -539,7 +691,12 @@ fn any_distortion<S: Adv + Send>(coeffs: Vec<S>, model_index: usize, x: Point2<S
     allowed(
         "AnyDistortion::undistort",
         &u,
-        &[Error::NotFinite, Error::OutsideValidRegion, Error::NotConverged, Error::BehindCamera],
+        &[
+            Error::NotFinite,
+            Error::OutsideValidRegion,
+            Error::NotConverged,
+            Error::BehindCamera,
+        ],
     );
 }
 
@@ -559,17 +716,20 @@ macro_rules! opencv_suite {
                 (vec3::<$s>(), vec3::<$s>()),
             );
             runner
-                .run(&strat, |((k, typical), x, xd, opts, pin, p, px, (rv, tv))| {
-                    let r = $ty::<$s>::try_new(k);
-                    allowed(stringify!($ty), &r, &[Error::InvalidParameter]);
-                    assert_eq!($ty::<$s>::try_from_slice(&k), r);
-                    if let Ok(d) = r {
-                        assert_eq!(d.coefficients(), k);
-                        dist_contract::<$s, _, $n>(&d, x, xd, opts, false, typical);
-                        camera_all::<$s, _, $n>(pin, d, p, px, rv, tv, false, opts);
-                    }
-                    Ok(())
-                })
+                .run(
+                    &strat,
+                    |((k, typical), x, xd, opts, pin, p, px, (rv, tv))| {
+                        let r = $ty::<$s>::try_new(k);
+                        allowed(stringify!($ty), &r, &[Error::InvalidParameter]);
+                        assert_eq!($ty::<$s>::try_from_slice(&k), r);
+                        if let Ok(d) = r {
+                            assert_eq!(d.coefficients(), k);
+                            dist_contract::<$s, _, $n>(&d, x, xd, opts, false, typical);
+                            camera_all::<$s, _, $n>(pin, d, p, px, rv, tv, false, opts);
+                        }
+                        Ok(())
+                    },
+                )
                 .unwrap_or_else(|e| panic!("{e}"));
         }
     };

@@ -33,9 +33,15 @@ use support_total::*;
 
 fn check_residuals<S: Real>(what: &str, r: &Residuals<S>, n: usize) {
     assert_eq!(r.count, n, "{what}: count");
-    assert!(!r.rms.is_nan() && !r.max.is_nan(), "{what}: NaN residuals {r:?}");
+    assert!(
+        !r.rms.is_nan() && !r.max.is_nan(),
+        "{what}: NaN residuals {r:?}"
+    );
     assert!(r.rms >= S::ZERO && r.max >= S::ZERO);
-    assert!(r.rms <= r.max * (S::ONE + c::<S>(8.0) * S::EPSILON), "{what}: rms > max {r:?}");
+    assert!(
+        r.rms <= r.max * (S::ONE + c::<S>(8.0) * S::EPSILON),
+        "{what}: rms > max {r:?}"
+    );
 }
 
 /// The error every estimator must report first, if any.
@@ -83,7 +89,15 @@ fn fit_all<S: Adv + Send>(src: Vec<Point2<S>>, dst: Vec<Point2<S>>) {
     classify("rigid2", &r, &src, &dst, 2, &later);
     if let Ok(f) = r {
         let t = f.transform;
-        finite("rigid2", [t.rotation.cos(), t.rotation.sin(), t.translation.x, t.translation.y]);
+        finite(
+            "rigid2",
+            [
+                t.rotation.cos(),
+                t.rotation.sin(),
+                t.translation.x,
+                t.translation.y,
+            ],
+        );
         let u = t.rotation.cos().to_f64().hypot(t.rotation.sin().to_f64());
         assert!((u - 1.0).abs() <= 8.0 * eps::<S>());
         check_residuals("rigid2", &f.residuals, n);
@@ -97,7 +111,10 @@ fn fit_all<S: Adv + Send>(src: Vec<Point2<S>>, dst: Vec<Point2<S>>) {
         finite("similarity2", [t.translation().x, t.translation().y]);
         check_residuals("similarity2", &f.residuals, n);
     }
-    if let (Ok(s2), Ok(d2)) = (<[Point2<S>; 2]>::try_from(&src[..]), <[Point2<S>; 2]>::try_from(&dst[..])) {
+    if let (Ok(s2), Ok(d2)) = (
+        <[Point2<S>; 2]>::try_from(&src[..]),
+        <[Point2<S>; 2]>::try_from(&dst[..]),
+    ) {
         assert_eq!(similarity2_from_2(&s2, &d2), similarity2(&src, &dst));
     }
 
@@ -105,11 +122,20 @@ fn fit_all<S: Adv + Send>(src: Vec<Point2<S>>, dst: Vec<Point2<S>>) {
     classify("affine2", &r, &src, &dst, 3, &later);
     if let Ok(f) = r {
         finite_m("affine2 A", &f.transform.linear());
-        finite("affine2 t", [f.transform.translation().x, f.transform.translation().y]);
-        assert!(f.transform.try_inverse().is_ok(), "accepted affine map has no inverse");
+        finite(
+            "affine2 t",
+            [f.transform.translation().x, f.transform.translation().y],
+        );
+        assert!(
+            f.transform.try_inverse().is_ok(),
+            "accepted affine map has no inverse"
+        );
         check_residuals("affine2", &f.residuals, n);
     }
-    if let (Ok(s3), Ok(d3)) = (<[Point2<S>; 3]>::try_from(&src[..]), <[Point2<S>; 3]>::try_from(&dst[..])) {
+    if let (Ok(s3), Ok(d3)) = (
+        <[Point2<S>; 3]>::try_from(&src[..]),
+        <[Point2<S>; 3]>::try_from(&dst[..]),
+    ) {
         assert_eq!(affine2_from_3(&s3, &d3), affine2(&src, &dst));
     }
 
@@ -129,15 +155,28 @@ fn fit_all<S: Adv + Send>(src: Vec<Point2<S>>, dst: Vec<Point2<S>>) {
         let n2: f64 = m.iter().map(|x| x.to_f64().powi(2)).sum();
         assert!((n2.sqrt() - 1.0).abs() <= 16.0 * eps::<S>());
         let ic = f.inverse_condition;
-        assert!(ic.is_finite() && ic > S::ZERO && ic <= S::ONE, "inverse_condition {ic:?}");
+        assert!(
+            ic.is_finite() && ic > S::ZERO && ic <= S::ONE,
+            "inverse_condition {ic:?}"
+        );
         assert!(ic > precision_floor::<S>(DLT_MIN_INVERSE_CONDITION) * (S::ONE - S::EPSILON));
         let rr = f.residual_ratio;
-        assert!(rr.is_finite() && rr >= S::ZERO && rr <= S::ONE, "residual_ratio {rr:?}");
+        assert!(
+            rr.is_finite() && rr >= S::ZERO && rr <= S::ONE,
+            "residual_ratio {rr:?}"
+        );
         check_residuals("homography2", &f.residuals, n);
     }
-    if let (Ok(s4), Ok(d4)) = (<[Point2<S>; 4]>::try_from(&src[..]), <[Point2<S>; 4]>::try_from(&dst[..])) {
+    if let (Ok(s4), Ok(d4)) = (
+        <[Point2<S>; 4]>::try_from(&src[..]),
+        <[Point2<S>; 4]>::try_from(&dst[..]),
+    ) {
         let r4 = guarded("homography2_from_4", move || homography2_from_4(&s4, &d4));
-        allowed("homography2_from_4", &r4, &[Error::NotFinite, Error::Degenerate, Error::NotConverged]);
+        allowed(
+            "homography2_from_4",
+            &r4,
+            &[Error::NotFinite, Error::Degenerate, Error::NotConverged],
+        );
     }
 }
 

@@ -86,7 +86,11 @@ fn homog2_ops<S: Adv>(p: Homog2<S>, q: Homog2<S>, tol: S) {
     let pa = h2_arr(&p);
     assert_eq!(p.is_at_infinity(), p.coords.z == S::ZERO);
     let r = p.try_to_point();
-    allowed("try_to_point", &r, &[Error::NotFinite, Error::ZeroVector, Error::AtInfinity]);
+    allowed(
+        "try_to_point",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector, Error::AtInfinity],
+    );
     match r {
         Ok(e) => finite("try_to_point", [e.x, e.y]),
         Err(Error::NotFinite) => assert!(any_nonfinite(&pa)),
@@ -107,11 +111,18 @@ fn homog2_ops<S: Adv>(p: Homog2<S>, q: Homog2<S>, tol: S) {
     }
     let _ = p.is_same_point(&q, tol);
     let j = p.join(&q);
-    allowed("join", &j, &[Error::NotFinite, Error::ZeroVector, Error::Degenerate]);
+    allowed(
+        "join",
+        &j,
+        &[Error::NotFinite, Error::ZeroVector, Error::Degenerate],
+    );
     if let Ok(l) = j {
         finite_m("join", &l.coords);
         assert!(!all_zero(&[l.coords.x, l.coords.y, l.coords.z]));
-        assert!(l.contains(&p, incidence_tol()) && l.contains(&q, incidence_tol()), "join not incident");
+        assert!(
+            l.contains(&p, incidence_tol()) && l.contains(&q, incidence_tol()),
+            "join not incident"
+        );
     }
     let jc = p.join_conditioned(&q);
     assert_eq!(jc.map(|c| c.value), j);
@@ -122,7 +133,15 @@ fn homog2_ops<S: Adv>(p: Homog2<S>, q: Homog2<S>, tol: S) {
     let _ = Homog2::at_infinity(p.coords.x, p.coords.y).try_to_point();
 }
 
-fn line2_ops<S: Adv>(l: Line2<S>, p: Point2<S>, h: Homog2<S>, theta: S, d: S, n: Vector2<S>, tol: S) {
+fn line2_ops<S: Adv>(
+    l: Line2<S>,
+    p: Point2<S>,
+    h: Homog2<S>,
+    theta: S,
+    d: S,
+    n: Vector2<S>,
+    tol: S,
+) {
     let la = [l.coords.x, l.coords.y, l.coords.z];
     assert_eq!(
         l.is_at_infinity(),
@@ -133,7 +152,11 @@ fn line2_ops<S: Adv>(l: Line2<S>, p: Point2<S>, h: Homog2<S>, theta: S, d: S, n:
         finite_m("from_polar", &polar.coords);
     }
     let r = Line2::from_normal_distance(&n, d);
-    allowed("from_normal_distance", &r, &[Error::NotFinite, Error::ZeroVector]);
+    allowed(
+        "from_normal_distance",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector],
+    );
     if let Ok(m) = r {
         finite_m("from_normal_distance", &m.coords);
         let nn = m.coords.x.hypot(m.coords.y).to_f64();
@@ -185,7 +208,10 @@ fn line2_meets<S: Adv>(l: Line2<S>, m: Line2<S>) {
         let xa = h2_arr(&x);
         finite("meet", xa);
         assert!(!all_zero(&xa));
-        assert!(l.contains(&x, incidence_tol()) && m.contains(&x, incidence_tol()), "meet not on its lines");
+        assert!(
+            l.contains(&x, incidence_tol()) && m.contains(&x, incidence_tol()),
+            "meet not on its lines"
+        );
     }
     let rc = l.meet_conditioned(&m);
     assert_eq!(rc.map(|c| c.value), r);
@@ -205,7 +231,11 @@ fn homog3_ops<S: Adv>(p: Homog3<S>, q: Homog3<S>, tol: S) {
     let pa = h3_arr(&p);
     assert_eq!(p.is_at_infinity(), p.coords.w == S::ZERO);
     let r = p.try_to_point();
-    allowed("try_to_point", &r, &[Error::NotFinite, Error::ZeroVector, Error::AtInfinity]);
+    allowed(
+        "try_to_point",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector, Error::AtInfinity],
+    );
     match r {
         Ok(e) => finite("try_to_point", [e.x, e.y, e.z]),
         Err(Error::NotFinite) => assert!(any_nonfinite(&pa)),
@@ -250,7 +280,10 @@ fn line3_checks<S: Adv>(l: &Line3<S>, p: &Point3<S>, h: &Homog3<S>, plane: &Plan
     if any_nonfinite(&la) {
         assert!(res.is_nan());
     } else {
-        assert!(res.is_finite() && res >= S::ZERO && res <= S::ONE + c::<S>(8.0) * S::EPSILON, "residual {res:?}");
+        assert!(
+            res.is_finite() && res >= S::ZERO && res <= S::ONE + c::<S>(8.0) * S::EPSILON,
+            "residual {res:?}"
+        );
     }
     let r = l.closest_point_to_origin();
     allowed("closest_point_to_origin", &r, &metric);
@@ -270,7 +303,11 @@ fn line3_checks<S: Adv>(l: &Line3<S>, p: &Point3<S>, h: &Homog3<S>, plane: &Plan
     }
     let _ = l.contains(h, tol);
     let r = l.meet_plane(plane);
-    allowed("meet_plane", &r, &[Error::NotFinite, Error::ZeroVector, Error::Degenerate]);
+    allowed(
+        "meet_plane",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector, Error::Degenerate],
+    );
     if let Ok(x) = r {
         let xa = h3_arr(&x);
         finite("meet_plane", xa);
@@ -306,12 +343,20 @@ fn line3_ops<S: Adv>(
     let unchecked = Line3::from_plucker_unchecked(d, m);
     line3_checks(&unchecked, &p, &h, &plane, tol);
     let r = Line3::try_from_plucker(d, m, tol);
-    allowed("try_from_plucker", &r, &[Error::NotFinite, Error::ZeroVector, Error::InvalidParameter]);
+    allowed(
+        "try_from_plucker",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector, Error::InvalidParameter],
+    );
     if let Ok(l) = r {
         assert!(l.plucker_residual() <= tol);
     }
     let r = Line3::from_point_direction(&p, &d);
-    allowed("from_point_direction", &r, &[Error::NotFinite, Error::ZeroVector]);
+    allowed(
+        "from_point_direction",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector],
+    );
     if let Ok(l) = r {
         finite_m("from_point_direction d", &l.direction);
         finite_m("from_point_direction m", &l.moment);
@@ -321,11 +366,18 @@ fn line3_ops<S: Adv>(
 
 fn line3_through<S: Adv>(a: Homog3<S>, b: Homog3<S>, p: Point3<S>, plane: Plane3<S>, tol: S) {
     let r = Line3::through(&a, &b);
-    allowed("through", &r, &[Error::NotFinite, Error::ZeroVector, Error::Degenerate]);
+    allowed(
+        "through",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector, Error::Degenerate],
+    );
     if let Ok(l) = r {
         finite_m("through d", &l.direction);
         finite_m("through m", &l.moment);
-        assert!(l.contains(&a, incidence_tol()) && l.contains(&b, incidence_tol()), "through not incident");
+        assert!(
+            l.contains(&a, incidence_tol()) && l.contains(&b, incidence_tol()),
+            "through not incident"
+        );
         line3_checks(&l, &p, &a, &plane, tol);
     }
     let seed = ParametricLine3::new(
@@ -336,7 +388,10 @@ fn line3_through<S: Adv>(a: Homog3<S>, b: Homog3<S>, p: Point3<S>, plane: Plane3
     for t in [S::ZERO, S::ONE, tol] {
         let q = seed.point_at(t);
         let inputs = [seed.p.x, seed.p.y, seed.p.z, seed.q.x, seed.q.y, seed.q.z];
-        if !any_nonfinite(&inputs) && t.is_finite() && max_abs64(&inputs) * (1.0 + t.to_f64().abs()) < 0.25 * S::MAX.to_f64() {
+        if !any_nonfinite(&inputs)
+            && t.is_finite()
+            && max_abs64(&inputs) * (1.0 + t.to_f64().abs()) < 0.25 * S::MAX.to_f64()
+        {
             finite("point_at", [q.x, q.y, q.z]);
         }
     }
@@ -353,7 +408,11 @@ fn plane3_ops<S: Adv>(pl: Plane3<S>, p: Point3<S>, h: Homog3<S>, n: Vector3<S>, 
     assert_eq!(pl.is_at_infinity(), all_zero(&pa[..3]) && pa[3] != S::ZERO);
     assert!(Plane3::<S>::at_infinity().is_at_infinity());
     let r = Plane3::from_normal_distance(&n, a[0]);
-    allowed("from_normal_distance", &r, &[Error::NotFinite, Error::ZeroVector]);
+    allowed(
+        "from_normal_distance",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector],
+    );
     if let Ok(q) = r {
         finite_m("from_normal_distance", &q.coords);
     }
@@ -393,21 +452,35 @@ fn plane3_ops<S: Adv>(pl: Plane3<S>, p: Point3<S>, h: Homog3<S>, n: Vector3<S>, 
     let _ = pl.contains(&h, tol);
     let _ = pl.is_same_plane(&sph, tol);
     let r = pl.meet(&sph);
-    allowed("meet", &r, &[Error::NotFinite, Error::ZeroVector, Error::Degenerate]);
+    allowed(
+        "meet",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector, Error::Degenerate],
+    );
     if let Ok(l) = r {
         finite_m("meet d", &l.direction);
         finite_m("meet m", &l.moment);
     }
 }
 
-fn plane3_joins<S: Adv>(p: Homog3<S>, q: Homog3<S>, r: Homog3<S>, a: Plane3<S>, b: Plane3<S>, cc: Plane3<S>) {
+fn plane3_joins<S: Adv>(
+    p: Homog3<S>,
+    q: Homog3<S>,
+    r: Homog3<S>,
+    a: Plane3<S>,
+    b: Plane3<S>,
+    cc: Plane3<S>,
+) {
     let errs = [Error::NotFinite, Error::ZeroVector, Error::Degenerate];
     let res = Plane3::through_points(&p, &q, &r);
     allowed("through_points", &res, &errs);
     if let Ok(pl) = res {
         finite_m("through_points", &pl.coords);
         let t = incidence_tol();
-        assert!(pl.contains(&p, t) && pl.contains(&q, t) && pl.contains(&r, t), "plane not through its points");
+        assert!(
+            pl.contains(&p, t) && pl.contains(&q, t) && pl.contains(&r, t),
+            "plane not through its points"
+        );
     }
     let rc = Plane3::through_points_conditioned(&p, &q, &r);
     assert_eq!(rc.map(|c| c.value), res);
@@ -421,7 +494,10 @@ fn plane3_joins<S: Adv>(p: Homog3<S>, q: Homog3<S>, r: Homog3<S>, a: Plane3<S>, 
         finite("meet3", xa);
         assert!(!all_zero(&xa));
         let t = incidence_tol();
-        assert!(a.contains(&x, t) && b.contains(&x, t) && cc.contains(&x, t), "meet3 not on its planes");
+        assert!(
+            a.contains(&x, t) && b.contains(&x, t) && cc.contains(&x, t),
+            "meet3 not on its planes"
+        );
     }
     let res = a.meet(&b);
     allowed("meet", &res, &errs);
@@ -432,16 +508,24 @@ fn plane3_joins<S: Adv>(p: Homog3<S>, q: Homog3<S>, r: Homog3<S>, a: Plane3<S>, 
 }
 
 fn homog2<S: Adv>() -> BoxedStrategy<Homog2<S>> {
-    array::<S, 3>().prop_map(|[x, y, w]| Homog2::new(x, y, w)).boxed()
+    array::<S, 3>()
+        .prop_map(|[x, y, w]| Homog2::new(x, y, w))
+        .boxed()
 }
 fn line2<S: Adv>() -> BoxedStrategy<Line2<S>> {
-    array::<S, 3>().prop_map(|[a, b, cc]| Line2::new(a, b, cc)).boxed()
+    array::<S, 3>()
+        .prop_map(|[a, b, cc]| Line2::new(a, b, cc))
+        .boxed()
 }
 fn homog3<S: Adv>() -> BoxedStrategy<Homog3<S>> {
-    array::<S, 4>().prop_map(|[x, y, z, w]| Homog3::new(x, y, z, w)).boxed()
+    array::<S, 4>()
+        .prop_map(|[x, y, z, w]| Homog3::new(x, y, z, w))
+        .boxed()
 }
 fn plane3<S: Adv>() -> BoxedStrategy<Plane3<S>> {
-    array::<S, 4>().prop_map(|[a, b, cc, d]| Plane3::new(a, b, cc, d)).boxed()
+    array::<S, 4>()
+        .prop_map(|[a, b, cc, d]| Plane3::new(a, b, cc, d))
+        .boxed()
 }
 
 /// Pairs that are often (nearly) dependent: the second is the first scaled by a power of two,

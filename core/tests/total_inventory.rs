@@ -24,7 +24,10 @@ use std::path::{Path, PathBuf};
 const PRIVATE_TRAITS: &[&str] = &["ForwardModel", "Format", "Sealed"];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = fs::read_dir(dir).expect("readable source dir").flatten().collect();
+    let mut entries: Vec<_> = fs::read_dir(dir)
+        .expect("readable source dir")
+        .flatten()
+        .collect();
     entries.sort_by_key(|e| e.path());
     for e in entries {
         let p = e.path();
@@ -46,7 +49,10 @@ fn modules_of(src: &Path, file: &Path) -> Vec<String> {
         .flat_map(|p| p.components())
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .collect();
-    let stem = rel.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = rel
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     if stem != "mod" && stem != "lib" {
         m.push(stem);
     }
@@ -95,7 +101,11 @@ fn code_of(line: &str) -> String {
 
 /// The identifier that starts `s` (after `&`, `dyn`, paths: `crate::x::Type<..>` → `Type`).
 fn type_name(s: &str) -> String {
-    let s = s.trim().trim_start_matches('&').trim_start_matches("mut ").trim();
+    let s = s
+        .trim()
+        .trim_start_matches('&')
+        .trim_start_matches("mut ")
+        .trim();
     let head: String = s
         .chars()
         .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':' || *c == '$')
@@ -144,7 +154,11 @@ enum Ctx {
 fn fn_name(code: &str) -> Option<String> {
     let i = code.find("fn ")?;
     let before = &code[..i];
-    if before.chars().last().is_some_and(|c| c.is_alphanumeric() || c == '_') {
+    if before
+        .chars()
+        .last()
+        .is_some_and(|c| c.is_alphanumeric() || c == '_')
+    {
         return None;
     }
     let name: String = code[i + 3..]
@@ -325,7 +339,11 @@ fn documented(tests: &Path) -> Vec<Vec<String>> {
 fn every_public_function_is_named_by_a_totality_suite() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let entries = public_entry_points(&root.join("src"));
-    assert!(entries.len() > 300, "the source scan found only {} entry points", entries.len());
+    assert!(
+        entries.len() > 300,
+        "the source scan found only {} entry points",
+        entries.len()
+    );
     let docs = documented(&root.join("tests"));
     let missing: Vec<String> = entries
         .iter()

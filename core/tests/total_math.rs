@@ -66,8 +66,8 @@ mod support_total;
 use obscura_core::linalg::qr::GivensQr;
 use obscura_core::linalg::svd::{Svd, svd_jacobi};
 use obscura_core::linalg::{
-    Adjugate, Matrix2, Matrix3, Matrix4, RCOND_FACTOR, SMatrix, SquareKernels, Vector3, adjugate2,
-    adjugate3, adjugate_det4, all_finite, det2, det3, det4, max_abs, norm, norm_1,
+    Adjugate, Matrix2, Matrix3, Matrix4, RCOND_FACTOR, SMatrix, SquareKernels, Vector3,
+    adjugate_det4, adjugate2, adjugate3, all_finite, det2, det3, det4, max_abs, norm, norm_1,
     normalized_det, skew, try_inverse, try_inverse_with_rcond, try_normalize, try_scale_max_abs,
 };
 use obscura_core::math::compensated::{
@@ -80,7 +80,10 @@ use support_total::*;
 
 /// NaN is allowed only where an input is NaN or out of the documented domain.
 fn nan_only_if<S: Real>(what: &str, out: S, allowed: bool) {
-    assert!(!out.is_nan() || allowed, "{what}: NaN for an input in the domain");
+    assert!(
+        !out.is_nan() || allowed,
+        "{what}: NaN for an input in the domain"
+    );
 }
 
 fn real_methods<S: Adv>(x: S, y: S, z: S, accurate: bool) {
@@ -97,7 +100,11 @@ fn real_methods<S: Adv>(x: S, y: S, z: S, accurate: bool) {
     }
     // abs / copysign are bit operations.
     let bits = x.to_bits_u64();
-    let sign_bit = if S::MANTISSA_DIGITS > 24 { 1u64 << 63 } else { 1u64 << 31 };
+    let sign_bit = if S::MANTISSA_DIGITS > 24 {
+        1u64 << 63
+    } else {
+        1u64 << 31
+    };
     assert_eq!(x.abs().to_bits_u64(), bits & !sign_bit);
     let cs = x.copysign(y);
     assert_eq!(cs.to_bits_u64() & !sign_bit, bits & !sign_bit);
@@ -106,7 +113,10 @@ fn real_methods<S: Adv>(x: S, y: S, z: S, accurate: bool) {
     let (fl, rd) = (x.floor(), x.round());
     if accurate && x.is_finite() {
         let (f, r) = (fl.to_f64(), rd.to_f64());
-        assert!(f <= xf && xf - f <= 1.0 && f == f.floor(), "floor({xf}) = {f}");
+        assert!(
+            f <= xf && xf - f <= 1.0 && f == f.floor(),
+            "floor({xf}) = {f}"
+        );
         assert!((r - xf).abs() <= 0.5 && r == r.floor(), "round({xf}) = {r}");
     }
     // min / max: the other operand when one is NaN.
@@ -146,7 +156,11 @@ fn real_methods<S: Adv>(x: S, y: S, z: S, accurate: bool) {
     nan_only_if("sqrt", ax.sqrt(), x.is_nan());
     nan_only_if("sqrt(neg)", x.sqrt(), x.is_nan() || x < S::ZERO);
     let h = x.hypot(y);
-    nan_only_if("hypot", h, any_nan && !(x.abs() == S::INFINITY || y.abs() == S::INFINITY));
+    nan_only_if(
+        "hypot",
+        h,
+        any_nan && !(x.abs() == S::INFINITY || y.abs() == S::INFINITY),
+    );
     if accurate && x.is_finite() && y.is_finite() {
         assert!(h >= x.abs().max(y.abs()), "hypot below max");
     }
@@ -244,7 +258,11 @@ fn compensated<S: Adv>(a: S, b: S, cc: S, d: S) {
         let limit = (S::MAX / S::SPLITTER).to_f64();
         let normal_enough = exact.abs() > 1e-25 || exact == 0.0;
         if af.abs() < limit && bf.abs() < limit && p.is_finite() && normal_enough {
-            assert_eq!(p.to_f64() + pe.to_f64(), exact, "two_product not error-free");
+            assert_eq!(
+                p.to_f64() + pe.to_f64(),
+                exact,
+                "two_product not error-free"
+            );
         }
         let (sf, ef) = (s.to_f64(), e.to_f64());
         if s.is_finite() && a.is_finite() && b.is_finite() {
@@ -301,7 +319,11 @@ fn linalg_vec<S: Adv>(v: Vector3<S>) {
         Err(_) => unreachable!(),
     }
     let r = try_scale_max_abs(&v);
-    allowed("try_scale_max_abs", &r, &[Error::NotFinite, Error::ZeroVector]);
+    allowed(
+        "try_scale_max_abs",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector],
+    );
     if let Ok(u) = r {
         finite_m("try_scale_max_abs", &u);
         assert!(max_abs(&u) == S::ONE);
@@ -332,7 +354,10 @@ where
     } else if max_abs(m) == S::ZERO {
         assert!(nd == S::ZERO);
     } else {
-        assert!(nd.is_finite() && nd.abs() <= c::<S>(24.0), "normalized_det = {nd}");
+        assert!(
+            nd.is_finite() && nd.abs() <= c::<S>(24.0),
+            "normalized_det = {nd}"
+        );
     }
     let _ = SquareKernels::adjugate_det(m);
     let _ = norm_1(m);
@@ -358,7 +383,10 @@ fn svd_contract<S: Adv + Send, const N: usize>(m: SMatrix<S, N, N>) {
         assert!(ic >= S::ZERO && ic <= S::ONE, "inverse_condition = {ic}");
         if N > 0 {
             let nv = svd.null_vector();
-            assert!((norm(&nv).to_f64() - 1.0).abs() < 1e-3, "null vector not unit");
+            assert!(
+                (norm(&nv).to_f64() - 1.0).abs() < 1e-3,
+                "null vector not unit"
+            );
         }
     } else {
         assert!(!svd.converged);
@@ -375,7 +403,9 @@ fn qr_contract<S: Adv>(rows: Vec<[S; 4]>) {
     }
     assert_eq!(qr.rows(), rows.len());
     let r = qr.r();
-    let finite_rows = rows.iter().all(|row| row.iter().all(|x| x.is_finite() && x.abs() < c::<S>(1e15)));
+    let finite_rows = rows
+        .iter()
+        .all(|row| row.iter().all(|x| x.is_finite() && x.abs() < c::<S>(1e15)));
     for i in 0..4 {
         for j in 0..i {
             assert!(r[(i, j)] == S::ZERO, "R not upper triangular");

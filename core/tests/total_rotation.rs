@@ -106,7 +106,11 @@ fn rotation2_all<S: Adv>(angle: S, cs: [S; 2], m: Matrix2<S>, tol: S, v: Vector2
     allowed("try_from_angle", &r, &[Error::NotFinite]);
     assert_eq!(r.is_ok(), angle.is_finite());
     let r = Rotation2::try_from_cos_sin(cs[0], cs[1]);
-    allowed("try_from_cos_sin", &r, &[Error::NotFinite, Error::ZeroVector]);
+    allowed(
+        "try_from_cos_sin",
+        &r,
+        &[Error::NotFinite, Error::ZeroVector],
+    );
     let mut valid = vec![id];
     if angle.is_finite() {
         valid.push(a);
@@ -119,7 +123,11 @@ fn rotation2_all<S: Adv>(angle: S, cs: [S; 2], m: Matrix2<S>, tol: S, v: Vector2
     allowed(
         "try_from_matrix",
         &r,
-        &[Error::NotFinite, Error::InvalidParameter, Error::NotARotation],
+        &[
+            Error::NotFinite,
+            Error::InvalidParameter,
+            Error::NotARotation,
+        ],
     );
     if let Ok(b) = r {
         valid_rotation2("try_from_matrix", &b);
@@ -159,13 +167,21 @@ fn rotation3_exp_log<S: Adv>(r: Vector3<S>, axis: Vector3<S>, angle: S, p: Vecto
         valid.push(e);
     }
     let fa = Rotation3::from_axis_angle(&axis, angle);
-    allowed("from_axis_angle", &fa, &[Error::ZeroVector, Error::NotFinite]);
+    allowed(
+        "from_axis_angle",
+        &fa,
+        &[Error::ZeroVector, Error::NotFinite],
+    );
     if let Ok(x) = fa {
         valid_rotation3("from_axis_angle", &x);
         valid.push(x);
     }
     let fq = UnitQuaternion::from_axis_angle(&axis, angle);
-    allowed("quaternion from_axis_angle", &fq, &[Error::ZeroVector, Error::NotFinite]);
+    allowed(
+        "quaternion from_axis_angle",
+        &fq,
+        &[Error::ZeroVector, Error::NotFinite],
+    );
     assert_eq!(fq.is_ok(), fa.is_ok());
     if let Ok(q) = fq {
         valid_quaternion("quaternion from_axis_angle", &q);
@@ -175,13 +191,20 @@ fn rotation3_exp_log<S: Adv>(r: Vector3<S>, axis: Vector3<S>, angle: S, p: Vecto
 }
 
 fn rotation3_derived<S: Adv>(valid: &[Rotation3<S>], p: Vector3<S>) {
-    let moderate = all_finite([p.x, p.y, p.z]) && max_abs64(&[p.x, p.y, p.z]) < 0.25 * S::MAX.to_f64();
+    let moderate =
+        all_finite([p.x, p.y, p.z]) && max_abs64(&[p.x, p.y, p.z]) < 0.25 * S::MAX.to_f64();
     for x in valid {
         let ang = x.angle();
-        assert!(ang.is_finite() && ang >= S::ZERO && ang <= S::PI, "angle {ang:?}");
+        assert!(
+            ang.is_finite() && ang >= S::ZERO && ang <= S::PI,
+            "angle {ang:?}"
+        );
         let l = x.log();
         finite("log", [l.x, l.y, l.z]);
-        assert!(norm(&l).to_f64() <= S::PI.to_f64() * (1.0 + 8.0 * eps::<S>()), "|log| > π");
+        assert!(
+            norm(&l).to_f64() <= S::PI.to_f64() * (1.0 + 8.0 * eps::<S>()),
+            "|log| > π"
+        );
         valid_rotation3("exp(log)", &Rotation3::exp(&l));
         let (ax, an) = x.axis_angle();
         finite("axis_angle", [ax.x, ax.y, ax.z, an]);
@@ -207,7 +230,12 @@ fn rotation3_derived<S: Adv>(valid: &[Rotation3<S>], p: Vector3<S>) {
         let (a, b, cc) = (x.rotate(&p), x.inverse_rotate(&p), *x * p);
         let pp = *x * Point3::from(p);
         if moderate {
-            finite("rotate", [a.x, a.y, a.z, b.x, b.y, b.z, cc.x, cc.y, cc.z, pp.x, pp.y, pp.z]);
+            finite(
+                "rotate",
+                [
+                    a.x, a.y, a.z, b.x, b.y, b.z, cc.x, cc.y, cc.z, pp.x, pp.y, pp.z,
+                ],
+            );
         }
     }
 }
@@ -220,17 +248,23 @@ fn rotation3_matrices<S: Adv + Send>(m: Matrix3<S>, tol: S) {
         Error::IllConditioned,
         Error::NotConverged,
     ];
-    let r = guarded("try_from_matrix", move || Rotation3::try_from_matrix(&m, tol));
+    let r = guarded("try_from_matrix", move || {
+        Rotation3::try_from_matrix(&m, tol)
+    });
     allowed("try_from_matrix", &r, &errs);
     let mut valid = Vec::new();
     if let Ok(x) = r {
         valid_rotation3("try_from_matrix", &x);
         valid.push(x);
     }
-    let r = guarded("try_from_matrix_default", move || Rotation3::try_from_matrix_default(&m));
+    let r = guarded("try_from_matrix_default", move || {
+        Rotation3::try_from_matrix_default(&m)
+    });
     allowed("try_from_matrix_default", &r, &errs);
     assert_eq!(Rotation3::try_from(m), r);
-    let r = guarded("try_nearest_rotation", move || Rotation3::try_nearest_rotation(&m));
+    let r = guarded("try_nearest_rotation", move || {
+        Rotation3::try_nearest_rotation(&m)
+    });
     allowed("try_nearest_rotation", &r, &errs);
     if let Ok(x) = r {
         valid_rotation3("try_nearest_rotation", &x);
@@ -238,8 +272,19 @@ fn rotation3_matrices<S: Adv + Send>(m: Matrix3<S>, tol: S) {
     }
     // The unchecked wrapper of arbitrary data: no panic anywhere (its precondition is void).
     let u = Rotation3::from_matrix_unchecked(m);
-    let _ = (u.angle(), u.log(), u.axis_angle(), u.to_quaternion(), u.renormalize());
-    let _ = (u.orthonormality_defect(), u.is_finite(), u.inverse(), u.compose(&u));
+    let _ = (
+        u.angle(),
+        u.log(),
+        u.axis_angle(),
+        u.to_quaternion(),
+        u.renormalize(),
+    );
+    let _ = (
+        u.orthonormality_defect(),
+        u.is_finite(),
+        u.inverse(),
+        u.compose(&u),
+    );
     let _ = orthonormality_defect(&m);
     rotation3_derived(&valid, Vector3::new(S::ONE, S::TWO, -S::ONE));
 }
@@ -251,7 +296,11 @@ fn rotation3_jacobians<S: Adv>(r: Vector3<S>, p: Vector3<S>) {
         finite_m("right_jacobian", &j);
     }
     let ji = Rotation3::try_right_jacobian_inverse(&r);
-    allowed("try_right_jacobian_inverse", &ji, &[Error::NotFinite, Error::OutsideValidRegion]);
+    allowed(
+        "try_right_jacobian_inverse",
+        &ji,
+        &[Error::NotFinite, Error::OutsideValidRegion],
+    );
     if let Ok(m) = ji {
         finite_m("try_right_jacobian_inverse", &m);
     }
@@ -262,7 +311,8 @@ fn rotation3_jacobians<S: Adv>(r: Vector3<S>, p: Vector3<S>) {
     }
     let (rot, rp, jr) = Rotation3::exp_with_jacobian(&r, &p);
     let je = Rotation3::exp_jacobian(&r, &p);
-    let moderate = all_finite([p.x, p.y, p.z]) && max_abs64(&[p.x, p.y, p.z]) < 1e-3 * S::MAX.to_f64();
+    let moderate =
+        all_finite([p.x, p.y, p.z]) && max_abs64(&[p.x, p.y, p.z]) < 1e-3 * S::MAX.to_f64();
     if finite_r {
         valid_rotation3("exp_with_jacobian", &rot);
         if moderate {
@@ -284,7 +334,11 @@ fn quaternion_all<S: Adv>(a: [S; 4], r: Vector3<S>, tol: S, v: Vector3<S>) {
         valid.push(q);
     }
     let t = UnitQuaternion::try_from_unit(a[0], a[1], a[2], a[3], tol);
-    allowed("try_from_unit", &t, &[Error::NotFinite, Error::InvalidParameter]);
+    allowed(
+        "try_from_unit",
+        &t,
+        &[Error::NotFinite, Error::InvalidParameter],
+    );
     let e = UnitQuaternion::exp(&r);
     let te = UnitQuaternion::try_exp(&r);
     allowed("try_exp", &te, &[Error::NotFinite]);
@@ -301,9 +355,22 @@ fn quaternion_all<S: Adv>(a: [S; 4], r: Vector3<S>, tol: S, v: Vector3<S>) {
         assert!(ang.is_finite() && lg.iter().all(|x| x.is_finite()));
         finite("axis_angle", [ax.x, ax.y, ax.z, an]);
     }
-    let _ = (raw.renormalize(), raw.canonical(), raw.compose(&raw), raw.rotate(&v), -raw);
-    let _ = (raw.to_rotation(), raw.dot(&raw), raw.is_finite(), raw.vector(), raw.norm());
-    let moderate = all_finite([v.x, v.y, v.z]) && max_abs64(&[v.x, v.y, v.z]) < 0.1 * S::MAX.to_f64();
+    let _ = (
+        raw.renormalize(),
+        raw.canonical(),
+        raw.compose(&raw),
+        raw.rotate(&v),
+        -raw,
+    );
+    let _ = (
+        raw.to_rotation(),
+        raw.dot(&raw),
+        raw.is_finite(),
+        raw.vector(),
+        raw.norm(),
+    );
+    let moderate =
+        all_finite([v.x, v.y, v.z]) && max_abs64(&[v.x, v.y, v.z]) < 0.1 * S::MAX.to_f64();
     for q in &valid {
         let _ = (q.w(), q.x(), q.y(), q.z(), q.vector(), q.to_array());
         valid_quaternion("conjugate", &q.conjugate());
@@ -320,7 +387,10 @@ fn quaternion_all<S: Adv>(a: [S; 4], r: Vector3<S>, tol: S, v: Vector3<S>) {
         finite("axis_angle", [ax.x, ax.y, ax.z, an]);
         valid_rotation3("to_rotation", &q.to_rotation());
         valid_rotation3("from", &Rotation3::from(*q));
-        valid_quaternion("from_rotation", &UnitQuaternion::from_rotation(&q.to_rotation()));
+        valid_quaternion(
+            "from_rotation",
+            &UnitQuaternion::from_rotation(&q.to_rotation()),
+        );
         for p in &valid {
             valid_quaternion("compose", &q.compose(p));
             valid_quaternion("mul", &(*q * *p));
@@ -351,12 +421,20 @@ fn quaternion_interpolation<S: Adv>(ra: Vector3<S>, rb: Vector3<S>, t: S) {
 
 fn rotation_arcs<S: Adv>(a: Vector3<S>, b: Vector3<S>) {
     let q = UnitQuaternion::from_rotation_arc(&a, &b);
-    allowed("from_rotation_arc", &q, &[Error::ZeroVector, Error::NotFinite]);
+    allowed(
+        "from_rotation_arc",
+        &q,
+        &[Error::ZeroVector, Error::NotFinite],
+    );
     if let Ok(q) = q {
         valid_quaternion("from_rotation_arc", &q);
     }
     let r = Rotation3::rotation_between(&a, &b);
-    allowed("rotation_between", &r, &[Error::ZeroVector, Error::NotFinite]);
+    allowed(
+        "rotation_between",
+        &r,
+        &[Error::ZeroVector, Error::NotFinite],
+    );
     assert_eq!(r.is_ok(), q.is_ok());
     if let Ok(r) = r {
         valid_rotation3("rotation_between", &r);
@@ -366,8 +444,13 @@ fn rotation_arcs<S: Adv>(a: Vector3<S>, b: Vector3<S>) {
 fn rotation_scalars<S: Adv>(theta: S) {
     let (s, v) = (sinc(theta), versine_sq(theta));
     if theta.is_finite() {
-        assert!(s.is_finite() && s.abs() <= S::ONE, "sinc({theta:?}) = {s:?}");
-        assert!(v.is_finite() && v >= S::ZERO && v <= S::HALF * (S::ONE + c::<S>(8.0) * S::EPSILON));
+        assert!(
+            s.is_finite() && s.abs() <= S::ONE,
+            "sinc({theta:?}) = {s:?}"
+        );
+        assert!(
+            v.is_finite() && v >= S::ZERO && v <= S::HALF * (S::ONE + c::<S>(8.0) * S::EPSILON)
+        );
     } else {
         let _ = (s, v);
     }
@@ -398,13 +481,15 @@ fn rvec<S: Adv>() -> BoxedStrategy<Vector3<S>> {
 
 /// Matrices: the adversarial ones of `mat3`, and perturbed, scaled or reflected rotations.
 fn rot_matrix<S: Adv>() -> BoxedStrategy<Matrix3<S>> {
-    let perturbed = (vec3::<S>(), mat3::<S>(), S::pow2(), any::<bool>()).prop_map(|(r, n, k, flip)| {
-        let base = *Rotation3::try_exp(&r).unwrap_or_default().matrix();
-        let noise = n.map(|x| if x.is_finite() { x } else { S::ZERO }) * (k * c::<S>(1e-3));
-        let m = base + noise;
-        if flip { -m } else { m }
-    });
-    let scaled = (vec3::<S>(), S::adv()).prop_map(|(r, s)| *Rotation3::try_exp(&r).unwrap_or_default().matrix() * s);
+    let perturbed =
+        (vec3::<S>(), mat3::<S>(), S::pow2(), any::<bool>()).prop_map(|(r, n, k, flip)| {
+            let base = *Rotation3::try_exp(&r).unwrap_or_default().matrix();
+            let noise = n.map(|x| if x.is_finite() { x } else { S::ZERO }) * (k * c::<S>(1e-3));
+            let m = base + noise;
+            if flip { -m } else { m }
+        });
+    let scaled = (vec3::<S>(), S::adv())
+        .prop_map(|(r, s)| *Rotation3::try_exp(&r).unwrap_or_default().matrix() * s);
     prop_oneof![2 => mat3::<S>(), 2 => perturbed, 1 => scaled].boxed()
 }
 

@@ -86,9 +86,9 @@ use obscura_core::linalg::{
 };
 use obscura_core::math::c;
 use obscura_core::{
-    Affine2, Affine3, Error, Homog2, Homog3, Homography2, Line2, Plane3, Projective3, Real,
-    Rigid2, Rigid3, Rotation2, Rotation3, Similarity2, Similarity3, Transform2, Transform3,
-    Translation2, Translation3, TryNarrow,
+    Affine2, Affine3, Error, Homog2, Homog3, Homography2, Line2, Plane3, Projective3, Real, Rigid2,
+    Rigid3, Rotation2, Rotation3, Similarity2, Similarity3, Transform2, Transform3, Translation2,
+    Translation3, TryNarrow,
 };
 use proptest::prelude::*;
 use support_total::*;
@@ -96,7 +96,11 @@ use support_total::*;
 /// |‖H‖_F − 1| a stored homography or projective matrix keeps.
 fn unit_norm<S: Real>(what: &str, m: impl Iterator<Item = S>) {
     let n2: f64 = m.map(|x| x.to_f64().powi(2)).sum();
-    assert!((n2.sqrt() - 1.0).abs() <= 16.0 * eps::<S>(), "{what}: ‖H‖_F = {}", n2.sqrt());
+    assert!(
+        (n2.sqrt() - 1.0).abs() <= 16.0 * eps::<S>(),
+        "{what}: ‖H‖_F = {}",
+        n2.sqrt()
+    );
 }
 
 fn moderate<S: Real>(v: &[S], limit: f64) -> bool {
@@ -133,7 +137,11 @@ fn t2_contract<S: Adv, T: Transform2<S>>(
     }
     let _ = (t.apply_homog(h), t.apply_line(l));
     let r = t.try_apply_point(p);
-    allowed("try_apply_point", &r, &[Error::AtInfinity, Error::NotFinite]);
+    allowed(
+        "try_apply_point",
+        &r,
+        &[Error::AtInfinity, Error::NotFinite],
+    );
     if let Ok(q) = r {
         finite("try_apply_point", [q.x, q.y]);
     }
@@ -190,8 +198,19 @@ fn valid_affine2<S: Adv>(what: &str, a: &Affine2<S>) {
 
 fn valid_similarity2<S: Adv>(what: &str, s: &Similarity2<S>) {
     let k = s.scale();
-    assert!(k > S::ZERO && k.is_finite() && k.recip().is_finite(), "{what}: scale {k:?}");
-    finite(what, [s.translation().x, s.translation().y, s.rotation().cos(), s.rotation().sin()]);
+    assert!(
+        k > S::ZERO && k.is_finite() && k.recip().is_finite(),
+        "{what}: scale {k:?}"
+    );
+    finite(
+        what,
+        [
+            s.translation().x,
+            s.translation().y,
+            s.rotation().cos(),
+            s.rotation().sin(),
+        ],
+    );
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -206,7 +225,12 @@ fn transform2_all<S: Adv>(
     l: Line2<S>,
     tol: S,
 ) {
-    let basic = [Error::Singular, Error::IllConditioned, Error::NotFinite, Error::InvalidParameter];
+    let basic = [
+        Error::Singular,
+        Error::IllConditioned,
+        Error::NotFinite,
+        Error::InvalidParameter,
+    ];
     let rot = Rotation2::try_from_angle(angle).unwrap_or_default();
     let t_ok = all_finite([tv.x, tv.y]);
     // Translation2 and Rigid2: public fields, any value.
@@ -215,22 +239,56 @@ fn transform2_all<S: Adv>(
         assert_eq!(Translation2::new(tv.x, tv.y), t);
     }
     assert_eq!(Translation2::<S>::default(), Translation2::identity());
-    let _ = (t.inverse(), t.compose(&t), t.transform_point(&p), t.transform_vector(&tv));
+    let _ = (
+        t.inverse(),
+        t.compose(&t),
+        t.transform_point(&p),
+        t.transform_vector(&tv),
+    );
     t2_contract(&t, t_ok, &p, &h, &l, &[], &[Error::NotFinite]);
     let rg = Rigid2::new(rot, tv);
     assert_eq!(Rigid2::<S>::default(), Rigid2::identity());
-    let _ = (rg.inverse(), rg.compose(&rg), rg.transform_point(&p), rg.transform_vector(&tv));
-    t2_contract(&rg, t_ok, &p, &h, &l, &[Error::NotFinite], &[Error::NotFinite]);
+    let _ = (
+        rg.inverse(),
+        rg.compose(&rg),
+        rg.transform_point(&p),
+        rg.transform_vector(&tv),
+    );
+    t2_contract(
+        &rg,
+        t_ok,
+        &p,
+        &h,
+        &l,
+        &[Error::NotFinite],
+        &[Error::NotFinite],
+    );
     // Similarity2.
     let s = Similarity2::try_new(scale, rot, tv);
-    allowed("Similarity2::try_new", &s, &[Error::NotFinite, Error::InvalidParameter]);
+    allowed(
+        "Similarity2::try_new",
+        &s,
+        &[Error::NotFinite, Error::InvalidParameter],
+    );
     let s_ok = s.is_ok();
     let s = s.unwrap_or_default();
     if s_ok {
         valid_similarity2("Similarity2::try_new", &s);
     }
-    let _ = (s.compose(&s), s.transform_point(&p), s.transform_vector(&tv));
-    t2_contract(&s, true, &p, &h, &l, &[Error::NotFinite], &[Error::NotFinite]);
+    let _ = (
+        s.compose(&s),
+        s.transform_point(&p),
+        s.transform_vector(&tv),
+    );
+    t2_contract(
+        &s,
+        true,
+        &p,
+        &h,
+        &l,
+        &[Error::NotFinite],
+        &[Error::NotFinite],
+    );
     if let Ok(i) = s.try_inverse() {
         valid_similarity2("Similarity2 inverse", &i);
     }
@@ -239,21 +297,34 @@ fn transform2_all<S: Adv>(
     }
     // Affine2.
     let af = Affine2::try_new(a, tv);
-    allowed("Affine2::try_new", &af, &[Error::NotFinite, Error::Singular, Error::IllConditioned]);
+    allowed(
+        "Affine2::try_new",
+        &af,
+        &[Error::NotFinite, Error::Singular, Error::IllConditioned],
+    );
     if let Ok(x) = af {
         valid_affine2("Affine2::try_new", &x);
         let (_, rcond) = try_inverse_with_rcond(&x.linear()).expect("accepted A is invertible");
         assert!(rcond >= c::<S>(RCOND_FACTOR) * S::EPSILON);
     }
     let af = af.unwrap_or_default();
-    let _ = (af.compose(&af), af.transform_point(&p), af.transform_vector(&tv), af.determinant());
+    let _ = (
+        af.compose(&af),
+        af.transform_point(&p),
+        af.transform_vector(&tv),
+        af.determinant(),
+    );
     t2_contract(&af, true, &p, &h, &l, &basic, &basic);
     if let Ok(i) = af.try_inverse() {
         valid_affine2("Affine2 inverse", &i);
     }
     // Homography2.
     let hg = Homography2::try_from_matrix(&hm);
-    allowed("Homography2::try_from_matrix", &hg, &[Error::NotFinite, Error::Singular]);
+    allowed(
+        "Homography2::try_from_matrix",
+        &hg,
+        &[Error::NotFinite, Error::Singular],
+    );
     if let Ok(x) = hg {
         valid_homography2("Homography2::try_from_matrix", &x);
         let _ = x.is_affine();
@@ -261,7 +332,15 @@ fn transform2_all<S: Adv>(
     let hg = hg.unwrap_or_default();
     // compose does not re-check (a product can be numerically singular): finite only.
     finite_m("compose", &hg.compose(&hg).matrix());
-    t2_contract(&hg, true, &p, &h, &l, &[Error::Singular], &[Error::NotFinite, Error::Singular]);
+    t2_contract(
+        &hg,
+        true,
+        &p,
+        &h,
+        &l,
+        &[Error::Singular],
+        &[Error::NotFinite, Error::Singular],
+    );
     if let Ok(i) = hg.try_inverse() {
         valid_homography2("Homography2 inverse", &i);
     }
@@ -328,7 +407,13 @@ fn t3_contract<S: Adv, T: Transform3<S>>(
     pl: &Plane3<S>,
     inv_errs: &[Error],
 ) {
-    let _ = (T::CLASS, T::DOF, T::PRESERVES, T::identity().matrix(), t.class());
+    let _ = (
+        T::CLASS,
+        T::DOF,
+        T::PRESERVES,
+        T::identity().matrix(),
+        t.class(),
+    );
     let m = t.matrix();
     if valid {
         finite_m("matrix", &m);
@@ -342,7 +427,11 @@ fn t3_contract<S: Adv, T: Transform3<S>>(
     }
     let _ = (t.compose(t), t.apply_homog(h), t.apply_plane(pl));
     let r = t.try_apply_point(p);
-    allowed("try_apply_point", &r, &[Error::AtInfinity, Error::NotFinite]);
+    allowed(
+        "try_apply_point",
+        &r,
+        &[Error::AtInfinity, Error::NotFinite],
+    );
     if let Ok(q) = r {
         finite("try_apply_point", [q.x, q.y, q.z]);
     }
@@ -372,7 +461,14 @@ fn transform3_all<S: Adv + Send>(
         assert_eq!(Translation3::new(tv.x, tv.y, tv.z), t);
     }
     assert_eq!(Translation3::<S>::default(), Translation3::identity());
-    let _ = (t.inverse(), t.compose(&t), t.transform_point(&p), t.transform_vector(&tv), t * p, t * h);
+    let _ = (
+        t.inverse(),
+        t.compose(&t),
+        t.transform_point(&p),
+        t.transform_vector(&tv),
+        t * p,
+        t * h,
+    );
     t3_contract(&t, t_ok, &p, &h, &pl, &[]);
     // Rigid3 from rvec/tvec.
     let r = Rigid3::try_from_rvec_tvec(&rv, &tv);
@@ -387,24 +483,61 @@ fn transform3_all<S: Adv + Send>(
         let _ = x.tvec();
     }
     assert_eq!(Rigid3::<S>::default(), Rigid3::identity());
-    let _ = (rg.inverse(), rg.compose(&rg), rg.transform_point(&p), rg.transform_vector(&tv));
-    let _ = (rg.inverse_transform_point(&p), rg.renormalize(), rg.rvec(), rg * p, rg * h);
+    let _ = (
+        rg.inverse(),
+        rg.compose(&rg),
+        rg.transform_point(&p),
+        rg.transform_vector(&tv),
+    );
+    let _ = (
+        rg.inverse_transform_point(&p),
+        rg.renormalize(),
+        rg.rvec(),
+        rg * p,
+        rg * h,
+    );
     t3_contract(&rg, rigid_ok, &p, &h, &pl, &[Error::NotFinite]);
     let rot = r.map(|x| x.rotation).unwrap_or_default();
     // Similarity3.
     let s = Similarity3::try_new(scale, rot, tv);
-    allowed("Similarity3::try_new", &s, &[Error::NotFinite, Error::InvalidParameter]);
+    allowed(
+        "Similarity3::try_new",
+        &s,
+        &[Error::NotFinite, Error::InvalidParameter],
+    );
     let s = s.unwrap_or_default();
     assert!(s.scale() > S::ZERO && s.scale().is_finite() && s.scale().recip().is_finite());
-    let _ = (s.rotation(), s.translation(), s.linear(), s.compose(&s), s.transform_point(&p));
+    let _ = (
+        s.rotation(),
+        s.translation(),
+        s.linear(),
+        s.compose(&s),
+        s.transform_point(&p),
+    );
     let _ = (s.transform_vector(&tv), s.renormalize(), s * p, s * h);
-    t3_contract(&s, true, &p, &h, &pl, &[Error::InvalidParameter, Error::NotFinite]);
+    t3_contract(
+        &s,
+        true,
+        &p,
+        &h,
+        &pl,
+        &[Error::InvalidParameter, Error::NotFinite],
+    );
     // Affine3.
     let af = Affine3::try_new(a, tv);
-    allowed("Affine3::try_new", &af, &[Error::NotFinite, Error::Singular, Error::IllConditioned]);
+    allowed(
+        "Affine3::try_new",
+        &af,
+        &[Error::NotFinite, Error::Singular, Error::IllConditioned],
+    );
     let af = af.unwrap_or_default();
     finite_m("Affine3 linear", af.linear());
-    let _ = (af.translation(), af.compose(&af), af.transform_point(&p), af.transform_vector(&tv));
+    let _ = (
+        af.translation(),
+        af.compose(&af),
+        af.transform_point(&p),
+        af.transform_vector(&tv),
+    );
     let _ = (af * p, af * h);
     let inv_errs = [Error::Singular, Error::IllConditioned, Error::NotFinite];
     let ir = af.try_inverse_with_rcond();
@@ -416,14 +549,22 @@ fn transform3_all<S: Adv + Send>(
     t3_contract(&af, true, &p, &h, &pl, &inv_errs);
     // Projective3.
     let pr = Projective3::try_from_matrix(&pm);
-    allowed("Projective3::try_from_matrix", &pr, &[Error::NotFinite, Error::Singular]);
+    allowed(
+        "Projective3::try_from_matrix",
+        &pr,
+        &[Error::NotFinite, Error::Singular],
+    );
     if let Ok(x) = pr {
         valid_projective3("Projective3::try_from_matrix", &x);
     }
     let pr = pr.unwrap_or_default();
     let _ = (pr.compose(&pr), pr * h);
     let r = pr.try_transform_point(&p);
-    allowed("try_transform_point", &r, &[Error::AtInfinity, Error::NotFinite]);
+    allowed(
+        "try_transform_point",
+        &r,
+        &[Error::AtInfinity, Error::NotFinite],
+    );
     t3_contract(&pr, true, &p, &h, &pl, &[Error::Singular]);
     if let Ok(i) = pr.try_inverse() {
         valid_projective3("Projective3 inverse", &i);
@@ -434,7 +575,12 @@ fn transform3_all<S: Adv + Send>(
     }
     if rigid_ok {
         valid_projective3("from Rigid3", &Projective3::from(rg));
-        let _ = (Rigid3::from(t), Similarity3::from(t), Affine3::from(t), Affine3::from(rg));
+        let _ = (
+            Rigid3::from(t),
+            Similarity3::from(t),
+            Affine3::from(t),
+            Affine3::from(rg),
+        );
         let _ = Similarity3::from(rg);
     }
     valid_projective3("from Similarity3", &Projective3::from(s));
@@ -450,21 +596,33 @@ fn transform3_all<S: Adv + Send>(
     ];
     let r: Result<Affine3<S>, _> = pr.try_narrow(tol);
     allowed("P→A", &r, &narrow);
-    let r = guarded("P→S", move || TryNarrow::<S, Similarity3<S>>::try_narrow(&pr, tol));
+    let r = guarded("P→S", move || {
+        TryNarrow::<S, Similarity3<S>>::try_narrow(&pr, tol)
+    });
     allowed("P→S", &r, &narrow);
-    let r = guarded("P→R", move || TryNarrow::<S, Rigid3<S>>::try_narrow(&pr, tol));
+    let r = guarded("P→R", move || {
+        TryNarrow::<S, Rigid3<S>>::try_narrow(&pr, tol)
+    });
     allowed("P→R", &r, &narrow);
-    let r = guarded("P→T", move || TryNarrow::<S, Translation3<S>>::try_narrow(&pr, tol));
+    let r = guarded("P→T", move || {
+        TryNarrow::<S, Translation3<S>>::try_narrow(&pr, tol)
+    });
     allowed("P→T", &r, &narrow);
-    let r = guarded("A→S", move || TryNarrow::<S, Similarity3<S>>::try_narrow(&af, tol));
+    let r = guarded("A→S", move || {
+        TryNarrow::<S, Similarity3<S>>::try_narrow(&af, tol)
+    });
     allowed("A→S", &r, &narrow);
     if let Ok(x) = r {
         assert!(x.scale() > S::ZERO && x.scale().is_finite());
         finite_m("A→S rotation", x.rotation().matrix());
     }
-    let r = guarded("A→R", move || TryNarrow::<S, Rigid3<S>>::try_narrow(&af, tol));
+    let r = guarded("A→R", move || {
+        TryNarrow::<S, Rigid3<S>>::try_narrow(&af, tol)
+    });
     allowed("A→R", &r, &narrow);
-    let r = guarded("A→T", move || TryNarrow::<S, Translation3<S>>::try_narrow(&af, tol));
+    let r = guarded("A→T", move || {
+        TryNarrow::<S, Translation3<S>>::try_narrow(&af, tol)
+    });
     allowed("A→T", &r, &narrow);
     let r: Result<Rigid3<S>, _> = s.try_narrow(tol);
     allowed("S→R", &r, &narrow);

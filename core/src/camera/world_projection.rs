@@ -96,8 +96,11 @@ impl<S: Real, D> Camera<S, D> {
         let j: ProjectionJacobians<S, N> = self.project_with_jacobians(&camera_point)?;
         let r: &Matrix3<S> = rotation.matrix();
         let d_local = -(r * skew(&p.coords));
-        let (d_rvec, d_local_rotation, d_world_point) =
-            (j.d_point * d_rotated_d_r, j.d_point * d_local, j.d_point * r);
+        let (d_rvec, d_local_rotation, d_world_point) = (
+            j.d_point * d_rotated_d_r,
+            j.d_point * d_local,
+            j.d_point * r,
+        );
         // The chain-rule products overflow for a point far from the origin seen at a tiny
         // depth (|P_w|·f/Z beyond MAX), even when every factor is finite.
         if !(all_finite(&d_rvec) && all_finite(&d_local_rotation) && all_finite(&d_world_point)) {

@@ -93,8 +93,10 @@ pub struct Summary {
 
 impl core::ops::AddAssign for Summary {
     fn add_assign(&mut self, rhs: Self) {
-        self.passed += rhs.passed;
-        self.failed += rhs.failed;
+        // Saturating: a count that cannot grow further stays at u32::MAX instead of wrapping
+        // (or panicking in a debug build).
+        self.passed = self.passed.saturating_add(rhs.passed);
+        self.failed = self.failed.saturating_add(rhs.failed);
     }
 }
 
@@ -140,9 +142,9 @@ impl<'a> Checker<'a> {
 
     fn record(&mut self, name: &'static str, passed: bool, measured: f64, limit: f64) -> bool {
         if passed {
-            self.summary.passed += 1;
+            self.summary.passed = self.summary.passed.saturating_add(1);
         } else {
-            self.summary.failed += 1;
+            self.summary.failed = self.summary.failed.saturating_add(1);
         }
         self.report.outcome(&Outcome {
             group: self.group,
@@ -193,7 +195,7 @@ impl Digest {
             self.hash ^= u64::from(byte);
             self.hash = self.hash.wrapping_mul(Self::PRIME);
         }
-        self.count += 1;
+        self.count = self.count.saturating_add(1);
     }
 
     /// The hash so far.
@@ -251,8 +253,36 @@ impl SplitMix64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// Uniform in [lo, hi).
+    /// Uniform in [lo, hi) for finite lo < hi (lo for lo = hi; not a number in the range, NaN or
+    /// ±∞, for NaN or infinite bounds):
+    /// lo + (hi − lo)·u with u from [`next_f64`](Self::next_f64). Two corrections keep the
+    /// result inside [lo, hi) without changing any other value: a sum that rounds up to hi is
+    /// replaced by the largest float below hi, and a width hi − lo that overflows (bounds of
+    /// opposite signs near `f64::MAX`) is replaced by the form lo·(1 − u) + hi·u, which cannot.
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
+        let u = self.next_f64();
+        let width = hi - lo;
+        let x = if width.is_finite() || !(lo.is_finite() && hi.is_finite()) {
+            lo + width * u
+        } else {
+            // 1 − u is exact (u has 53 bits and is below 1).
+            lo * (1.0 - u) + hi * u
+        };
+        if x >= hi && lo < hi {
+            next_below(hi)
+        } else {
+            x
+        }
+    }
+}
+
+/// The largest f64 below the finite `x`.
+fn next_below(x: f64) -> f64 {
+    if x == 0.0 {
+        -f64::from_bits(1)
+    } else if x > 0.0 {
+        f64::from_bits(x.to_bits() - 1)
+    } else {
+        f64::from_bits(x.to_bits() + 1)
     }
 }

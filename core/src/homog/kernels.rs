@@ -167,7 +167,11 @@ pub(crate) fn products_may_underflow<S: Real>(vectors: &[&[S]]) -> bool {
         let hi = exponent(max_abs(v));
         let lo = exponent(smallest_nonzero(v));
         // The exponent the largest entry has after `rescale`.
-        let top = if (-limit..=limit).contains(&hi) { hi } else { 0 };
+        let top = if (-limit..=limit).contains(&hi) {
+            hi
+        } else {
+            0
+        };
         total += lo - hi + top;
     }
     // Each exponent is a floor: the product is below 2^(total + n).

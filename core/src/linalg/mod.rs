@@ -268,7 +268,9 @@ where
 /// of its adjugate to underflow); every product of a minor carries the same power-of-two factor,
 /// so for a matrix without such underflow the result is bit for bit adj(m) times a power of two.
 /// A matrix with a zero row or column (singular) gives `adj(m)` unscaled. Finite input.
-pub(crate) fn equilibrated_adjugate<S: Real, const N: usize>(m: &SMatrix<S, N, N>) -> SMatrix<S, N, N>
+pub(crate) fn equilibrated_adjugate<S: Real, const N: usize>(
+    m: &SMatrix<S, N, N>,
+) -> SMatrix<S, N, N>
 where
     SquareKernels: Adjugate<S, N>,
 {

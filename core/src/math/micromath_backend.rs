@@ -240,7 +240,11 @@ fn powf_guarded(x: f32, y: f32) -> f32 {
     }
     let ax = f32::from_bits(x.to_bits() & 0x7fff_ffff);
     let magnitude = exp_guarded(y * ln_guarded(ax));
-    if negative && odd { -magnitude } else { magnitude }
+    if negative && odd {
+        -magnitude
+    } else {
+        magnitude
+    }
 }
 
 /// |x| (the sign bit cleared).

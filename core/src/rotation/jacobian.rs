@@ -19,10 +19,10 @@ use crate::error::{Error, Result};
 use crate::linalg::{Matrix3, Vector3, all_finite, norm, skew};
 use crate::math::{Real, c};
 use crate::rotation::Rotation3;
-use crate::rotation::rotation3_exp_log::angle_axis;
 use crate::rotation::coefficients::{
     SERIES_MAX_ANGLE, half_cot_half, jr_inv_coef, sinc, sine_defect, versine_sq,
 };
+use crate::rotation::rotation3_exp_log::angle_axis;
 
 /// α·I + β·uuᵀ + γ·\[u\]ₓ.
 #[inline]

@@ -62,7 +62,11 @@ impl<S: Real> UnitQuaternion<S> {
                 // significant digit left, so take φ = ±MAX and the point at angle φ from a,
                 // with weights from the angle-addition formula (cos φ − cos Ω·sin φ/sin Ω,
                 // sin φ/sin Ω), which stay consistent (unit norm) for any φ.
-                let phi = if ta.is_finite() { ta } else { S::MAX.copysign(t) };
+                let phi = if ta.is_finite() {
+                    ta
+                } else {
+                    S::MAX.copysign(t)
+                };
                 let (sp, cp) = phi.sin_cos();
                 let (so, co) = omega.sin_cos();
                 let wb = sp / so;

@@ -345,17 +345,32 @@ impl<S: Real, C: Channels<S>, const N: usize> PhongModel<S, C, N> {
             if !(cos_i > S::ZERO) {
                 continue;
             }
+            let cos_i = cos_i.min(S::ONE);
             let mut weight = if self.active.diffuse {
-                self.material.diffuse * cos_i.min(S::ONE)
+                self.material.diffuse * cos_i
             } else {
                 C::splat(S::ZERO)
             };
+            let mut lobe = S::ZERO;
             if let Some(v) = view.as_ref() {
                 let s = reflect_unit(&l, &n);
-                let lobe = specular_lobe(one_minus_cos_unit(v, &s), self.material.exponent);
+                lobe = specular_lobe(one_minus_cos_unit(v, &s), self.material.exponent);
                 weight = weight + self.material.specular * lobe;
             }
-            total = total + intensity.modulate(weight);
+            total = total
+                + if weight.max_channel().is_finite() {
+                    intensity.modulate(weight)
+                } else {
+                    // k_d·cos + k_s·lobe overflowed (reflectances near MAX): a zero channel of the
+                    // light times that ∞ would be NaN. Scale the light first; each product is then
+                    // finite or +∞, never 0·∞, and the sum of non-negative terms is never NaN.
+                    let diffuse = if self.active.diffuse {
+                        (intensity * cos_i).modulate(self.material.diffuse)
+                    } else {
+                        C::splat(S::ZERO)
+                    };
+                    diffuse + (intensity * lobe).modulate(self.material.specular)
+                };
         }
         Ok(total)
     }

@@ -292,7 +292,9 @@ pub fn array<S: Adv, const N: usize>() -> BoxedStrategy<[S; N]> {
 
 /// A 2-vector from [`array`].
 pub fn vec2<S: Adv>() -> BoxedStrategy<Vector2<S>> {
-    array::<S, 2>().prop_map(|[x, y]| Vector2::new(x, y)).boxed()
+    array::<S, 2>()
+        .prop_map(|[x, y]| Vector2::new(x, y))
+        .boxed()
 }
 
 /// A 3-vector from [`array`].
@@ -363,12 +365,19 @@ pub fn square<S: Adv, const N: usize>() -> BoxedStrategy<Vec<S>> {
     });
     let nearly = (singular.clone(), 0..n2, any::<bool>()).prop_map(|(mut v, i, up)| {
         let x = v[i];
-        let bump = if x == S::ZERO { S::EPSILON } else { x.abs() * S::EPSILON };
+        let bump = if x == S::ZERO {
+            S::EPSILON
+        } else {
+            x.abs() * S::EPSILON
+        };
         v[i] = if up { x + bump } else { x - bump };
         v
     });
     let scaled = (ord.clone(), S::pow2()).prop_map(|(v, k)| v.into_iter().map(|x| x * k).collect());
-    let near_identity = (proptest::collection::vec(S::range(-1e-3, 1e-3), n2), S::pow2())
+    let near_identity = (
+        proptest::collection::vec(S::range(-1e-3, 1e-3), n2),
+        S::pow2(),
+    )
         .prop_map(move |(mut v, k)| {
             for i in 0..N {
                 v[i * N + i] += S::ONE;
@@ -376,14 +385,15 @@ pub fn square<S: Adv, const N: usize>() -> BoxedStrategy<Vec<S>> {
             let _ = k;
             v
         });
-    let graded = (ord.clone(), proptest::collection::vec(S::pow2(), N)).prop_map(move |(mut v, ks)| {
-        for i in 0..N {
-            for j in 0..N {
-                v[i * N + j] *= ks[i];
+    let graded =
+        (ord.clone(), proptest::collection::vec(S::pow2(), N)).prop_map(move |(mut v, ks)| {
+            for i in 0..N {
+                for j in 0..N {
+                    v[i * N + j] *= ks[i];
+                }
             }
-        }
-        v
-    });
+            v
+        });
     prop_oneof![
         2 => adv,
         3 => ord,
@@ -398,17 +408,23 @@ pub fn square<S: Adv, const N: usize>() -> BoxedStrategy<Vec<S>> {
 
 /// A 2×2 matrix from [`square`].
 pub fn mat2<S: Adv>() -> BoxedStrategy<Matrix2<S>> {
-    square::<S, 2>().prop_map(|v| Matrix2::from_row_slice(&v)).boxed()
+    square::<S, 2>()
+        .prop_map(|v| Matrix2::from_row_slice(&v))
+        .boxed()
 }
 
 /// A 3×3 matrix from [`square`].
 pub fn mat3<S: Adv>() -> BoxedStrategy<Matrix3<S>> {
-    square::<S, 3>().prop_map(|v| Matrix3::from_row_slice(&v)).boxed()
+    square::<S, 3>()
+        .prop_map(|v| Matrix3::from_row_slice(&v))
+        .boxed()
 }
 
 /// A 4×4 matrix from [`square`].
 pub fn mat4<S: Adv>() -> BoxedStrategy<Matrix4<S>> {
-    square::<S, 4>().prop_map(|v| Matrix4::from_row_slice(&v)).boxed()
+    square::<S, 4>()
+        .prop_map(|v| Matrix4::from_row_slice(&v))
+        .boxed()
 }
 
 /// The number of points of a point set: mostly a handful (0 to 12), sometimes up to `max`.
@@ -426,8 +442,8 @@ pub fn point_set<S: Adv>(max: usize) -> BoxedStrategy<Vec<Point2<S>>> {
     let ord = count(max).prop_flat_map(move |n| proptest::collection::vec(ord_pt.clone(), n));
     let repeated = (count(max), pt2::<S>()).prop_map(|(n, p)| vec![p; n]);
     let int = || (-5i32..=5).prop_map(S::from_i32);
-    let collinear = (count(max), int(), int(), int(), int())
-        .prop_flat_map(move |(n, px, py, dx, dy)| {
+    let collinear =
+        (count(max), int(), int(), int(), int()).prop_flat_map(move |(n, px, py, dx, dy)| {
             proptest::collection::vec(-8i32..=8, n).prop_map(move |ts| {
                 ts.into_iter()
                     .map(|t| {
@@ -437,13 +453,14 @@ pub fn point_set<S: Adv>(max: usize) -> BoxedStrategy<Vec<Point2<S>>> {
                     .collect::<Vec<_>>()
             })
         });
-    let nearly = (collinear.clone(), S::range(-1e-6, 1e-6), 0usize..12).prop_map(|(mut v, e, i)| {
-        let len = v.len();
-        if let Some(p) = v.get_mut(i % len.max(1)) {
-            p.y += e;
-        }
-        v
-    });
+    let nearly =
+        (collinear.clone(), S::range(-1e-6, 1e-6), 0usize..12).prop_map(|(mut v, e, i)| {
+            let len = v.len();
+            if let Some(p) = v.get_mut(i % len.max(1)) {
+                p.y += e;
+            }
+            v
+        });
     let far = (ord.clone(), S::pow2(), S::adv()).prop_map(|(v, k, off)| {
         v.into_iter()
             .map(|p| Point2::new(p.x * k + off, p.y * k + off))
@@ -471,18 +488,23 @@ pub fn point_set<S: Adv>(max: usize) -> BoxedStrategy<Vec<Point2<S>>> {
 /// errors), or equal lengths of unrelated adversarial sets.
 pub fn correspondences<S: Adv>(max: usize) -> BoxedStrategy<(Vec<Point2<S>>, Vec<Point2<S>>)> {
     let independent = (point_set::<S>(max), point_set::<S>(max));
-    let mapped = (point_set::<S>(max), array::<S, 9>(), any::<bool>()).prop_map(|(src, h, affine)| {
-        let [a, b, c, d, e, f, g, hh, i] = h;
-        let (g, hh, i) = if affine { (S::ZERO, S::ZERO, S::ONE) } else { (g, hh, i) };
-        let dst = src
-            .iter()
-            .map(|p| {
-                let w = g * p.x + hh * p.y + i;
-                Point2::new((a * p.x + b * p.y + c) / w, (d * p.x + e * p.y + f) / w)
-            })
-            .collect::<Vec<_>>();
-        (src, dst)
-    });
+    let mapped =
+        (point_set::<S>(max), array::<S, 9>(), any::<bool>()).prop_map(|(src, h, affine)| {
+            let [a, b, c, d, e, f, g, hh, i] = h;
+            let (g, hh, i) = if affine {
+                (S::ZERO, S::ZERO, S::ONE)
+            } else {
+                (g, hh, i)
+            };
+            let dst = src
+                .iter()
+                .map(|p| {
+                    let w = g * p.x + hh * p.y + i;
+                    Point2::new((a * p.x + b * p.y + c) / w, (d * p.x + e * p.y + f) / w)
+                })
+                .collect::<Vec<_>>();
+            (src, dst)
+        });
     let same_len = point_set::<S>(max).prop_flat_map(|src| {
         let n = src.len();
         (Just(src), proptest::collection::vec(pt2::<S>(), n))
@@ -517,7 +539,10 @@ pub fn all_finite<S: Real>(v: impl IntoIterator<Item = S>) -> bool {
 #[track_caller]
 pub fn finite<S: Real>(what: &str, v: impl IntoIterator<Item = S> + Clone) {
     let vals: Vec<S> = v.into_iter().collect();
-    assert!(all_finite(vals.iter().copied()), "{what}: non-finite value in {vals:?}");
+    assert!(
+        all_finite(vals.iter().copied()),
+        "{what}: non-finite value in {vals:?}"
+    );
 }
 
 /// Every entry of a matrix or vector.

@@ -177,7 +177,11 @@ pub(crate) fn newton_2d<S: Real, M: ForwardModel<S>>(
             Some((xt, et, ft, rt)) => {
                 // A long run of steps that gain almost nothing cannot lead anywhere (see
                 // MAX_SLOW_STEPS): end it as the iteration cap would have.
-                slow_steps = if rt > slow * residual { slow_steps + 1 } else { 0 };
+                slow_steps = if rt > slow * residual {
+                    slow_steps + 1
+                } else {
+                    0
+                };
                 x = xt;
                 e = et;
                 f = ft;
@@ -279,7 +283,11 @@ pub(crate) fn bracketed_newton_1d<S: Real>(
         let ar = r.abs();
         // Iterations that do not improve the best residual by SLOW_DECREASE are slow; a run of
         // MAX_SLOW_STEPS of them ends the solve as the cap would (never with caps ≤ 64).
-        slow_steps = if ar < slow * best.residual { 0 } else { slow_steps + 1 };
+        slow_steps = if ar < slow * best.residual {
+            0
+        } else {
+            slow_steps + 1
+        };
         if !(ar >= best.residual) {
             best = Root1 {
                 x,

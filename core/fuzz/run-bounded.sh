@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Runs every cargo-fuzz target of obscura-core for a bounded time and fails on any finding.
+#
+#   core/fuzz/run-bounded.sh SECONDS [TARGET...]
+#
+# SECONDS is the time per target (libFuzzer -max_total_time). Without TARGETs, all targets of
+# core/fuzz/Cargo.toml run one after the other. Installs cargo-fuzz (crates.io) if it is missing;
+# needs the nightly toolchain (`rustup toolchain install nightly`). Corpora are kept in
+# $OBSCURA_FUZZ_CORPUS (default: core/fuzz/corpus/<target>, git-ignored) so repeated runs build on
+# earlier ones; crashes are written to core/fuzz/artifacts/<target>/. A per-input timeout
+# (OBSCURA_FUZZ_INPUT_TIMEOUT seconds, default 10) turns a non-terminating call into a finding.
+# Prints one line per target with the executions run, and exits non-zero if any target found a
+# crash, a timeout or an out-of-memory input.
+set -euo pipefail
+
+if [[ $# -lt 1 || ! "$1" =~ ^[0-9]+$ ]]; then
+    echo "usage: $0 SECONDS [TARGET...]" >&2
+    exit 2
+fi
+seconds=$1
+shift
+
+here=$(cd "$(dirname "$0")" && pwd)
+core=$(dirname "$here")
+cd "$core"
+
+if ! rustup run nightly rustc --version >/dev/null 2>&1; then
+    echo "run-bounded: the nightly toolchain is required (rustup toolchain install nightly)" >&2
+    exit 2
+fi
+if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+    echo "run-bounded: installing cargo-fuzz from crates.io" >&2
+    cargo install --locked cargo-fuzz
+fi
+
+target_dir=${CARGO_TARGET_DIR:-$here/target}/fuzz
+if [[ $# -gt 0 ]]; then
+    targets=("$@")
+else
+    mapfile -t targets < <(cargo +nightly fuzz list)
+fi
+timeout_s=${OBSCURA_FUZZ_INPUT_TIMEOUT:-10}
+
+# Release code with debug assertions and overflow checks (-a): an integer overflow is a finding.
+cargo +nightly fuzz build -O -a --target-dir "$target_dir" >&2
+
+failed=()
+for t in "${targets[@]}"; do
+    corpus=${OBSCURA_FUZZ_CORPUS:-$here/corpus}/$t
+    mkdir -p "$corpus" "$here/artifacts/$t"
+    log=$(mktemp)
+    status=0
+    cargo +nightly fuzz run -O -a --target-dir "$target_dir" "$t" "$corpus" -- \
+        -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb=2048 \
+        -print_final_stats=1 >"$log" 2>&1 || status=$?
+    execs=$(grep -E '^stat::number_of_executed_units:' "$log" | awk '{print $2}' | tail -1)
+    if [[ $status -ne 0 ]]; then
+        echo "fuzz $t: FINDING after ${execs:-?} executions (exit $status); log follows" >&2
+        grep -A3 -E 'panicked|ERROR: libFuzzer|SUMMARY|Test unit written|artifact_prefix|Timeout|out-of-memory' "$log" >&2 || tail -40 "$log" >&2
+        failed+=("$t")
+    else
+        echo "fuzz $t: ${execs:-?} executions in ${seconds} s, no finding"
+    fi
+    rm -f "$log"
+done
+
+if [[ ${#failed[@]} -gt 0 ]]; then
+    echo "fuzz: findings in ${failed[*]} (inputs in core/fuzz/artifacts/)" >&2
+    exit 1
+fi

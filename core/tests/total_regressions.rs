@@ -1,0 +1,73 @@
+//! Regression tests for the failures the totality suites (`total_*.rs`) and the cargo-fuzz
+//! targets (`core/fuzz`) found, one named test per finding, with the exact input.
+//!
+//! - `PhongModel::shade` with reflectances near `MAX`: k_d·cos + k_s·lobe overflowed to ∞ and a
+//!   zero channel of the light turned it into 0·∞ = NaN, and a finite bound
+//!   k_a·L_a + Σ(k_d + k_s)·L_i came out as ∞ (found while writing `phong_all_prop` of
+//!   `total_shading`, which asserts both).
+//! - `SplitMix64::uniform` left [lo, hi): bounds near ±`MAX` made hi − lo overflow (±∞ or NaN
+//!   out), and a sum rounding up returned hi itself (found by `total_checks`).
+
+use obscura_core::checks::SplitMix64;
+use obscura_core::linalg::{Point3, Vector3};
+use obscura_core::shading::{Light, PhongMaterial, PhongModel, Rgb};
+
+fn huge_material_model<S: obscura_core::Real>() -> PhongModel<S, Rgb<S>, 1> {
+    let m = PhongMaterial::try_new(
+        Rgb::gray(S::ZERO),
+        Rgb::gray(S::MAX),
+        Rgb::gray(S::MAX),
+        S::ZERO,
+    )
+    .unwrap_or_else(|e| panic!("valid material rejected: {e:?}"));
+    let mut model = PhongModel::try_new(m, Rgb::gray(S::ZERO)).unwrap_or_else(|e| panic!("{e:?}"));
+    let light = Light::try_directional(
+        Vector3::new(S::ZERO, S::ZERO, S::ONE),
+        Rgb::new(S::ZERO, S::HALF * S::HALF, S::ONE),
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+    model
+        .add_light(light)
+        .unwrap_or_else(|l| panic!("model full: {l:?}"));
+    model
+}
+
+fn phong_overflowing_weight<S: obscura_core::Real>() {
+    let model = huge_material_model::<S>();
+    let z = Vector3::new(S::ZERO, S::ZERO, S::ONE);
+    let c = model
+        .shade(&Point3::origin(), &z, &z)
+        .unwrap_or_else(|e| panic!("{e:?}"));
+    // Light (0, ¼, 1) × (k_d + k_s = 2·MAX) at normal incidence: (0, MAX/2, +∞).
+    assert_eq!(c.r, S::ZERO, "0·(k_d + k_s) must be 0, got {c:?}");
+    assert_eq!(c.g, S::MAX * S::HALF, "{c:?}");
+    assert!(c.b == S::INFINITY, "{c:?}");
+}
+
+#[test]
+fn phong_overflowing_weight_f32() {
+    phong_overflowing_weight::<f32>();
+}
+
+#[test]
+fn phong_overflowing_weight_f64() {
+    phong_overflowing_weight::<f64>();
+}
+
+#[test]
+fn splitmix_uniform_overflowing_width() {
+    let mut r = SplitMix64::new(1);
+    for _ in 0..100 {
+        let x = r.uniform(-f64::MAX, f64::MAX);
+        assert!(x.is_finite() && x < f64::MAX, "{x:e}");
+    }
+}
+
+#[test]
+fn splitmix_uniform_never_returns_hi() {
+    // 1 + ε·u rounds to 1 + ε for u > ½.
+    let mut r = SplitMix64::new(3);
+    for _ in 0..100 {
+        assert_eq!(r.uniform(1.0, 1.0 + f64::EPSILON), 1.0);
+    }
+}
