@@ -396,7 +396,7 @@ fn coefficients<S: Adv, const N: usize>() -> BoxedStrategy<([S; N], bool)> {
         // Keep p1, p2 (and the thin-prism terms) small, as real lenses have them.
         for (i, x) in a.iter_mut().enumerate() {
             if (2..4).contains(&i) || i >= 8 {
-                *x = *x * c::<S>(0.01);
+                *x *= c::<S>(0.01);
             }
         }
         (a, t)

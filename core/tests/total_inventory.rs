@@ -228,27 +228,28 @@ fn public_entry_points(src: &Path) -> BTreeSet<(Vec<String>, String)> {
             let in_skip = stack.iter().any(|(c, _)| matches!(c, Ctx::Skip));
             let current = stack.last().map(|(c, _)| c.clone());
             // Functions declared on this line (before brace bookkeeping).
-            if pending.is_none() && !in_skip {
-                if let Some(name) = fn_name(t) {
-                    let is_pub = t.starts_with("pub fn") || t.starts_with("pub const fn");
-                    match &current {
-                        None if is_pub => {
-                            out.insert((modules.clone(), name));
-                        }
-                        Some(Ctx::Impl(ty, tr)) => {
-                            let public = match tr {
-                                Some(tr) => !private.contains(tr),
-                                None => is_pub,
-                            };
-                            if public && !ty.contains('$') && !ty.is_empty() {
-                                out.insert((vec![ty.clone()], name));
-                            }
-                        }
-                        Some(Ctx::Trait(tr)) => {
-                            out.insert((vec![tr.clone()], name));
-                        }
-                        _ => {}
+            if pending.is_none()
+                && !in_skip
+                && let Some(name) = fn_name(t)
+            {
+                let is_pub = t.starts_with("pub fn") || t.starts_with("pub const fn");
+                match &current {
+                    None if is_pub => {
+                        out.insert((modules.clone(), name));
                     }
+                    Some(Ctx::Impl(ty, tr)) => {
+                        let public = match tr {
+                            Some(tr) => !private.contains(tr),
+                            None => is_pub,
+                        };
+                        if public && !ty.contains('$') && !ty.is_empty() {
+                            out.insert((vec![ty.clone()], name));
+                        }
+                    }
+                    Some(Ctx::Trait(tr)) => {
+                        out.insert((vec![tr.clone()], name));
+                    }
+                    _ => {}
                 }
             }
             for ch in code.chars() {

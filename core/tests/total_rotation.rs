@@ -459,7 +459,7 @@ fn rotation_scalars<S: Adv>(theta: S) {
         assert!(cd.is_finite() && jd.is_finite());
     }
     let h = half_cot_half(theta);
-    if theta.abs() < c::<S>(6.28) {
+    if theta.abs() < c::<S>(core::f64::consts::TAU - 3e-3) {
         assert!(h.is_finite(), "half_cot_half({theta:?}) = {h:?}");
     }
     let tol = default_orthonormal_tol::<S>();

@@ -124,10 +124,10 @@ fn t2_contract<S: Adv, T: Transform2<S>>(
     }
     let inv = t.try_inverse();
     allowed("try_inverse", &inv, inv_errs);
-    if let Ok(i) = &inv {
-        if valid {
-            finite_m("inverse matrix", &i.matrix());
-        }
+    if let Ok(i) = &inv
+        && valid
+    {
+        finite_m("inverse matrix", &i.matrix());
     }
     let _ = t.compose(t);
     let tc = t.try_compose(t);
@@ -420,10 +420,10 @@ fn t3_contract<S: Adv, T: Transform3<S>>(
     }
     let inv = t.try_inverse();
     allowed("try_inverse", &inv, inv_errs);
-    if let Ok(i) = &inv {
-        if valid {
-            finite_m("inverse matrix", &i.matrix());
-        }
+    if let Ok(i) = &inv
+        && valid
+    {
+        finite_m("inverse matrix", &i.matrix());
     }
     let _ = (t.compose(t), t.apply_homog(h), t.apply_plane(pl));
     let r = t.try_apply_point(p);

@@ -308,7 +308,7 @@ fn hypot_scaled(x: f32, y: f32) -> f32 {
         return f32::NAN;
     }
     let m = if ax > ay { ax } else { ay };
-    if m == 0.0 || (m <= SQUARE_SAFE_HI && m >= SQUARE_SAFE_LO) {
+    if m == 0.0 || (SQUARE_SAFE_LO..=SQUARE_SAFE_HI).contains(&m) {
         return F32Ext::hypot(x, y);
     }
     let (scale, back) = even_pow2_towards_one(m);
@@ -353,7 +353,7 @@ fn atan2_guarded(y: f32, x: f32) -> f32 {
     if m == 0.0 {
         return with_sign(if x_negative { PI } else { 0.0 }, y);
     }
-    if m <= SQUARE_SAFE_HI && m >= SQUARE_SAFE_LO {
+    if (SQUARE_SAFE_LO..=SQUARE_SAFE_HI).contains(&m) {
         // The larger square is representable and not subnormal, so micromath's ratio is
         // well defined (a negligible smaller component only underflows its own terms).
         return F32Ext::atan2(y, x);

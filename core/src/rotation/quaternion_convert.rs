@@ -137,11 +137,11 @@ impl<S: Real> UnitQuaternion<S> {
     #[must_use]
     pub fn exp(r: &Vector3<S>) -> Self {
         let theta = norm(r);
-        if !theta.is_finite() {
-            if let Ok(n) = try_normalize(r) {
-                let (s, c) = (S::MAX * S::HALF).sin_cos();
-                return Self::new_unchecked(c, n.x * s, n.y * s, n.z * s);
-            }
+        if !theta.is_finite()
+            && let Ok(n) = try_normalize(r)
+        {
+            let (s, c) = (S::MAX * S::HALF).sin_cos();
+            return Self::new_unchecked(c, n.x * s, n.y * s, n.z * s);
         }
         let half = theta * S::HALF;
         let k = S::HALF * sinc(half);

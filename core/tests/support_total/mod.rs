@@ -486,7 +486,10 @@ pub fn point_set<S: Adv>(max: usize) -> BoxedStrategy<Vec<Point2<S>>> {
 /// Two point sets for an estimator: an ordinary `src` with `dst` its image under an ordinary
 /// affine map or an ordinary homography (to reach the `Ok` paths), independent sets (mostly
 /// errors), or equal lengths of unrelated adversarial sets.
-pub fn correspondences<S: Adv>(max: usize) -> BoxedStrategy<(Vec<Point2<S>>, Vec<Point2<S>>)> {
+/// A pair of point sets, source and destination.
+pub type PointPairs<S> = (Vec<Point2<S>>, Vec<Point2<S>>);
+
+pub fn correspondences<S: Adv>(max: usize) -> BoxedStrategy<PointPairs<S>> {
     let independent = (point_set::<S>(max), point_set::<S>(max));
     let mapped =
         (point_set::<S>(max), array::<S, 9>(), any::<bool>()).prop_map(|(src, h, affine)| {
