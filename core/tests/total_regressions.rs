@@ -7,6 +7,9 @@
 //!   `total_shading`, which asserts both).
 //! - `SplitMix64::uniform` left [lo, hi): bounds near ±`MAX` made hi − lo overflow (±∞ or NaN
 //!   out), and a sum rounding up returned hi itself (found by `total_checks`).
+//! - `Homography2::try_inverse` of a regular homography whose entries span more than the f32
+//!   exponent range returned a singular matrix (found by `total_transform`,
+//!   `transform2_all_prop`, on a new random seed).
 
 use obscura_core::checks::SplitMix64;
 use obscura_core::linalg::{Point3, Vector3};
@@ -69,5 +72,33 @@ fn splitmix_uniform_never_returns_hi() {
     let mut r = SplitMix64::new(3);
     for _ in 0..100 {
         assert_eq!(r.uniform(1.0, 1.0 + f64::EPSILON), 1.0);
+    }
+}
+
+/// The f32 homography of `total_transform` (`transform2_all_prop`) whose entries span 1e-7 to
+/// 3.4e38: its inverse in unit-norm form lost entries to underflow and came back singular
+/// (det 0) as if it were a valid homography; now `Err(Singular)`.
+#[test]
+fn homography_inverse_beyond_the_exponent_range() {
+    use obscura_core::linalg::Matrix3;
+    use obscura_core::{Error, Homography2, Transform2};
+    let m = Matrix3::new(
+        0.0_f32,
+        1.609_217_6,
+        1.192_092_9e-7,
+        0.0,
+        -1e30,
+        -9.496_303,
+        -f32::MAX,
+        1.0,
+        1.0,
+    );
+    let h = Homography2::try_from_matrix(&m).unwrap_or_else(|e| panic!("{e:?}"));
+    match h.try_inverse() {
+        Ok(inv) => {
+            let d = inv.matrix().map(f64::from).determinant();
+            assert!(d > 0.0, "inverse {inv:?} has det {d:e}");
+        }
+        Err(e) => assert_eq!(e, Error::Singular),
     }
 }

@@ -258,7 +258,8 @@ impl<S: Real> Transform2<S> for Homography2<S> {
     ///
     /// # Errors
     /// [`Error::Singular`] if the stored matrix is singular by the equilibrated test (only for
-    /// an unchecked product of near-singular factors).
+    /// an unchecked product of near-singular factors), or if the inverse is not representable
+    /// as a regular unit-norm matrix (entries spanning more than the exponent range of `S`).
     ///
     /// ```
     /// use obscura_core::{Homography2, Transform2};
@@ -275,9 +276,13 @@ impl<S: Real> Transform2<S> for Homography2<S> {
         }
         // The adjugate of the equilibrated matrix: bit for bit adj(H) up to a power of two
         // (removed by the normalisation) unless adj(H) would underflow.
-        canonical(&equilibrated_adjugate(&self.matrix))
-            .map(|matrix| Self { matrix })
-            .ok_or(Error::Singular)
+        // A regular H whose entries span more than the exponent range can have an inverse
+        // whose unit-norm form loses entries to underflow and is singular (det 0, no valid
+        // homography): reported as such rather than returned.
+        match canonical(&equilibrated_adjugate(&self.matrix)) {
+            Some(matrix) if !is_singular(&matrix) => Ok(Self { matrix }),
+            _ => Err(Error::Singular),
+        }
     }
 
     /// Hx̃ (plain products; the result is defined up to scale).
