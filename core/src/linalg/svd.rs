@@ -34,21 +34,26 @@ pub struct Svd<S: Real, const N: usize> {
 }
 
 impl<S: Real, const N: usize> Svd<S, N> {
-    /// σ_min / σ_max (0 for a rank-deficient or zero matrix).
+    /// σ_min / σ_max (0 for a rank-deficient or zero matrix, and for N = 0).
     #[must_use]
     pub fn inverse_condition(&self) -> S {
-        let hi = self.singular_values[0];
-        let lo = self.singular_values[N - 1];
-        if hi > S::ZERO { lo / hi } else { S::ZERO }
+        match (self.singular_values.first(), self.singular_values.last()) {
+            (Some(&hi), Some(&lo)) if hi > S::ZERO => lo / hi,
+            _ => S::ZERO,
+        }
     }
 
-    /// The right singular vector of the smallest singular value (a unit vector).
+    /// The right singular vector of the smallest singular value (a unit vector; the empty
+    /// vector for N = 0).
     #[must_use]
     pub fn null_vector(&self) -> nalgebra::SVector<S, N> {
         // Element by element: nalgebra's `column(..).into_owned()` goes through an allocator
         // that asserts the iterator length, and that assertion survives optimisation on the
         // Cortex-M targets (a reachable panic; see firmware-sim's `nopanic` proof).
-        nalgebra::SVector::from_fn(|i, _| self.v[(i, N - 1)])
+        match N.checked_sub(1) {
+            Some(last) => nalgebra::SVector::from_fn(|i, _| self.v[(i, last)]),
+            None => nalgebra::SVector::zeros(),
+        }
     }
 }
 
