@@ -43,6 +43,9 @@ step "cargo clippy (workspace, all targets, warnings denied)"
 cargo clippy --workspace --all-targets -- -D warnings
 step "cargo clippy (obscura-core, every feature)"
 cargo clippy -p obscura-core --all-targets --all-features -- -D warnings
+# Release, so the OpenCV bindings generated here serve the tests below as well.
+step "cargo clippy (obscura with the opencv feature)"
+cargo clippy --release -p obscura --all-targets --features opencv -- -D warnings
 
 # --- tests ---------------------------------------------------------------------------------------
 step "cargo test (every package except the integration tests)"
@@ -65,6 +68,19 @@ rm -f "$log"
 chips=$(cat target/firmware/checks-summary.txt 2>/dev/null || echo "no on-chip summary written")
 step "firmware tests: ${fw_passed} passed, ${fw_failed} failed (shared checks on the chips: ${chips})"
 [ "$status" -eq 0 ] || { echo "integration tests failed"; exit "$status"; }
+
+step "OpenCV and mrcal cross-checks (obscura with the opencv feature, release)"
+cargo test --release -p obscura --features opencv --lib --test xcheck_opencv --test xcheck_mrcal --test xcheck_cli
+
+# --- fuzzing (bounded) -------------------------------------------------------------------------
+FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+step "fuzzing: nightly toolchain and cargo-fuzz"
+rustup toolchain install nightly --profile minimal
+command -v cargo-fuzz >/dev/null || cargo +nightly install cargo-fuzz --locked
+step "fuzzing obscura-core (each target ${FUZZ_SECONDS} s)"
+core/fuzz/run-bounded.sh "$FUZZ_SECONDS"
+step "fuzzing the obscura parsers (each target ${FUZZ_SECONDS} s)"
+host/fuzz/run-bounded.sh "$FUZZ_SECONDS"
 
 step "cargo doc (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
