@@ -102,3 +102,45 @@ fn homography_inverse_beyond_the_exponent_range() {
         Err(e) => assert_eq!(e, Error::Singular),
     }
 }
+
+/// `Plane3::through_points` of three exactly dependent points (r = p + q, every sum exact)
+/// whose entries span ≈ 1360 binades: lifting the inputs for the triple products rounded the
+/// entries of q and r pushed into the subnormal range independently, the rounded points were
+/// no longer dependent and the kernel returned a spurious plane (1.39e-124, −1.17e-26,
+/// −1.31e-25, −0) that does not contain p (found by `total_homog`, `f64_suite::plane3_joins_prop`,
+/// on a random seed). The exact wedge is zero, so the answer is `Degenerate`.
+#[test]
+fn plane_through_dependent_points_spanning_the_exponent_range() {
+    use obscura_core::{Error, Homog3, Plane3};
+    let p = [0.0, -7.796792223396669e-101, 2.535500049736705e-101, 0.0];
+    let q = [1.0, 1.4287342391028437e-101, 0.0, -f64::MAX];
+    let r: [f64; 4] = core::array::from_fn(|i| p[i] + q[i]);
+    // The sums are exact (checked against the differences), so r = p + q exactly.
+    for i in 0..4 {
+        assert_eq!(r[i] - q[i], p[i], "sum {i} not exact");
+        assert_eq!(r[i] - p[i], q[i], "sum {i} not exact");
+    }
+    let h = |v: [f64; 4]| Homog3::new(v[0], v[1], v[2], v[3]);
+    let (hp, hq, hr) = (h(p), h(q), h(r));
+    let res = Plane3::through_points(&hp, &hq, &hr);
+    let tol = 64.0 * f64::EPSILON;
+    match res {
+        Err(Error::Degenerate) => {}
+        Ok(pl) => assert!(
+            pl.contains(&hp, tol) && pl.contains(&hq, tol) && pl.contains(&hr, tol),
+            "plane {pl:?} not through its points"
+        ),
+        Err(e) => panic!("unexpected error {e:?}"),
+    }
+    assert_eq!(res, Err(Error::Degenerate));
+    assert_eq!(
+        Plane3::through_points_conditioned(&hp, &hq, &hr).map(|c| c.value),
+        res
+    );
+    // Dually, the planes with these coefficients meet in no single point.
+    let pl = |v: [f64; 4]| Plane3::new(v[0], v[1], v[2], v[3]);
+    assert_eq!(
+        Plane3::meet3(&pl(p), &pl(q), &pl(r)),
+        Err(Error::Degenerate)
+    );
+}

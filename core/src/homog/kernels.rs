@@ -482,16 +482,51 @@ pub(crate) fn triple_wedge<S: Real>(
         || products_may_underflow(&[&p, &q])
         || products_may_underflow(&[&p, &r])
         || products_may_underflow(&[&q, &r]);
-    let (p, q, r) = if risk {
-        (lift(p, 3), lift(q, 3), lift(r, 3))
-    } else {
-        (sp, sq, sr)
-    };
+    if !risk {
+        let (wedge, bound) = triple_wedge_of(sp, sq, sr);
+        if negligible(&wedge, &bound) {
+            return Err(Error::Degenerate);
+        }
+        return Ok((wedge, [sp, sq, sr]));
+    }
+    let (p, q, r) = (lift(p, 3), lift(q, 3), lift(r, 3));
     let (wedge, bound) = triple_wedge_of(p, q, r);
-    if negligible(&wedge, &bound) {
+    let noise = lift_rounding_noise_3(&p, &q, &r);
+    if negligible_with_noise(&wedge, &bound, noise) {
         return Err(Error::Degenerate);
     }
     Ok((wedge, [p, q, r]))
+}
+
+/// Bound on how much the components of the triple wedge of [`lift`]ed `p`, `q`, `r` can differ
+/// from those of the vectors before lifting, scaled alike: `η·(S_q S_r + S_p S_r + S_p S_q)`
+/// with `S_v = Σ|vᵢ|` and η = `MIN_POSITIVE·ε` (one ulp of the subnormal range).
+///
+/// Lifting is exact except for entries it moves into the subnormal range (vectors whose
+/// entries span more than the exponent range allows): each of those is rounded with an
+/// absolute error ≤ η/2. A triple product abc then changes by at most
+/// η/2·(|b||c| + |a||c| + |a||b|) to first order, and each wedge component sums six such
+/// products over distinct index pairs, which the products of the ℓ₁ norms bound (with the
+/// factor 2 of η covering the second-order terms). Independent rounding of the three vectors
+/// can turn exactly dependent points (r = p + q) into a tiny spurious plane; components within
+/// this bound are not determined by the inputs. No overflow: lifted entries are below
+/// 2^(E/3), so the sums of products stay far below `MAX`.
+#[inline]
+fn lift_rounding_noise_3<S: Real>(p: &[S; 4], q: &[S; 4], r: &[S; 4]) -> S {
+    let l1 = |v: &[S; 4]| v.iter().fold(S::ZERO, |s, &x| s + x.abs());
+    let (a, b, c) = (l1(p), l1(q), l1(r));
+    S::MIN_POSITIVE * S::EPSILON * (b * c + a * c + a * b)
+}
+
+/// [`negligible`] with an absolute allowance `noise` for the input rounding of [`lift`] (see
+/// [`lift_rounding_noise_3`]): every component within `DEGENERATE_FACTOR·ε·bₖ + MIN_POSITIVE
+/// + noise`.
+#[inline]
+fn negligible_with_noise<S: Real>(r: &[S], bound: &[S], noise: S) -> bool {
+    let k = S::from_f64(DEGENERATE_FACTOR) * S::EPSILON;
+    r.iter()
+        .zip(bound.iter())
+        .all(|(&x, &b)| x.abs() <= k * b + S::MIN_POSITIVE + noise)
 }
 
 /// The four triple products of [`triple_wedge`] and their componentwise bounds, for inputs
