@@ -56,6 +56,40 @@ fn incidence_tol<S: Real>() -> S {
     c::<S>(64.0) * S::EPSILON
 }
 
+/// The generalised sine ‖a ∧ b ∧ c‖ / (‖a‖‖b‖‖c‖) of three 4-vectors, evaluated in f64 on the
+/// unit-normalised inputs (accurate to ≈ 1e-15 absolute: an independent reference for the
+/// kernel's conditioning).
+fn sine3_f64<S: Real>(a: [S; 4], b: [S; 4], cc: [S; 4]) -> f64 {
+    let unit = |v: [S; 4]| {
+        let v = v.map(|x| x.to_f64());
+        let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let v = v.map(|x| x / m);
+        let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        v.map(|x| x / n)
+    };
+    let (a, b, cc) = (unit(a), unit(b), unit(cc));
+    let minor = |i: usize, j: usize, k: usize| {
+        a[i] * (b[j] * cc[k] - b[k] * cc[j]) - a[j] * (b[i] * cc[k] - b[k] * cc[i])
+            + a[k] * (b[i] * cc[j] - b[j] * cc[i])
+    };
+    let m = [
+        minor(1, 2, 3),
+        minor(0, 2, 3),
+        minor(0, 1, 3),
+        minor(0, 1, 2),
+    ];
+    m.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The incidence tolerance of a join or meet of three 4-vectors whose generalised sine is
+/// `sine`: the kernels are accurate to a few ε of the magnitudes of the triple products, so
+/// the relative incidence error grows as ε / sine (the problem's condition number). 64ε for
+/// well-separated inputs.
+fn incidence_tol_conditioned<S: Real>(sine: f64) -> S {
+    let floor = S::EPSILON.to_f64();
+    S::from_f64((incidence_tol::<S>().to_f64() / sine.max(floor)).min(1.0))
+}
+
 fn any_nonfinite<S: Real>(v: &[S]) -> bool {
     v.iter().any(|x| !x.is_finite())
 }
@@ -476,7 +510,7 @@ fn plane3_joins<S: Adv>(
     allowed("through_points", &res, &errs);
     if let Ok(pl) = res {
         finite_m("through_points", &pl.coords);
-        let t = incidence_tol();
+        let t = incidence_tol_conditioned::<S>(sine3_f64(h3_arr(&p), h3_arr(&q), h3_arr(&r)));
         assert!(
             pl.contains(&p, t) && pl.contains(&q, t) && pl.contains(&r, t),
             "plane not through its points"
@@ -493,7 +527,8 @@ fn plane3_joins<S: Adv>(
         let xa = h3_arr(&x);
         finite("meet3", xa);
         assert!(!all_zero(&xa));
-        let t = incidence_tol();
+        let planes = |p: &Plane3<S>| [p.coords.x, p.coords.y, p.coords.z, p.coords.w];
+        let t = incidence_tol_conditioned::<S>(sine3_f64(planes(&a), planes(&b), planes(&cc)));
         assert!(
             a.contains(&x, t) && b.contains(&x, t) && cc.contains(&x, t),
             "meet3 not on its planes"

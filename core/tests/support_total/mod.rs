@@ -45,9 +45,21 @@ pub fn cases() -> u32 {
 /// The proptest configuration of the suites: [`cases`] cases, no regression files written
 /// next to the sources (every failure found is turned into a named test in
 /// `total_regressions.rs` instead), shrinking bounded so that a failure is reported quickly.
+/// The default proptest seed of the totality suites (any fixed value; this one is the date the
+/// suites were made deterministic, 2026-12-13).
+pub const DEFAULT_SEED: u64 = 20_261_213;
+
 pub fn config() -> Config {
     Config {
         cases: cases(),
+        // A fixed seed by default, so a CI run is reproducible; OBSCURA_TOTAL_SEED=N explores
+        // another part of the input space (the fuzz targets explore at random).
+        rng_seed: proptest::test_runner::RngSeed::Fixed(
+            std::env::var("OBSCURA_TOTAL_SEED")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(DEFAULT_SEED),
+        ),
         failure_persistence: None,
         max_shrink_iters: std::env::var("OBSCURA_TOTAL_SHRINK")
             .ok()
