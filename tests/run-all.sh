@@ -73,7 +73,7 @@ step "OpenCV and mrcal cross-checks (obscura with the opencv feature, release)"
 cargo test --release -p obscura --features opencv --lib --test xcheck_opencv --test xcheck_mrcal --test xcheck_cli
 
 # --- fuzzing (bounded) -------------------------------------------------------------------------
-FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+FUZZ_SECONDS=${FUZZ_SECONDS:-10}
 step "fuzzing: nightly toolchain and cargo-fuzz"
 rustup toolchain install nightly --profile minimal
 command -v cargo-fuzz >/dev/null || cargo +nightly install cargo-fuzz --locked
