@@ -456,7 +456,7 @@ impl Real for FpuF32 {
         Self(sqrt_f32(self.0))
     }
     /// √(x² + y²) within [`FpuF32::HYPOT_MAX_ULP`] ulp, with the hardware square root and
-    /// fused multiply-add (see [`hypot_f32`]).
+    /// fused multiply-add (see `hypot_f32` in this module).
     #[inline]
     fn hypot(self, other: Self) -> Self {
         Self(hypot_f32(self.0, other.0))
