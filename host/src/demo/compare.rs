@@ -85,33 +85,40 @@ pub fn projection_difference(
     image_size: [usize; 2],
 ) -> ProjectionDifference {
     let [w, h] = image_size;
-    let (mut samples, mut skipped, mut sum2, mut max, mut worst) = (0, 0, 0.0, 0.0, [0.0; 2]);
     let coords = |n: usize| {
         let last = n.saturating_sub(1);
         (0..=last)
             .step_by(GRID_STEP_PX)
             .chain((!last.is_multiple_of(GRID_STEP_PX)).then_some(last))
     };
-    for y in coords(h) {
-        for x in coords(w) {
-            let u = Point2::new(x as f64, y as f64);
-            let moved = truth.ray(&u).ok().and_then(|r| {
-                recovered
-                    .project(&Point3::from(r))
-                    .ok()
-                    .map(|p| (p - u).norm())
-            });
-            match moved {
-                Some(d) if d.is_finite() => {
-                    samples += 1;
-                    sum2 += d * d;
-                    if d > max {
-                        max = d;
-                        worst = [u.x, u.y];
-                    }
+    let pixels = coords(h).flat_map(|y| coords(w).map(move |x| Point2::new(x as f64, y as f64)));
+    grid_difference(pixels, |u| {
+        let r = truth.ray(u).ok()?;
+        let p = recovered.project(&Point3::from(r)).ok()?;
+        Some((p - u).norm())
+    })
+}
+
+/// The statistics of `moved(u)` (a distance in px, `None` where there is no answer) over
+/// `pixels`: the one loop behind every "camera against camera over the image" comparison
+/// (this module's, and `xcheck`'s against OpenCV and mrcal). Non-finite distances count as
+/// skipped.
+pub fn grid_difference(
+    pixels: impl IntoIterator<Item = Point2<f64>>,
+    moved: impl Fn(&Point2<f64>) -> Option<f64>,
+) -> ProjectionDifference {
+    let (mut samples, mut skipped, mut sum2, mut max, mut worst) = (0, 0, 0.0, 0.0, [0.0; 2]);
+    for u in pixels {
+        match moved(&u) {
+            Some(d) if d.is_finite() => {
+                samples += 1;
+                sum2 += d * d;
+                if d > max {
+                    max = d;
+                    worst = [u.x, u.y];
                 }
-                _ => skipped += 1,
             }
+            _ => skipped += 1,
         }
     }
     ProjectionDifference {

@@ -9,6 +9,7 @@
 //! ‖u' − u‖ in pixels. Grid pixels the reference cannot unproject (no preimage inside its
 //! valid region, a fisheye ray at 90° or more) are counted, not compared.
 
+use crate::demo::compare::grid_difference;
 use obscura_core::Pinhole;
 use obscura_core::camera::distortion::{AnyDistortion, UndistortOptions};
 use obscura_core::linalg::Point2;
@@ -154,42 +155,28 @@ pub fn projection_difference(
     let (k_ref, d_ref) = core_camera(which, theirs)?;
     let [w, h] = ours.image_size.map(|v| v as f64);
     let options = UndistortOptions::default();
-    let (mut max, mut sum2, mut compared, mut skipped) = (0.0_f64, 0.0, 0usize, 0usize);
-    for i in 0..GRID_ROWS {
-        for j in 0..GRID_COLS {
-            let u = Point2::new(
+    let pixels = (0..GRID_ROWS).flat_map(|i| {
+        (0..GRID_COLS).map(move |j| {
+            Point2::new(
                 -0.5 + w * j as f64 / (GRID_COLS - 1) as f64,
                 -0.5 + h * i as f64 / (GRID_ROWS - 1) as f64,
-            );
-            let ray = k_ref
-                .normalized_from_pixel(&u)
-                .and_then(|xd| d_ref.undistort(&xd, &options));
-            let Ok(x) = ray else {
-                skipped += 1;
-                continue;
-            };
-            let back = d_ours
-                .distort(&x.point)
-                .and_then(|xd| k_ours.pixel_from_normalized(&xd));
-            let Ok(back) = back else {
-                skipped += 1;
-                continue;
-            };
-            let d = (back - u).norm();
-            max = max.max(d);
-            sum2 += d * d;
-            compared += 1;
-        }
-    }
+            )
+        })
+    });
+    let d = grid_difference(pixels, |u| {
+        let xd = k_ref.normalized_from_pixel(u).ok()?;
+        let x = d_ref.undistort(&xd, &options).ok()?;
+        let back = d_ours
+            .distort(&x.point)
+            .and_then(|xd| k_ours.pixel_from_normalized(&xd))
+            .ok()?;
+        Some((back - *u).norm())
+    });
     Ok(ProjectionDifference {
-        max_px: max,
-        rms_px: if compared > 0 {
-            (sum2 / compared as f64).sqrt()
-        } else {
-            f64::NAN
-        },
-        compared,
-        skipped,
+        max_px: d.max_px,
+        rms_px: d.rms_px,
+        compared: d.samples,
+        skipped: d.skipped,
     })
 }
 
