@@ -1,6 +1,7 @@
 //! Shared helpers of the detector tests.
 #![allow(dead_code, unreachable_pub)]
 
+pub mod datasets;
 pub mod synth;
 
 use std::path::PathBuf;
