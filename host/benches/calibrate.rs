@@ -22,7 +22,7 @@ use std::time::Instant;
 use obscura::calibrate::synthetic::{Scene, SceneOptions};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::corners_json::{CornersFile, ImageEntry, read_corners, to_json};
-use obscura::detect::{BoardCorners, Corner, RefineStatus};
+use obscura::detect::{BoardCorners, Corner, NotFound, RefineStatus};
 use obscura_core::camera::distortion::LensModel;
 
 /// The 10 ms target for 20 views.
@@ -74,10 +74,9 @@ fn corners_file(obs: &Observations) -> CornersFile {
             .map(|v| ImageEntry {
                 image: v.image.clone(),
                 image_size: Some(obs.image_size),
-                outcome: Ok(BoardCorners {
-                    board: obs.board,
-                    corners: v
-                        .corners
+                outcome: BoardCorners::full(
+                    obs.board,
+                    v.corners
                         .iter()
                         .map(|c| Corner {
                             position: c.pixel,
@@ -86,7 +85,8 @@ fn corners_file(obs: &Observations) -> CornersFile {
                             status: RefineStatus::Converged,
                         })
                         .collect(),
-                }),
+                )
+                .map_err(|e| NotFound::Unreadable(e.to_string())),
             })
             .collect(),
     }

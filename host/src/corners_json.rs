@@ -471,7 +471,8 @@ impl Reader<'_> {
             return Ok(ImageEntry {
                 image,
                 image_size,
-                outcome: Ok(BoardCorners { board, corners }),
+                outcome: BoardCorners::full(board, corners)
+                    .map_err(|e| NotFound::Unreadable(e.to_string())),
             });
         }
         for k in [

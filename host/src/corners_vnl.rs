@@ -28,9 +28,9 @@
 //! let corner = |x: f64, y: f64| Corner { position: [x, y], sigma: 0.01, residual: 0.0,
 //!                                        status: RefineStatus::Converged };
 //! let file = CornersFile { board, images: vec![
-//!     ImageEntry { image: "a.png".into(), image_size: Some([64, 48]), outcome: Ok(BoardCorners {
-//!         board, corners: vec![corner(10.0, 10.0), corner(20.0, 10.0),
-//!                              corner(10.0, 20.0), corner(20.5, 20.25)] }) },
+//!     ImageEntry { image: "a.png".into(), image_size: Some([64, 48]), outcome: Ok(BoardCorners::full(
+//!         board, vec![corner(10.0, 10.0), corner(20.0, 10.0),
+//!                     corner(10.0, 20.0), corner(20.5, 20.25)]).unwrap()) },
 //!     ImageEntry { image: "b.png".into(), image_size: Some([64, 48]),
 //!                  outcome: Err(NotFound::NoBoard) },
 //! ]};

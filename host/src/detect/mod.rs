@@ -39,6 +39,28 @@
 //!    is consistent across images as long as the board is not turned by more than ≈ 45° (or
 //!    90° for W ≠ H) between them; use a board with W + H odd when it matters.
 //!
+//! # Partial boards
+//! A board cut by the image border or partly occluded still yields every corner that is
+//! visible, as long as at least [`DetectorSettings::min_corners`] of them form one connected
+//! grid. Each corner carries a [`BoardIndex`] (row, column) inside the board, and the labelling
+//! follows the full board's rules as far as the visible part decides them:
+//! 1. **Rows.** If the visible grid is longer than H along one direction, that direction is a
+//!    row; otherwise both readings fit and the one whose rows run closer to the image's x axis
+//!    is taken.
+//! 2. **Not mirrored**, exactly as for a full board.
+//! 3. **Colour parity.** The visible grid is placed on the board at an offset that keeps every
+//!    index inside the board and makes the cell inside corner (0, 0) dark; of the offsets left,
+//!    the one that puts the grid's first visible corner nearest the board's corner 0.
+//!
+//! For the calibration of **one camera** every such labelling is valid: two labellings of the
+//! same visible grid differ by a rigid motion of the board plane (an integer shift, possibly a
+//! quarter or half turn), which the view's pose absorbs. The board indices of a partial view
+//! are therefore consistent *within the view* (neighbours are neighbours, distances are
+//! multiples of the square), not necessarily *across views*. A stereo or multi-camera
+//! calibration needs the same physical corner to carry the same index in every camera, which a
+//! partial plain checkerboard cannot guarantee: use full boards for it, or a board with coded
+//! markers (ChArUco, AprilGrid).
+//!
 //! # Pipeline
 //! One job per module:
 //! * `smooth` — Gaussian smoothing (σ = [`DetectorSettings::detect_sigma`]) and, for
@@ -89,16 +111,158 @@ pub struct Corner {
     pub status: RefineStatus,
 }
 
-/// A board found in an image.
+/// Where a corner sits on the board: row `i` in `0..H`, column `j` in `0..W` — the board point
+/// `(j·s, i·s, 0)`, row-major index `i·W + j`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct BoardIndex {
+    /// Row `i` (`0..H`).
+    pub row: usize,
+    /// Column `j` (`0..W`).
+    pub col: usize,
+}
+
+impl BoardIndex {
+    /// The row-major index `i·W + j` on `board`.
+    #[must_use]
+    pub fn linear(self, board: BoardSize) -> usize {
+        self.row * board.cols() + self.col
+    }
+}
+
+/// A board found in an image: all of its W·H corners, or the part of it that is visible
+/// (see [partial boards](self#partial-boards)).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoardCorners {
     /// The board that was searched for.
     pub board: BoardSize,
-    /// W·H corners in board order (row-major, W per row; see the ordering rules).
+    /// The corners found, in board order (row-major by their [`indices`](Self::indices)).
     pub corners: Vec<Corner>,
+    /// The board index of each corner (same length as `corners`, strictly increasing in
+    /// row-major order, each inside the board). For a full board, every index in order.
+    pub indices: Vec<BoardIndex>,
+}
+
+/// Why a [`BoardCorners`] cannot be assembled from labelled corners.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LabelError {
+    /// `corners` and `indices` differ in length.
+    #[error("{corners} corners but {indices} board indices")]
+    LengthMismatch {
+        /// Corners given.
+        corners: usize,
+        /// Indices given.
+        indices: usize,
+    },
+    /// An index lies outside the board.
+    #[error("board index (row {row}, col {col}) is outside the {board} board")]
+    OutsideBoard {
+        /// Row given.
+        row: usize,
+        /// Column given.
+        col: usize,
+        /// The board.
+        board: BoardSize,
+    },
+    /// The same index appears twice.
+    #[error("board index (row {row}, col {col}) appears twice")]
+    Duplicate {
+        /// Row given.
+        row: usize,
+        /// Column given.
+        col: usize,
+    },
+    /// No corner at all.
+    #[error("no corners")]
+    Empty,
 }
 
 impl BoardCorners {
+    /// A full board: W·H corners in board order.
+    ///
+    /// # Errors
+    /// [`LabelError::LengthMismatch`] when `corners.len() != W·H`.
+    pub fn full(board: BoardSize, corners: Vec<Corner>) -> Result<Self, LabelError> {
+        let n = board.corner_count();
+        if corners.len() != n {
+            return Err(LabelError::LengthMismatch {
+                corners: corners.len(),
+                indices: n,
+            });
+        }
+        let indices = (0..board.rows())
+            .flat_map(|row| (0..board.cols()).map(move |col| BoardIndex { row, col }))
+            .collect();
+        Ok(Self {
+            board,
+            corners,
+            indices,
+        })
+    }
+
+    /// Labelled corners in any order: sorted into board order and checked (inside the board,
+    /// no index twice, at least one corner).
+    ///
+    /// # Errors
+    /// [`LabelError`] naming the problem.
+    ///
+    /// ```
+    /// use obscura::detect::{BoardCorners, BoardIndex, BoardSize, Corner, RefineStatus};
+    /// let c = |x: f64| Corner { position: [x, 1.0], sigma: 0.01, residual: 0.0, status: RefineStatus::Converged };
+    /// let b = BoardSize::new(4, 3).unwrap();
+    /// let part = BoardCorners::labelled(b, vec![
+    ///     (BoardIndex { row: 1, col: 2 }, c(2.0)), (BoardIndex { row: 0, col: 3 }, c(3.0))]).unwrap();
+    /// assert_eq!(part.indices[0], BoardIndex { row: 0, col: 3 });
+    /// assert!(!part.is_full());
+    /// assert!(BoardCorners::labelled(b, vec![(BoardIndex { row: 3, col: 0 }, c(0.0))]).is_err());
+    /// ```
+    pub fn labelled(
+        board: BoardSize,
+        mut labelled: Vec<(BoardIndex, Corner)>,
+    ) -> Result<Self, LabelError> {
+        if labelled.is_empty() {
+            return Err(LabelError::Empty);
+        }
+        labelled.sort_by_key(|(k, _)| *k);
+        for w in labelled.windows(2) {
+            if let [(a, _), (b, _)] = w
+                && a == b
+            {
+                return Err(LabelError::Duplicate {
+                    row: a.row,
+                    col: a.col,
+                });
+            }
+        }
+        if let Some((k, _)) = labelled
+            .iter()
+            .find(|(k, _)| k.row >= board.rows() || k.col >= board.cols())
+        {
+            return Err(LabelError::OutsideBoard {
+                row: k.row,
+                col: k.col,
+                board,
+            });
+        }
+        let (indices, corners) = labelled.into_iter().unzip();
+        Ok(Self {
+            board,
+            corners,
+            indices,
+        })
+    }
+
+    /// `true` when every corner of the board is present.
+    #[must_use]
+    pub fn is_full(&self) -> bool {
+        self.corners.len() == self.board.corner_count()
+    }
+
+    /// The corners with their board indices, in board order.
+    pub fn iter(&self) -> impl Iterator<Item = (BoardIndex, &Corner)> {
+        self.indices.iter().copied().zip(&self.corners)
+    }
+
     /// The largest normalised residual over the corners.
     #[must_use]
     pub fn max_residual(&self) -> f64 {
@@ -180,7 +344,15 @@ pub struct DetectorSettings {
     pub coarse_search_side: usize,
     /// The sub-pixel fit.
     pub refine: RefineSettings,
+    /// Fewest visible corners for a [partial board](self#partial-boards) to be reported as
+    /// found (a full board is always reported). Default [`DEFAULT_MIN_CORNERS`].
+    pub min_corners: usize,
 }
+
+/// Default of [`DetectorSettings::min_corners`]: 12 corners (a 3×4 grid) determine the view's
+/// pose (6 unknowns) with 18 equations to spare, and make an accidental grid of texture
+/// saddles with alternating polarity implausible.
+pub const DEFAULT_MIN_CORNERS: usize = 12;
 
 impl Default for DetectorSettings {
     fn default() -> Self {
@@ -189,6 +361,7 @@ impl Default for DetectorSettings {
             max_detect_side: 2048,
             coarse_search_side: 1024,
             refine: RefineSettings::default(),
+            min_corners: DEFAULT_MIN_CORNERS,
         }
     }
 }
@@ -456,7 +629,10 @@ impl Detector {
                 expected: board.corner_count(),
             });
         }
-        Ok(BoardCorners { board, corners })
+        BoardCorners::full(board, corners).map_err(|_| NotFound::PartialBoard {
+            found: grid.count,
+            expected: board.corner_count(),
+        })
     }
 }
 
