@@ -72,11 +72,86 @@ fn non_finite_samples_give_finite_output() {
     );
 }
 
-/// A photo cut so that only part of the board is visible.
+/// A photo cut by the image border: the visible part of the board is found, every corner of
+/// the full detection left of the cut is recalled at the same position, and the labels are one
+/// rigid motion of the board grid (a quarter turn k and a shift) away from the full board's.
 #[test]
-fn partial_board_is_reported_with_the_count() {
+fn partial_board_cut_by_the_border_is_found_with_consistent_indices() {
     let img = photo(0); // right01: board spans x ≈ 75–450
-    let crop = ImageF32::from_fn(260, 480, |x, y| img.get(x, y).unwrap());
+    let full = Detector::default().detect(&img, b96()).unwrap();
+    let cut = 260usize;
+    let crop = ImageF32::from_fn(cut, 480, |x, y| img.get(x, y).unwrap());
+    let part = Detector::default().detect(&crop, b96()).unwrap();
+    assert!(!part.is_full());
+    // Corners of the full board well inside the crop (a refinement window from the cut).
+    let visible: Vec<_> = full
+        .iter()
+        .filter(|(_, c)| c.position[0] < cut as f64 - 12.0)
+        .collect();
+    assert!(
+        visible.len() >= 12 && visible.len() < 54,
+        "{}",
+        visible.len()
+    );
+    // Each partial corner is a full-board corner; collect the index pairs.
+    let mut pairs = Vec::new();
+    for (k, c) in part.iter() {
+        let (fk, fc) = full
+            .iter()
+            .min_by(|a, b| {
+                let d = |q: &obscura::detect::Corner| {
+                    (q.position[0] - c.position[0]).hypot(q.position[1] - c.position[1])
+                };
+                d(a.1).total_cmp(&d(b.1))
+            })
+            .unwrap();
+        let d = (fc.position[0] - c.position[0]).hypot(fc.position[1] - c.position[1]);
+        assert!(
+            d < 0.05,
+            "partial corner {k:?} is {d:.3} px from the full board's {fk:?}"
+        );
+        pairs.push((k, fk));
+    }
+    for (fk, _) in &visible {
+        assert!(
+            pairs.iter().any(|(_, f)| f == fk),
+            "visible corner {fk:?} not recalled"
+        );
+    }
+    // One rigid grid motion: f = R_k · p + t for every pair.
+    let rigid = (0..4).any(|q| {
+        let rot = |r: i64, c: i64| match q {
+            0 => (r, c),
+            1 => (c, -r),
+            2 => (-r, -c),
+            _ => (-c, r),
+        };
+        let (p0, f0) = pairs[0];
+        let r0 = rot(p0.row as i64, p0.col as i64);
+        let t = (f0.row as i64 - r0.0, f0.col as i64 - r0.1);
+        pairs.iter().all(|(p, f)| {
+            let r = rot(p.row as i64, p.col as i64);
+            (r.0 + t.0, r.1 + t.1) == (f.row as i64, f.col as i64)
+        })
+    });
+    assert!(
+        rigid,
+        "labels are not a rigid motion of the full board's: {pairs:?}"
+    );
+}
+
+/// A board cut inside the image (its right half painted grey) is not explained by the image
+/// border: it is a smaller board or an occluded one, and is reported as partial, not found.
+#[test]
+fn partial_board_not_at_the_border_is_reported_with_the_count() {
+    let img = photo(0);
+    let crop = ImageF32::from_fn(
+        640,
+        480,
+        |x, y| {
+            if x < 260 { img.get(x, y).unwrap() } else { 0.5 }
+        },
+    );
     match Detector::default().detect(&crop, b96()) {
         Err(NotFound::PartialBoard { found, expected }) => {
             assert_eq!(expected, 54);

@@ -264,7 +264,10 @@ fn too_few_usable_images_exit_5_saying_how_many_are_needed_and_found() {
 }
 
 /// The detector does not report a board of another size as the board asked for, at any image
-/// size (it once did above 1024 px, where it searches a reduced image).
+/// size (it once did above 1024 px, where it searches a reduced image). A smaller board whose
+/// outer squares are cut by the image border may be reported as a *partial* view of the
+/// larger one (the border hides whether it continues; its labelling is a valid one, see
+/// `obscura::detect`'s partial boards), never as a full board.
 #[test]
 fn a_board_of_the_wrong_size_is_not_found_at_any_resolution() {
     let nine_by_six = BoardSize::new(9, 6).unwrap();
@@ -278,7 +281,7 @@ fn a_board_of_the_wrong_size_is_not_found_at_any_resolution() {
                     Err(NotFound::WrongBoardSize { .. }
                         | NotFound::PartialBoard { .. }
                         | NotFound::NoBoard)
-                ),
+                ) || matches!(&got, Ok(b) if !b.is_full()),
                 "{w}x{h}, {cols}x{rows} board searched as 9x6: {:?}",
                 got.map(|b| b.corners.len())
             );

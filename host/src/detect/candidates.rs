@@ -245,7 +245,7 @@ impl Buckets {
 const RING_SAMPLES: usize = 24;
 /// Ring radius as a fraction of the local corner spacing: inside the four squares around the
 /// corner, clear of the blur at the centre.
-const RING_FRACTION: f32 = 0.3;
+pub(crate) const RING_FRACTION: f32 = 0.3;
 /// Smallest ring radius (px at detection scale).
 const RING_MIN_RADIUS: f32 = 2.0;
 /// Largest mean |S(θ) − S(θ + π)| on the ring, relative to its range, for an X-junction. An

@@ -247,12 +247,25 @@ impl Grid {
                 spacing = spacing.min(norm(sub(a, c))).min(norm(sub(b, c)));
             }
         }
+        let local = self.local_homography_prediction(i, j);
         if n > 0.0 {
             out.push(([acc[0] / n, acc[1] / n], spacing));
+            // Under steep perspective the spacing changes from one cell to the next and the
+            // parallelogram misses; the local homography follows it.
+            out.extend(local.map(|p| (p, spacing)));
             return;
         }
         if !linear {
             return;
+        }
+        if let Some(p) = local {
+            let s = [(0, 1), (0, -1), (1, 0), (-1, 0)]
+                .into_iter()
+                .filter_map(|(di, dj)| self.pos(i + di, j + dj).map(|q| norm(sub(q, p))))
+                .reduce(f32::min);
+            if let Some(s) = s {
+                out.push((p, s));
+            }
         }
         for (di, dj) in [(0, 1), (0, -1), (1, 0), (-1, 0)] {
             let (Some(n1), Some(n2)) = (self.pos(i - di, j - dj), self.pos(i - 2 * di, j - 2 * dj))
@@ -261,17 +274,102 @@ impl Grid {
             };
             let d = sub(n1, n2);
             let s = norm(d);
-            out.push((add(n1, d), s));
             if let Some(n3) = self.pos(i - 3 * di, j - 3 * dj) {
-                // Quadratic: 3 n1 − 3 n2 + n3, for rows that curve or shrink.
+                // Quadratic: 3 n1 − 3 n2 + n3, for rows that curve or shrink under perspective
+                // and lens curvature. Where three cells exist it is the only prediction: the
+                // linear one errs by the second difference (≈ 0.2 spacing on a foreshortened
+                // row), enough to pick up a stray saddle beyond the board's edge.
                 let q = [
                     3.0 * n1[0] - 3.0 * n2[0] + n3[0],
                     3.0 * n1[1] - 3.0 * n2[1] + n3[1],
                 ];
                 out.push((q, s));
+            } else {
+                out.push((add(n1, d), s));
             }
         }
     }
+}
+
+impl Grid {
+    /// The image of cell (i, j) under the homography fitted to the filled cells within
+    /// [`LOCAL_RADIUS`] cells of it (grid (row, col) → image): exact for a pinhole view of a
+    /// flat board, and within a fraction of a pixel under lens curvature over a few cells.
+    /// `None` with fewer than [`LOCAL_MIN_CELLS`] cells, cells on fewer than two rows or
+    /// columns, or an ill-conditioned fit.
+    fn local_homography_prediction(&self, i: i32, j: i32) -> Option<[f32; 2]> {
+        let mut pts: [([f64; 2], [f64; 2]); LOCAL_MAX_CELLS] =
+            [([0.0; 2], [0.0; 2]); LOCAL_MAX_CELLS];
+        let mut n = 0usize;
+        let (mut rows, mut cols) = (0u32, 0u32);
+        for di in -LOCAL_RADIUS..=LOCAL_RADIUS {
+            for dj in -LOCAL_RADIUS..=LOCAL_RADIUS {
+                let Some(p) = self.pos(i + di, j + dj) else {
+                    continue;
+                };
+                if let Some(slot) = pts.get_mut(n) {
+                    *slot = (
+                        [f64::from(dj), f64::from(di)],
+                        [f64::from(p[0]), f64::from(p[1])],
+                    );
+                    n += 1;
+                    rows |= 1 << (di + LOCAL_RADIUS);
+                    cols |= 1 << (dj + LOCAL_RADIUS);
+                }
+            }
+        }
+        if n < LOCAL_MIN_CELLS || rows.count_ones() < 2 || cols.count_ones() < 2 {
+            return None;
+        }
+        let pts = pts.get(..n)?;
+        homography_at_origin(pts).map(|q| [q[0] as f32, q[1] as f32])
+    }
+}
+
+/// Cells within this many rows and columns take part in the local homography prediction.
+const LOCAL_RADIUS: i32 = 2;
+/// At most (2·LOCAL_RADIUS + 1)² cells.
+const LOCAL_MAX_CELLS: usize = 25;
+/// Fewest cells for a local homography: 8 unknowns from 2 equations each, with one cell to
+/// spare so that a single mislocated corner shows as a poor fit rather than an exact one.
+const LOCAL_MIN_CELLS: usize = 5;
+
+/// The image of the grid origin under the homography `H` fitted to `pairs` of (grid offset
+/// `(u, v)`, image point `(x, y)`): `x ≃ H (u, v, 1)ᵀ` with `h₃₃ = 1` (the origin maps to a
+/// finite point: it is the cell predicted). Image points are centred and scaled to unit RMS
+/// first (Hartley's normalisation); the 8×8 normal equations are solved by Cholesky. Returns
+/// `H`'s translation column undone by the normalisation, or `None` if the fit is singular.
+fn homography_at_origin(pairs: &[([f64; 2], [f64; 2])]) -> Option<[f64; 2]> {
+    let n = pairs.len() as f64;
+    let (mx, my) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (_, x)| (a + x[0], b + x[1]));
+    let (mx, my) = (mx / n, my / n);
+    let rms = (pairs
+        .iter()
+        .map(|(_, x)| (x[0] - mx).powi(2) + (x[1] - my).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    if !(rms > 0.0 && rms.is_finite()) {
+        return None;
+    }
+    let s = 1.0 / rms;
+    // Unknowns h = (h11 h12 h13 h21 h22 h23 h31 h32); rows
+    //   [u v 1 0 0 0 −ux −vx] h = x,   [0 0 0 u v 1 −uy −vy] h = y.
+    let mut ata = nalgebra::SMatrix::<f64, 8, 8>::zeros();
+    let mut atb = nalgebra::SVector::<f64, 8>::zeros();
+    for &(g, x) in pairs {
+        let (u, v) = (g[0], g[1]);
+        let (x, y) = ((x[0] - mx) * s, (x[1] - my) * s);
+        let r1 = nalgebra::SVector::<f64, 8>::from([u, v, 1.0, 0.0, 0.0, 0.0, -u * x, -v * x]);
+        let r2 = nalgebra::SVector::<f64, 8>::from([0.0, 0.0, 0.0, u, v, 1.0, -u * y, -v * y]);
+        ata += r1 * r1.transpose() + r2 * r2.transpose();
+        atb += r1 * x + r2 * y;
+    }
+    let h = ata.cholesky()?.solve(&atb);
+    let (x, y) = (h[2] / s + mx, h[5] / s + my);
+    (x.is_finite() && y.is_finite()).then_some([x, y])
 }
 
 /// How the search ended.
@@ -279,9 +377,10 @@ impl Grid {
 pub(crate) enum GridOutcome {
     /// A full grid of the board's size.
     Complete(Grid),
-    /// The largest grid found, its extent, and whether it exceeds the board in every
-    /// orientation.
+    /// The largest grid found (a partial board when it fits inside the board), its extent,
+    /// and whether it exceeds the board in every orientation.
     Incomplete {
+        grid: Option<Grid>,
         count: usize,
         rows: usize,
         cols: usize,
@@ -329,6 +428,7 @@ impl Assembler {
         self.taken.resize(cands.len(), false);
         let cap = board.cols().max(board.rows()) + 1;
         let mut best = GridOutcome::Incomplete {
+            grid: None,
             count: 0,
             rows: 0,
             cols: 0,
@@ -388,6 +488,7 @@ impl Assembler {
             if self.grid.count > best_count {
                 best_count = self.grid.count;
                 best = GridOutcome::Incomplete {
+                    grid: Some(self.grid.clone()),
                     count: self.grid.count,
                     rows,
                     cols,

@@ -375,6 +375,15 @@ fn candidate_cap(board: BoardSize) -> usize {
 const MIN_IMAGE_SIDE: usize = 8;
 /// Probe acceptance: largest move from the prediction, as a fraction of the spacing.
 const PROBE_MOVE_FRACTION: f64 = 0.35;
+/// A partial grid is cut by the border when the next corner beyond an outer line would lie
+/// within this fraction of the square (the step between the last two corners) of the image
+/// border, or outside it: a quarter square, above the ≈ 0.1–0.2 square error of the linear
+/// extrapolation, and below the distance at which the probe still finds corners.
+const CUT_MARGIN_FRACTION: f32 = 0.25;
+/// Probe start: the strongest saddle response within this fraction of the spacing of the
+/// prediction is the second starting point of a probe (the grid's match radius, so that the
+/// start cannot be the neighbouring corner).
+const PROBE_PEAK_FRACTION: f32 = 0.3;
 /// Probe acceptance: largest normalised symmetry residual (half the flagging threshold: a
 /// probed corner has no candidate to vouch for it).
 const PROBE_MAX_RESIDUAL: f64 = 0.5 * MAX_RESIDUAL;
@@ -455,11 +464,23 @@ impl Detector {
         } else {
             finest
         };
-        let mut result = Err(NotFound::NoBoard);
+        let mut result: Result<BoardCorners, NotFound> = Err(NotFound::NoBoard);
         for levels in (finest..=coarse).rev() {
-            result = self.detect_at(image, board, levels);
-            // A grid whose corners cannot be refined will not refine better from a finer search.
-            if matches!(result, Ok(_) | Err(NotFound::LowQuality { .. })) {
+            let here = self.detect_at(image, board, levels);
+            // A grid whose corners cannot be refined will not refine better from a finer
+            // search; a partial board may be completed by one.
+            let done = matches!(&here, Ok(b) if b.is_full())
+                || matches!(here, Err(NotFound::LowQuality { .. }));
+            let better = match (&here, &result) {
+                (Ok(a), Ok(b)) => a.corners.len() > b.corners.len(),
+                (Ok(_), Err(_)) => true,
+                (Err(_), Ok(_)) => false,
+                (Err(_), Err(_)) => true,
+            };
+            if better {
+                result = here;
+            }
+            if done {
                 break;
             }
         }
@@ -558,20 +579,32 @@ impl Detector {
         } else {
             Source::Raw(image)
         };
+        let response_map = &self.response;
         let mut probe = |p: [f32; 2], spacing: f32, want: f32, (ej, ei): ([f32; 2], [f32; 2])| {
             let spacing_full = f64::from(spacing) * sc;
             let half = half_window(spacing_full, &rs);
-            let out = refiner.refine_capped(
-                source,
-                to_full(p),
-                half,
-                PROBE_MOVE_FRACTION * spacing_full,
-                rs.sigma,
-                rs.max_iterations,
-            );
-            if out.status != RefineStatus::Converged || out.residual > PROBE_MAX_RESIDUAL {
-                return None;
-            }
+            let max_move = PROBE_MOVE_FRACTION * spacing_full;
+            // Start at the prediction and, where the fit does not converge from there (its
+            // basin is a few px under strong curvature or blur), at the strongest saddle
+            // response near it.
+            let peak = response_peak(response_map, w, h, p, PROBE_PEAK_FRACTION * spacing);
+            let starts = [Some(to_full(p)), peak.map(to_full)];
+            let out = starts.into_iter().flatten().find_map(|start| {
+                let out = refiner.refine_capped(
+                    source,
+                    start,
+                    half,
+                    max_move,
+                    rs.sigma,
+                    rs.max_iterations,
+                );
+                let pred = to_full(p);
+                let moved = (out.pos[0] - pred[0]).hypot(out.pos[1] - pred[1]);
+                (out.status == RefineStatus::Converged
+                    && out.residual <= PROBE_MAX_RESIDUAL
+                    && moved <= max_move)
+                    .then_some(out)
+            })?;
             let q = to_det(out.pos);
             let (xi, yi) = (q[0].round(), q[1].round());
             if !(xi >= 1.0 && yi >= 1.0 && xi < (w - 1) as f32 && yi < (h - 1) as f32) {
@@ -585,7 +618,7 @@ impl Detector {
             };
             (c.strength > PROBE_MIN_RELATIVE_RESPONSE * typical
                 && c.mixed(ej, ei) * want > 0.0
-                && candidates::ring_is_x_junction(&sample, q, spacing))
+                && candidates::ring_is_x_junction(&sample, q, ring_spacing(q, spacing, w, h)))
             .then_some(q)
         };
         let outcome =
@@ -594,99 +627,168 @@ impl Detector {
         let grid = match outcome {
             GridOutcome::Complete(g) => g,
             GridOutcome::Incomplete {
+                grid,
                 count,
                 rows,
                 cols,
                 too_large,
             } => {
-                return Err(if too_large {
-                    NotFound::WrongBoardSize {
-                        cols: cols.max(rows),
-                        rows: cols.min(rows),
-                    }
-                } else if count >= 4 {
-                    NotFound::PartialBoard {
-                        found: count,
-                        expected: board.corner_count(),
-                    }
-                } else {
-                    NotFound::NoBoard
+                let partial = grid.filter(|g| {
+                    !too_large
+                        && g.count >= self.settings.min_corners
+                        && cut_by_border(g, board, w, h)
                 });
+                match partial {
+                    Some(g) => g,
+                    None => {
+                        return Err(if too_large {
+                            NotFound::WrongBoardSize {
+                                cols: cols.max(rows),
+                                rows: cols.min(rows),
+                            }
+                        } else if count >= 4 {
+                            NotFound::PartialBoard {
+                                found: count,
+                                expected: board.corner_count(),
+                            }
+                        } else {
+                            NotFound::NoBoard
+                        });
+                    }
+                }
             }
         };
-        let Some(ordered) = order::board_order(&grid, board, &sample) else {
+        let Some(labelled) = order::label(&grid, board, &sample) else {
             return Err(NotFound::PartialBoard {
                 found: grid.count,
                 expected: board.corner_count(),
             });
         };
-        let full: Vec<[f64; 2]> = ordered.iter().map(|&p| to_full(p)).collect();
-        let corners = refine_all(refiner, source, board, &full, &rs);
-        let failed = corners.iter().filter(|c| !c.status.is_refined()).count();
-        if failed > 0 {
+        let full: Vec<(BoardIndex, [f64; 2])> =
+            labelled.iter().map(|&(k, p)| (k, to_full(p))).collect();
+        let refined = refine_all(refiner, source, board, &full, &rs);
+        let failed = refined
+            .iter()
+            .filter(|(_, c)| !c.status.is_refined())
+            .count();
+        let kept: Vec<(BoardIndex, Corner)> = refined
+            .into_iter()
+            .filter(|(_, c)| c.status.is_refined())
+            .collect();
+        if kept.len() < board.corner_count() && kept.len() < self.settings.min_corners.max(4) {
             return Err(NotFound::LowQuality {
                 failed,
                 expected: board.corner_count(),
             });
         }
-        BoardCorners::full(board, corners).map_err(|_| NotFound::PartialBoard {
+        BoardCorners::labelled(board, kept).map_err(|_| NotFound::PartialBoard {
             found: grid.count,
             expected: board.corner_count(),
         })
     }
 }
 
-/// Refines every corner with a window from its nearest grid neighbour (of 8).
+/// Whether the image border explains what a partial grid lacks. A line of corners beyond an
+/// outer line of the grid is *cut* when the next corner, extrapolated linearly from the last
+/// two, lies within [`CUT_MARGIN_FRACTION`] of a square of the image border or outside it
+/// (there it cannot be found: its squares are not in view; corners farther inside are probed
+/// down to a few px from the border). The grid is explained when, in some orientation that
+/// fits inside the board, every direction in which lines are missing (rows, columns) has a
+/// cut side. Otherwise the grid is a smaller board, or one occluded inside the image, and is
+/// not reported as found (see [partial boards](self#partial-boards)).
+fn cut_by_border(grid: &grid::Grid, board: BoardSize, w: usize, h: usize) -> bool {
+    let inside = |p: [f32; 2], margin: f32| {
+        p[0] >= margin
+            && p[1] >= margin
+            && p[0] <= (w as f32 - 1.0) - margin
+            && p[1] <= (h as f32 - 1.0) - margin
+    };
+    // Is the side beyond outer row (`row`) or column (`!row`) `k`, stepping by `d`, cut?
+    let side_cut = |row: bool, k: i32, d: i32| {
+        let (lo, hi) = if row {
+            (grid.jmin, grid.jmax)
+        } else {
+            (grid.imin, grid.imax)
+        };
+        (lo..=hi).any(|m| {
+            let (a, b) = if row {
+                ((k, m), (k - d, m))
+            } else {
+                ((m, k), (m, k - d))
+            };
+            let (Some(p), Some(q)) = (grid.pos(a.0, a.1), grid.pos(b.0, b.1)) else {
+                return false;
+            };
+            let step = [p[0] - q[0], p[1] - q[1]];
+            let next = [p[0] + step[0], p[1] + step[1]];
+            !inside(next, CUT_MARGIN_FRACTION * step[0].hypot(step[1]))
+        })
+    };
+    let rows_cut = side_cut(true, grid.imin, -1) || side_cut(true, grid.imax, 1);
+    let cols_cut = side_cut(false, grid.jmin, -1) || side_cut(false, grid.jmax, 1);
+    let (gr, gc) = grid.dims();
+    [(board.rows(), board.cols()), (board.cols(), board.rows())]
+        .into_iter()
+        .any(|(br, bc)| gr <= br && gc <= bc && (gr == br || rows_cut) && (gc == bc || cols_cut))
+}
+
+/// Refines every labelled corner with a window from its nearest grid neighbour (of 8).
 fn refine_all(
     refiner: &mut Refiner,
     source: Source<'_>,
     board: BoardSize,
-    pts: &[[f64; 2]],
+    pts: &[(BoardIndex, [f64; 2])],
     rs: &RefineSettings,
-) -> Vec<Corner> {
+) -> Vec<(BoardIndex, Corner)> {
     let (w, h) = (board.cols(), board.rows());
+    let mut dense: Vec<Option<[f64; 2]>> = vec![None; w * h];
+    for &(k, p) in pts {
+        if let Some(slot) = dense.get_mut(k.linear(board)) {
+            *slot = Some(p);
+        }
+    }
     let mut out = Vec::with_capacity(pts.len());
-    for r in 0..h {
-        for c in 0..w {
-            let k = r * w + c;
-            let Some(&p) = pts.get(k) else { continue };
-            // Nearest of the 8 grid neighbours: on a sheared or strongly foreshortened
-            // board a diagonal neighbour can be nearer than the row/column ones.
-            let mut spacing = f64::INFINITY;
-            for (dr, dc) in [
-                (-1i64, -1i64),
-                (-1, 0),
-                (-1, 1),
-                (0, -1),
-                (0, 1),
-                (1, -1),
-                (1, 0),
-                (1, 1),
-            ] {
-                let (rr, cc) = (r as i64 + dr, c as i64 + dc);
-                if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
-                    continue;
-                }
-                if let Some(q) = pts.get(rr as usize * w + cc as usize) {
-                    spacing = spacing.min((q[0] - p[0]).hypot(q[1] - p[1]));
-                }
+    for &(k, p) in pts {
+        let (r, c) = (k.row, k.col);
+        // Nearest of the 8 grid neighbours: on a sheared or strongly foreshortened
+        // board a diagonal neighbour can be nearer than the row/column ones.
+        let mut spacing = f64::INFINITY;
+        for (dr, dc) in [
+            (-1i64, -1i64),
+            (-1, 0),
+            (-1, 1),
+            (0, -1),
+            (0, 1),
+            (1, -1),
+            (1, 0),
+            (1, 1),
+        ] {
+            let (rr, cc) = (r as i64 + dr, c as i64 + dc);
+            if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
+                continue;
             }
-            let half = half_window(spacing, rs);
-            let res = refiner.refine_capped(
-                source,
-                p,
-                half,
-                rs.max_move_fraction.min(0.5) * spacing,
-                rs.sigma,
-                rs.max_iterations,
-            );
-            out.push(Corner {
+            if let Some(Some(q)) = dense.get(rr as usize * w + cc as usize) {
+                spacing = spacing.min((q[0] - p[0]).hypot(q[1] - p[1]));
+            }
+        }
+        let half = half_window(spacing, rs);
+        let res = refiner.refine_capped(
+            source,
+            p,
+            half,
+            rs.max_move_fraction.min(0.5) * spacing,
+            rs.sigma,
+            rs.max_iterations,
+        );
+        out.push((
+            k,
+            Corner {
                 position: res.pos,
                 sigma: res.sigma,
                 residual: res.residual,
                 status: res.status,
-            });
-        }
+            },
+        ));
     }
     out
 }
@@ -742,6 +844,48 @@ fn half_window(spacing: f64, rs: &RefineSettings) -> usize {
     } else {
         MIN_HALF_WINDOW
     }
+}
+
+/// The spacing to give the ring test at `q` (detection px) so that its ring, of radius
+/// `RING_FRACTION · spacing`, stays one pixel inside the `w × h` image: a probed corner
+/// near the border is judged on the part of its squares that is in view.
+fn ring_spacing(q: [f32; 2], spacing: f32, w: usize, h: usize) -> f32 {
+    let room = q[0]
+        .min(q[1])
+        .min(w as f32 - 1.0 - q[0])
+        .min(h as f32 - 1.0 - q[1])
+        - 1.0;
+    if room.is_finite() && room > 0.0 {
+        spacing.min(room / candidates::RING_FRACTION)
+    } else {
+        spacing
+    }
+}
+
+/// The pixel of largest positive saddle response within `radius` (px, detection scale) of
+/// `p` in the `w × h` response map, if any.
+fn response_peak(resp: &[f32], w: usize, h: usize, p: [f32; 2], radius: f32) -> Option<[f32; 2]> {
+    if !(p[0].is_finite() && p[1].is_finite() && radius.is_finite() && radius > 0.0) {
+        return None;
+    }
+    let r2 = radius * radius;
+    let clamp = |v: f32, n: usize| v.clamp(0.0, n.saturating_sub(1) as f32) as usize;
+    let (x0, x1) = (clamp(p[0] - radius, w), clamp(p[0] + radius, w));
+    let (y0, y1) = (clamp(p[1] - radius, h), clamp(p[1] + radius, h));
+    let mut best: Option<([f32; 2], f32)> = None;
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let (dx, dy) = (x as f32 - p[0], y as f32 - p[1]);
+            if dx * dx + dy * dy > r2 {
+                continue;
+            }
+            let v = resp.get(y * w + x).copied().unwrap_or(0.0);
+            if v > 0.0 && best.is_none_or(|(_, b)| v > b) {
+                best = Some(([x as f32, y as f32], v));
+            }
+        }
+    }
+    best.map(|(q, _)| q)
 }
 
 /// Bilinear sample of a `w × h` buffer at `p` (clamped to the image).
