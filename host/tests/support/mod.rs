@@ -2,6 +2,7 @@
 #![allow(dead_code, unreachable_pub)]
 
 pub mod datasets;
+pub mod opencv;
 pub mod synth;
 
 use std::path::PathBuf;
