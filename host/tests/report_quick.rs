@@ -69,6 +69,7 @@ fn quick_report_files_and_structural_claims() {
         "undistort-tolerance",
         "model",
         "refine",
+        "detect-hard",
         "views-noise",
         "lm-tolerance",
         "render",

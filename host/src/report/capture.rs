@@ -29,7 +29,7 @@ pub struct Capture {
     pub views: Vec<usize>,
     /// True corner pixels per rendered view (board order; `None` where not visible).
     pub truth: Vec<Vec<Option<[f64; 2]>>>,
-    /// Detected corners per rendered view (`None`: not found).
+    /// Detected corners per rendered view, board order (`None`: no full board found).
     pub detected: Vec<Option<Vec<[f64; 2]>>>,
     /// The grey images, if kept.
     pub images: Vec<ImageF32>,
@@ -79,9 +79,12 @@ pub fn capture(
         times.push(start.elapsed().as_secs_f64());
         let grey = view.to_grey();
         let found = if detect {
+            // Full boards only: the knobs zip these with the truth in board order and
+            // calibrate them as full views (a partial board carries indices they ignore).
             detector
                 .detect(&grey, board)
                 .ok()
+                .filter(crate::detect::BoardCorners::is_full)
                 .map(|b| b.corners.iter().map(|c| c.position).collect())
         } else {
             None

@@ -8,6 +8,8 @@
 //! * [`undistort`] — undistortion iteration cap and tolerance;
 //! * [`models`] — distortion model order on each bundled scene (render → detect → calibrate);
 //! * [`refine`] — corner refinement window and iterations;
+//! * [`detection`] — detection on the hard scenes of issue 12 (boards found, recall, RMS,
+//!   wrong indices vs truth; Obscura only, the report does not run OpenCV);
 //! * [`views_noise`] — number of views and corner noise;
 //! * [`lm_tolerance`] — Levenberg–Marquardt stopping;
 //! * [`render_rate`] — renderer Mpixel/s per effect plan.
@@ -21,6 +23,7 @@
 
 pub mod backends;
 pub mod capture;
+pub mod detection;
 pub mod firmware;
 pub mod lm_tolerance;
 pub mod markdown;
@@ -107,9 +110,9 @@ pub struct Settings {
 impl Settings {
     /// `--quick` (≈ 10 s in release on 2 cores, < 1 min required): 48×36 grids, 9 timing
     /// passes; the model knob on the default scene only, 8 of its 20 views (6 training + 2 held
-    /// back), 3 solves each; the refinement knob on 3 default-scene views; views 5/10/20 ×
-    /// noise 0.1/0.5 px × 2 seeds; the other scenes rendered once (one view) for the render
-    /// rates.
+    /// back), 3 solves each; the refinement knob on 3 default-scene views; the detection knob
+    /// on every 4th view of the hard scenes; views 5/10/20 × noise 0.1/0.5 px × 2 seeds; the
+    /// other scenes rendered once (one view) for the render rates.
     #[must_use]
     pub fn quick() -> Self {
         Self {
@@ -157,6 +160,8 @@ pub struct Raw {
     pub models: Vec<models::ModelPoint>,
     /// Refinement points.
     pub refine: Vec<refine::RefinePoint>,
+    /// Detection on the hard scenes.
+    pub detection: Vec<detection::DetectionPoint>,
     /// Views/noise points.
     pub views_noise: Vec<views_noise::ViewsNoisePoint>,
     /// LM stopping points.
@@ -344,6 +349,10 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
     }
     knobs.push(models::knob(&raw.models, quick_note));
     knobs.push(refine::knob(&raw.refine));
+
+    step("detection on the hard scenes");
+    raw.detection = detection::measure(&options.calib_data, options.quick, settings.solve_repeats)?;
+    knobs.push(detection::knob(&raw.detection, options.quick));
 
     step("number of views × corner noise (synthetic)");
     raw.views_noise = views_noise::measure(
