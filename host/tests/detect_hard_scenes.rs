@@ -193,7 +193,9 @@ fn check_view(
             let r = turn(k, d);
             *votes.entry((t.0 - r.0, t.1 - r.1)).or_default() += 1;
         }
-        if let Some((&shift, &n)) = votes.iter().max_by_key(|&(s, &n)| (n, std::cmp::Reverse(*s)))
+        if let Some((&shift, &n)) = votes
+            .iter()
+            .max_by_key(|&(s, &n)| (n, std::cmp::Reverse(*s)))
             && best.is_none_or(|(m, _)| n > m)
         {
             best = Some((n, (k, shift)));
@@ -418,12 +420,15 @@ fn checker_accepts_rigid_relabellings_and_rejects_the_rest() {
                 corner(p),
             ));
         }
-        BoardCorners::labelled(BoardSize::new(w.max(h) as usize, w.max(h) as usize).ok()?, labelled)
-            .ok()
-            .map(|mut b| {
-                b.board = board;
-                b
-            })
+        BoardCorners::labelled(
+            BoardSize::new(w.max(h) as usize, w.max(h) as usize).ok()?,
+            labelled,
+        )
+        .ok()
+        .map(|mut b| {
+            b.board = board;
+            b
+        })
     };
     let check = |k: usize, b: &BoardCorners| {
         check_view(&truth.views[k], board, size, DEFAULT_MIN_CORNERS, Ok(b))
@@ -456,7 +461,10 @@ fn checker_accepts_rigid_relabellings_and_rejects_the_rest() {
     b.corners.pop();
     b.indices.pop();
     let c = check(partial, &b);
-    assert!(c.recalled + 1 == c.detectable && !c.failures().is_empty(), "{c:?}");
+    assert!(
+        c.recalled + 1 == c.detectable && !c.failures().is_empty(),
+        "{c:?}"
+    );
     // A corner moved by a whole square: misplaced or wrong.
     let mut b = make(partial, &|r, c| (r, c)).expect("labels");
     b.corners[0].position = b.corners[1].position;

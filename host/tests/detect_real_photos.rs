@@ -62,7 +62,11 @@ fn check_set(set: &str, images: &[PathBuf], cols: usize, rows: usize, need_contr
     let mut table: Vec<Row> = Vec::new();
     let mut failures: Vec<String> = Vec::new();
     for CvImage {
-        image, size, classic, sb, ..
+        image,
+        size,
+        classic,
+        sb,
+        ..
     } in &cv
     {
         let name = image
@@ -222,7 +226,10 @@ fn agreement_check_catches_wrong_orderings() {
             .map(|i| ours[opencv::symmetric_index(sym, i / cols, i % cols, cols, rows)])
             .collect();
         let (rms, best) = best_agreement(&ours, &read, cols, rows);
-        assert!(rms < 1e-12 && best == sym, "symmetry {sym}: {rms} via {best}");
+        assert!(
+            rms < 1e-12 && best == sym,
+            "symmetry {sym}: {rms} via {best}"
+        );
     }
     let mut swapped = ours.clone();
     for col in 0..cols {

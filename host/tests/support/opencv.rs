@@ -83,7 +83,9 @@ pub fn run(
         .args(images)
         .output()
         .unwrap_or_else(|e| {
-            panic!("cannot run {py} (install python3 and python3-opencv, or set OBSCURA_PYTHON): {e}")
+            panic!(
+                "cannot run {py} (install python3 and python3-opencv, or set OBSCURA_PYTHON): {e}"
+            )
         });
     assert!(
         out.status.success(),
