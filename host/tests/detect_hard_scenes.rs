@@ -53,6 +53,10 @@ fn turn(k: usize, (r, c): (i64, i64)) -> (i64, i64) {
     }
 }
 
+/// A rigid relabelling of the board grid: quarter turns k (see [`turn`]) then a shift
+/// (rows, cols).
+type Relabel = (usize, (i64, i64));
+
 /// What one view's detection did against its truth.
 #[derive(Debug, Default)]
 struct ViewCheck {
@@ -72,8 +76,8 @@ struct ViewCheck {
     misplaced: usize,
     /// Reported corners whose index disagrees with the best rigid relabelling.
     wrong_index: usize,
-    /// The relabelling found (quarter turns, shift), if any corner matched.
-    relabel: Option<(usize, (i64, i64))>,
+    /// The relabelling found, if any corner matched.
+    relabel: Option<Relabel>,
     /// Sum of squared distances of the matched corners to their true corners, and their count.
     sum2: f64,
     matched: usize,
@@ -186,7 +190,7 @@ fn check_view(
         .filter(|&(&d, &o)| d && o)
         .count();
     // The best rigid relabelling: for each quarter turn the most common shift.
-    let mut best: Option<(usize, (usize, (i64, i64)))> = None;
+    let mut best: Option<(usize, Relabel)> = None;
     for k in 0..4 {
         let mut votes: HashMap<(i64, i64), usize> = HashMap::new();
         for &(d, t) in &pairs {
