@@ -20,6 +20,10 @@
 //! * [`robust`] — outlier detection (MAD);
 //! * [`degeneracy`] — parallel views, unobservable parameters, rank deficiency;
 //! * [`coverage`] — how much of the image the corners cover;
+//! * [`held_out`] — the error of a view the camera was not fitted to (pose-only fit);
+//! * [`cross_validation`] — fits on subsets: spread of the parameters against σ, held-out
+//!   error (`--cross-validate`);
+//! * [`model_choice`] — the lens model chosen by held-out error (`--model auto`);
 //! * [`solve`] — the pipeline; [`result`] — what it returns;
 //! * [`output`], [`camera_json`], [`opencv_yaml`], [`mrcal_model`] — the output formats;
 //!   [`io`] — readers of the OpenCV YAML and mrcal `.cameramodel` files;
@@ -32,11 +36,14 @@
 pub mod camera_json;
 pub mod covariance;
 pub mod coverage;
+pub mod cross_validation;
 pub mod degeneracy;
 pub mod error;
+pub mod held_out;
 pub mod io;
 pub mod lens;
 pub mod lm;
+pub mod model_choice;
 pub mod mrcal_model;
 pub mod observations;
 pub mod opencv_yaml;

@@ -29,6 +29,11 @@
 //! }
 //! ```
 //! Non-finite numbers (none are produced) would be written as `null`.
+//!
+//! `calibrate --model auto` adds `"model_selection"`
+//! ([`super::model_choice::ModelSelection`]) and `--cross-validate K` adds
+//! `"cross_validation"` ([`super::cross_validation::CrossValidation`]) after these fields
+//! ([`to_json_with_sections`]).
 
 use std::fmt::Write as _;
 
@@ -275,6 +280,27 @@ pub fn to_json_value(c: &Calibration) -> Value {
 #[must_use]
 pub fn to_json(c: &Calibration) -> String {
     let mut s = serde_json::to_string_pretty(&document(c)).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+#[derive(Serialize)]
+struct WithSections<'a> {
+    #[serde(flatten)]
+    doc: Doc<'a>,
+    #[serde(flatten)]
+    sections: &'a serde_json::Map<String, Value>,
+}
+
+/// The `--json` document followed by extra top-level objects (`"model_selection"`,
+/// `"cross_validation"`), the document's fields first and in their order.
+#[must_use]
+pub fn to_json_with_sections(c: &Calibration, sections: &serde_json::Map<String, Value>) -> String {
+    let doc = WithSections {
+        doc: document(c),
+        sections,
+    };
+    let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
     s.push('\n');
     s
 }

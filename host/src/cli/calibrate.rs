@@ -1,5 +1,5 @@
-//! `obscura calibrate (IMAGES... | --corners corners.json) --board WxH --square S [--model M]
-//! [--fix ...] [--json] [--out camera.json] [--opencv-yaml F] [--mrcal F]`.
+//! `obscura calibrate (IMAGES... | --corners corners.json) --board WxH --square S [--model M|auto]
+//! [--fix ...] [--cross-validate K] [--json] [--out camera.json] [--opencv-yaml F] [--mrcal F]`.
 //!
 //! From images, the board is detected first (one line per image on standard error: found, or
 //! the reason it was not; unusable images are skipped). The camera is then calibrated
@@ -8,6 +8,16 @@
 //! as well. `--out` writes Obscura's camera file, `--opencv-yaml` OpenCV `FileStorage` YAML,
 //! `--mrcal` a mrcal `.cameramodel`. Too few usable views is an error (exit status ≠ 0) that
 //! says how many are needed and how many were found.
+//!
+//! `--model auto` fits every candidate model and keeps the one that predicts held-out views
+//! best, with an over-fit guard ([`crate::calibrate::model_choice`]); the decision table is
+//! printed before the calibration. `--cross-validate K` fits K random halves of the views (and
+//! every leave-one-out subset when there are at most
+//! [`crate::calibrate::cross_validation::LEAVE_ONE_OUT_MAX_VIEWS`] views) and prints, per
+//! parameter, the spread across the fits beside σ, and the held-out error
+//! ([`crate::calibrate::cross_validation`]). A subset whose fit fails is counted with its
+//! reason; it does not fail the command. With `--json` both become top-level objects
+//! (`"model_selection"`, `"cross_validation"`).
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -17,12 +27,15 @@ use rayon::prelude::*;
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::calibrate::camera_json::{self, CameraFile};
+use crate::calibrate::cross_validation::{
+    self, CrossValidationOptions, DEFAULT_SEED, LEAVE_ONE_OUT_MAX_VIEWS,
+};
 use crate::calibrate::lens::parse_model;
 use crate::calibrate::lm::LmOptions;
 use crate::calibrate::robust::RobustOptions;
 use crate::calibrate::{
     CalibrateError, CalibrationOptions, Fix, Fixes, Observations, Progress,
-    calibrate_with_progress, mrcal_model, opencv_yaml, output,
+    calibrate_with_progress, model_choice, mrcal_model, opencv_yaml, output,
 };
 use crate::cli::detect::{describe, detect_file};
 use crate::cli::inputs::{expand_inputs, find_duplicates};
@@ -50,9 +63,17 @@ pub struct CalibrateArgs {
     /// Size of a board square (any unit; it scales the translations only).
     #[arg(long, value_name = "S")]
     pub square: f64,
-    /// Lens model: opencv4, opencv5, opencv8, opencv12 or kb4.
+    /// Lens model: opencv4, opencv5, opencv8, opencv12, kb4, or auto (each candidate fitted
+    /// with views held out; the simplest model within 5 % of the lowest held-out error wins).
     #[arg(long, value_name = "MODEL", default_value = "opencv5")]
     pub model: String,
+    /// Fit K random halves of the views (and leave-one-out with at most 40 views) and report
+    /// each parameter's spread beside σ, and the held-out reprojection error (K ≥ 2).
+    #[arg(long, value_name = "K")]
+    pub cross_validate: Option<usize>,
+    /// Seed of the --cross-validate halves.
+    #[arg(long, value_name = "SEED", default_value_t = DEFAULT_SEED)]
+    pub cv_seed: u64,
     /// Parameters to keep fixed (comma-separated or repeated): aspect, principal-point,
     /// zero-tangential, k1..k6, s1..s4, skew.
     #[arg(long, value_name = "PARAM", value_delimiter = ',')]
@@ -278,13 +299,40 @@ pub fn options(args: &CalibrateArgs) -> Result<CalibrationOptions, CalibrateErro
     })
 }
 
+/// The value of `--model` that asks for automatic model choice.
+pub const AUTO_MODEL: &str = "auto";
+
+/// Whether `--model auto` was given.
+#[must_use]
+pub fn is_auto(args: &CalibrateArgs) -> bool {
+    args.model == AUTO_MODEL
+}
+
+/// Fewest random halves that give a spread.
+pub const MIN_HALVES: usize = 2;
+
 /// Runs `obscura calibrate`; returns the calibration.
 ///
 /// # Errors
 /// [`CalibrateCommandError`].
 pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, CalibrateCommandError> {
-    let opts = options(args)?;
-    if args.mrcal.is_some() && opts.model.mrcal_name().is_none() {
+    let opts = if is_auto(args) {
+        // The model is a placeholder here: each candidate replaces it.
+        options(&CalibrateArgs {
+            model: "opencv5".into(),
+            ..args.clone()
+        })?
+    } else {
+        options(args)?
+    };
+    if let Some(k) = args.cross_validate
+        && k < MIN_HALVES
+    {
+        return Err(CalibrateCommandError::Arguments(format!(
+            "--cross-validate {k}: at least {MIN_HALVES} halves are needed to measure a spread"
+        )));
+    }
+    if args.mrcal.is_some() && !is_auto(args) && opts.model.mrcal_name().is_none() {
         return Err(CalibrateError::UnsupportedModel {
             model: opts.model,
             reason: "--mrcal: mrcal has no Kannala-Brandt (fisheye) model".into(),
@@ -336,11 +384,79 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
             "calibrate: {} of {} images usable; model {}",
             obs.views.len(),
             file.images.len() + unused.len(),
-            opts.model
+            if is_auto(args) {
+                AUTO_MODEL
+            } else {
+                opts.model.name()
+            }
         );
     }
     let verbose = args.verbose && !args.quiet;
-    let cal = calibrate_with_progress(&obs, &opts, |p| {
+    let stage = |line: &str| {
+        if !args.quiet {
+            eprintln!("calibrate: {line}");
+        }
+    };
+    let mut sections = serde_json::Map::new();
+    let mut text = String::new();
+    let (cal, opts) = if is_auto(args) {
+        stage(&format!(
+            "model auto: fitting {} candidates with views held out",
+            model_choice::CANDIDATES.len()
+        ));
+        let selection = model_choice::select_model(&obs, &opts, &stage)?;
+        if args.mrcal.is_some() && selection.calibration.model.mrcal_name().is_none() {
+            return Err(CalibrateError::UnsupportedModel {
+                model: selection.calibration.model,
+                reason: "--mrcal: model auto chose kb4 and mrcal has no Kannala-Brandt (fisheye) \
+                         model"
+                    .into(),
+            }
+            .into());
+        }
+        sections.insert(
+            "model_selection".into(),
+            model_choice::to_json_value(&selection),
+        );
+        text.push_str(&model_choice::to_text(&selection));
+        let opts = CalibrationOptions {
+            model: selection.calibration.model,
+            ..opts
+        };
+        (selection.calibration, opts)
+    } else {
+        (fit(&obs, &opts, verbose)?, opts)
+    };
+    let cross = args.cross_validate.map(|k| {
+        let cv = CrossValidationOptions {
+            halves: k,
+            seed: args.cv_seed,
+            leave_one_out_max_views: LEAVE_ONE_OUT_MAX_VIEWS,
+        };
+        cross_validation::cross_validate(&obs, &opts, &cal, &cv, &|line: &str| {
+            // Per-fit lines only with --verbose; stage lines always.
+            if verbose || !line.contains(" done") {
+                stage(line);
+            }
+        })
+    });
+    if let Some(cv) = &cross {
+        sections.insert(
+            "cross_validation".into(),
+            cross_validation::to_json_value(cv),
+        );
+    }
+    write_outputs(args, &cal, &sections, &text, cross.as_ref())?;
+    Ok(cal)
+}
+
+/// One calibration with `--verbose` progress.
+fn fit(
+    obs: &Observations,
+    opts: &CalibrationOptions,
+    verbose: bool,
+) -> Result<crate::calibrate::Calibration, CalibrateCommandError> {
+    Ok(calibrate_with_progress(obs, opts, |p| {
         if verbose {
             match p {
                 Progress::Stage(s) => eprintln!("calibrate: {s}"),
@@ -353,8 +469,18 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
                 ),
             }
         }
-    })?;
-    let camera = CameraFile::from_calibration(&cal);
+    })?)
+}
+
+/// Writes the camera files and the report (standard output).
+fn write_outputs(
+    args: &CalibrateArgs,
+    cal: &crate::calibrate::Calibration,
+    sections: &serde_json::Map<String, serde_json::Value>,
+    selection_text: &str,
+    cross: Option<&cross_validation::CrossValidation>,
+) -> Result<(), CalibrateCommandError> {
+    let camera = CameraFile::from_calibration(cal);
     if let Some(p) = &args.out {
         write_file(p, &camera_json::to_json(&camera), args.force)?;
     }
@@ -365,9 +491,18 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         write_file(p, &mrcal_model::to_cameramodel(&camera)?, args.force)?;
     }
     let text = if args.json {
-        output::to_json(&cal)
+        if sections.is_empty() {
+            output::to_json(cal)
+        } else {
+            output::to_json_with_sections(cal, sections)
+        }
     } else {
-        output::to_text(&cal)
+        let mut t = selection_text.to_owned();
+        t.push_str(&output::to_text(cal));
+        if let Some(cv) = cross {
+            t.push_str(&cross_validation::to_text(cv));
+        }
+        t
     };
     std::io::stdout()
         .lock()
@@ -381,5 +516,5 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
             eprintln!("calibrate: warning: {w}");
         }
     }
-    Ok(cal)
+    Ok(())
 }

@@ -216,6 +216,8 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         board: None,
         square: 1.0,
         model: args.model.clone(),
+        cross_validate: None,
+        cv_seed: crate::calibrate::cross_validation::DEFAULT_SEED,
         fix: args.fix.clone(),
         aspect_ratio: 1.0,
         free_skew: false,
