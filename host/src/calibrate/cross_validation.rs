@@ -31,8 +31,9 @@
 //! corner errors and a lens model that fits, so correlated corner errors or a model misfit
 //! (both of which move the estimate with the choice of views) show up here and not in σ.
 //!
-//! A fit that fails (too few views, an initialisation failure, …) is counted with its reason
-//! and left out of the statistics; it never aborts the cross-validation.
+//! A fit that fails (too few views, an initialisation failure, …) or converges to a poor
+//! minimum ([`POOR_FIT_RMS_FACTOR`]) is counted with its reason and left out of the
+//! statistics; it never aborts the cross-validation.
 
 use std::time::Instant;
 
@@ -57,6 +58,12 @@ pub const DEFAULT_SEED: u64 = 13;
 /// spread itself is uncertain by ≈ ±1/√(2(K − 1)) ≈ ±25 %, so ratios up to ≈ 1.5 arise from
 /// chance alone; 2 leaves a margin for the fits' overlap.
 pub const SPREAD_EXCESS_RATIO: f64 = 2.0;
+/// A fit whose training RMS exceeds 3× the median of the scheme's fits converged to a poor
+/// local minimum (a start the solver could not recover from): subsets of one data set differ
+/// in training RMS by a few per cent to tens of per cent (their views differ), never by 3×.
+pub const POOR_FIT_RMS_FACTOR: f64 = 3.0;
+/// Fewest converged fits for a median of the training RMS.
+const MIN_FITS_FOR_MEDIAN: usize = 3;
 /// The message for a spread above [`SPREAD_EXCESS_RATIO`]·σ.
 pub const EXCESS_MESSAGE: &str = "the uncertainty is dominated by something σ does not model: \
                                   correlated corner errors or a lens model that does not fit";
@@ -405,6 +412,31 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
+/// Turns fits that converged to a poor minimum ([`POOR_FIT_RMS_FACTOR`]) into failures with
+/// the measured reason, so that they are counted and left out of the statistics.
+pub fn mark_poor_minima(fits: &mut [SubsetFit]) {
+    let mut rms: Vec<f64> = fits
+        .iter()
+        .filter_map(|f| f.outcome.as_ref().ok().map(|t| t.rms_px))
+        .collect();
+    if rms.len() < MIN_FITS_FOR_MEDIAN {
+        return;
+    }
+    rms.sort_by(f64::total_cmp);
+    let median = rms[rms.len() / 2];
+    for f in fits.iter_mut() {
+        if let Ok(t) = &f.outcome
+            && t.rms_px > POOR_FIT_RMS_FACTOR * median
+        {
+            f.outcome = Err(format!(
+                "converged to a poor minimum: training RMS {:.3} px, > {POOR_FIT_RMS_FACTOR}× the \
+                 median {:.3} px of the fits",
+                t.rms_px, median
+            ));
+        }
+    }
+}
+
 /// Summarises the fits of one scheme against the full fit `full` of `obs` (module docs).
 #[must_use]
 pub fn summarize(
@@ -556,9 +588,10 @@ pub fn cross_validate(
             cli_name(full.model)
         ));
         let start = Instant::now();
-        let fits = fit_subsets(obs, options, &subsets, &|k| {
+        let mut fits = fit_subsets(obs, options, &subsets, &|k| {
             progress(&format!("{scheme}: fit {k}/{total} done"));
         });
+        mark_poor_minima(&mut fits);
         summarize(
             scheme,
             obs,

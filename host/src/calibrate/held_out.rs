@@ -3,12 +3,14 @@
 //! camera gets wrong about this view.
 //!
 //! 1. **Initial pose.** Each corner's pixel is unprojected through the fixed camera to a ray
-//!    d = (dₓ, d_y, d_z); rays with d_z/‖d‖ ≥ [`MIN_RAY_COS`] give normalised points
-//!    (dₓ/d_z, d_y/d_z). For a planar board, board (X, Y) ↦ normalised point is the
-//!    homography H ∝ [r₁ r₂ t] (camera_from_board, K = I), fitted by the core's normalised
-//!    DLT. With λ = ±1/√(‖h₁‖‖h₂‖) (sign: t_z > 0, board in front) r₁ = λh₁, r₂ = λh₂,
-//!    t = λh₃, and R is the rotation nearest to [r₁ r₂ r₁×r₂]. This uses the ray model of any
-//!    lens, so it also starts fisheye views (no pinhole assumption).
+//!    d and turned into a virtual camera looking along the view's mean ray m (Q·m = ẑ, so a
+//!    board seen 85° off the axis is near the virtual axis); rays d′ = Q·d with
+//!    d′_z/‖d′‖ ≥ [`MIN_RAY_COS`] give normalised points (d′ₓ/d′_z, d′_y/d′_z). For a planar
+//!    board, board (X, Y) ↦ normalised point is the homography H ∝ [r₁ r₂ t] (virtual
+//!    camera_from_board, K = I), fitted by the core's normalised DLT. With λ = ±1/√(‖h₁‖‖h₂‖) (sign: t_z > 0, board in front) r₁ = λh₁, r₂ = λh₂,
+//!    t = λh₃, and R is the rotation nearest to [r₁ r₂ r₁×r₂]; the pose in the camera is
+//!    (Q⁻¹R, Q⁻¹t). This uses the ray model of any lens, so it also starts fisheye views (no
+//!    pinhole assumption).
 //! 2. **Refinement.** Levenberg–Marquardt on F(δ, Δt) = Σ w‖π(K, D, R·exp(δ)·P + t + Δt) − u‖²
 //!    with the problem's analytic pose Jacobians (the V and g blocks of
 //!    [`Problem::linearize`]): (V + λ·diag V)·x = −g, a step is accepted when it lowers F
@@ -21,7 +23,7 @@
 //! rest of the excess over the training RMS is the camera's error on this view.
 
 use nalgebra::{DVector, Vector6};
-use obscura_core::Rotation3;
+use obscura_core::{Rotation3, UnitQuaternion};
 use obscura_core::camera::distortion::{
     KannalaBrandt4, LensModel, OpenCv4, OpenCv5, OpenCv8, OpenCv12, UndistortOptions,
 };
@@ -35,9 +37,9 @@ use super::params::{Fixes, Layout};
 use super::pose::Pose;
 use super::problem::{Problem, State, Step};
 
-/// Smallest cos θ of a corner's ray (θ off the optical axis) used for the initial pose:
-/// cos 80°. Rays closer to 90° make the normalised point dₓ/d_z ill-conditioned (and beyond
-/// 90° it does not exist); the refinement then uses every corner.
+/// Smallest cos θ of a corner's ray (θ off the virtual camera's axis) used for the initial
+/// pose: cos 80°. Rays closer to 90° make the normalised point dₓ/d_z ill-conditioned (and
+/// beyond 90° it does not exist); the refinement then uses every corner.
 pub const MIN_RAY_COS: f64 = 0.173_648_177_666_930_4;
 /// Fewest corners a homography needs.
 pub const MIN_POSE_CORNERS: usize = 4;
@@ -79,11 +81,17 @@ pub enum HeldOutError {
     #[error("the fitted camera is invalid: {0}")]
     Camera(String),
     /// Too few corners have rays usable for the initial pose.
-    #[error("only {found} corners have rays within 80° of the axis (need {MIN_POSE_CORNERS})")]
+    #[error(
+        "only {found} corners have rays within 80° of the view's mean ray (need \
+         {MIN_POSE_CORNERS})"
+    )]
     TooFewRays {
         /// Usable corners.
         found: usize,
     },
+    /// No corner can be unprojected through the camera.
+    #[error("no corner can be unprojected through the fitted camera: {0}")]
+    Unproject(String),
     /// No pose from the homography.
     #[error("no initial pose: {0}")]
     InitialPose(String),
@@ -226,18 +234,41 @@ fn initial_pose<L: CalibrationLens<N>, const N: usize>(
     camera: &obscura_core::camera::model::Camera<f64, L>,
     view: &View,
 ) -> Result<Pose, HeldOutError> {
-    let mut src = Vec::with_capacity(view.corners.len());
-    let mut dst = Vec::with_capacity(view.corners.len());
-    for c in view.corners.iter().filter(|c| c.weight > 0.0) {
-        let Ok(ray) = camera.unproject(
-            &Point2::new(c.pixel[0], c.pixel[1]),
-            &UndistortOptions::default(),
-        ) else {
-            continue;
-        };
-        if ray.z >= MIN_RAY_COS * ray.norm() {
-            src.push(Point2::new(c.board_point.x, c.board_point.y));
-            dst.push(Point2::new(ray.x / ray.z, ray.y / ray.z));
+    let mut first_error = None;
+    let rays: Vec<(Point2<f64>, Vector3<f64>)> = view
+        .corners
+        .iter()
+        .filter(|c| c.weight > 0.0)
+        .filter_map(|c| {
+            match camera.unproject(
+                &Point2::new(c.pixel[0], c.pixel[1]),
+                &UndistortOptions::default(),
+            ) {
+                Ok(ray) => Some((Point2::new(c.board_point.x, c.board_point.y), ray)),
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                    None
+                }
+            }
+        })
+        .collect();
+    if rays.is_empty() {
+        return Err(match first_error {
+            Some(e) => HeldOutError::Unproject(e.to_string()),
+            None => HeldOutError::TooFewRays { found: 0 },
+        });
+    }
+    // The virtual camera Q looks along the mean ray m: Q·m = ẑ.
+    let mean: Vector3<f64> = rays.iter().map(|(_, r)| r.normalize()).sum();
+    let q = UnitQuaternion::from_rotation_arc(&mean, &Vector3::z())
+        .map(|q| Rotation3::from_quaternion(&q))
+        .map_err(|_| HeldOutError::TooFewRays { found: 0 })?;
+    let (mut src, mut dst) = (Vec::with_capacity(rays.len()), Vec::with_capacity(rays.len()));
+    for (b, r) in &rays {
+        let v = q.rotate(r);
+        if v.z >= MIN_RAY_COS * v.norm() {
+            src.push(*b);
+            dst.push(Point2::new(v.x / v.z, v.y / v.z));
         }
     }
     if src.len() < MIN_POSE_CORNERS {
@@ -247,7 +278,12 @@ fn initial_pose<L: CalibrationLens<N>, const N: usize>(
         .map_err(|e| HeldOutError::InitialPose(format!("homography: {e}")))?
         .transform
         .matrix();
-    pose_from_normalised_homography(&h)
+    let virtual_pose = pose_from_normalised_homography(&h)?;
+    // P_cam = Q⁻¹·(R′·P + t′).
+    Ok(Pose {
+        rotation: q.inverse().compose(&virtual_pose.rotation),
+        translation: q.inverse_rotate(&virtual_pose.translation),
+    })
 }
 
 /// The pose of H ∝ [r₁ r₂ t] (module docs, step 1).

@@ -11,9 +11,13 @@
 //! √(Σ‖e‖²/ΣN) over the held-out views that **every** eligible candidate could evaluate, so
 //! all are scored on the same corners.
 //!
-//! **Eligibility.** The fit on all views must succeed, and at most [`MAX_FAILED_FOLDS`] of the
-//! folds may fail (a model that cannot be fitted on most subsets is not one to trust); the
-//! failures are reported with their reasons.
+//! **Eligibility.** The fit on all views must succeed, and the candidate must evaluate at least
+//! 1 − [`MAX_MISSING_VIEWS`] of the held-out views that the best-covering candidate
+//! evaluates: a view is lost when its fold's fit fails (or converges to a poor minimum,
+//! [`super::cross_validation::POOR_FIT_RMS_FACTOR`]) or when the model cannot project it (a
+//! pinhole model beyond its valid region on fisheye data). A model that cannot predict the
+//! views another model predicts is not scored on the easy rest; the failures are reported
+//! with their reasons.
 //!
 //! **Over-fit guard.** Candidates are ordered by complexity (free intrinsics of the full fit,
 //! ties by held-out RMS). With E* the lowest held-out RMS, the chosen model is the simplest
@@ -28,6 +32,7 @@ use serde::Serialize;
 
 use super::cross_validation::{
     LEAVE_ONE_OUT_MAX_VIEWS, Subset, SubsetFit, fit_subsets, k_folds, leave_one_out,
+    mark_poor_minima,
 };
 use super::error::CalibrateError;
 use super::lens::cli_name;
@@ -55,8 +60,10 @@ pub const OVERFIT_MARGIN: f64 = 0.05;
 pub const AUTO_FOLDS: usize = 10;
 /// Seed of the folds.
 pub const AUTO_SEED: u64 = 13;
-/// A candidate that fails on more than half of the folds is not eligible.
-pub const MAX_FAILED_FOLDS: f64 = 0.5;
+/// A candidate that cannot evaluate more than 10 % of the held-out views the best-covering
+/// candidate evaluates is not eligible (module docs): more than an occasional failed subset
+/// (2 of 24 leave-one-out fits is 8 %).
+pub const MAX_MISSING_VIEWS: f64 = 0.1;
 
 /// One candidate's row of the decision table.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -73,6 +80,8 @@ pub struct Candidate {
     pub held_out_rms_all_px: Option<f64>,
     /// Folds whose fit failed.
     pub failed_folds: usize,
+    /// Held-out views it evaluated.
+    pub evaluated_views: usize,
     /// Folds.
     pub folds: usize,
     /// The first fold failure's reason, or the full fit's error.
@@ -92,6 +101,8 @@ pub struct ModelSelection {
     pub fold_rule: String,
     /// [`OVERFIT_MARGIN`].
     pub margin: f64,
+    /// Views of the set.
+    pub views: usize,
     /// Views compared (held out and evaluated by every eligible candidate).
     pub compared_views: usize,
     /// The table, in [`CANDIDATES`] order.
@@ -142,11 +153,12 @@ pub fn select_model(
         };
         let t = Instant::now();
         let full = calibrate(obs, &options);
-        let folds = if full.is_ok() {
+        let mut folds = if full.is_ok() {
             fit_subsets(obs, &options, &subsets, &|_| {})
         } else {
             Vec::new()
         };
+        mark_poor_minima(&mut folds);
         let failed = folds.iter().filter(|f| f.outcome.is_err()).count();
         progress(&format!(
             "model auto: {} — {}, {} {fold_rule} fits ({failed} failed) in {:.0} ms",
@@ -160,7 +172,7 @@ pub fn select_model(
         ));
         fitted.push(Fitted { model, full, folds });
     }
-    decide(obs, fitted, fold_rule, subsets.len(), start)
+    decide(obs, fitted, fold_rule, start)
 }
 
 /// Per view: (Σ‖e‖², N) of the fold that held it out, if evaluated.
@@ -193,17 +205,23 @@ fn decide(
     obs: &Observations,
     fitted: Vec<Fitted>,
     fold_rule: String,
-    n_folds: usize,
     start: Instant,
 ) -> Result<ModelSelection, CalibrateError> {
     let n = obs.views.len();
     let errors: Vec<Vec<Option<(f64, usize)>>> =
         fitted.iter().map(|f| per_view(&f.folds, n)).collect();
+    let evaluated: Vec<usize> = errors
+        .iter()
+        .map(|e| e.iter().filter(|x| x.is_some()).count())
+        .collect();
+    let max_evaluated = evaluated.iter().copied().max().unwrap_or(0);
     let eligible: Vec<bool> = fitted
         .iter()
-        .map(|f| {
-            let failed = f.folds.iter().filter(|x| x.outcome.is_err()).count();
-            f.full.is_ok() && (failed as f64) <= MAX_FAILED_FOLDS * n_folds as f64
+        .zip(&evaluated)
+        .map(|(f, &k)| {
+            f.full.is_ok()
+                && k > 0
+                && (k as f64) >= (1.0 - MAX_MISSING_VIEWS) * max_evaluated as f64
         })
         .collect();
     // Views every eligible candidate evaluated.
@@ -221,13 +239,23 @@ fn decide(
         .iter()
         .zip(&errors)
         .zip(&eligible)
-        .map(|((f, e), &ok)| {
+        .zip(&evaluated)
+        .map(|(((f, e), &ok), &k)| {
             let failed: Vec<&SubsetFit> = f.folds.iter().filter(|x| x.outcome.is_err()).collect();
             let failure = match &f.full {
                 Err(err) => err.to_string(),
                 Ok(_) => failed
                     .first()
                     .and_then(|x| x.outcome.as_ref().err().cloned())
+                    .or_else(|| {
+                        f.folds.iter().find_map(|x| {
+                            x.outcome.as_ref().ok().and_then(|t| {
+                                t.held_out.iter().find_map(|(v, r)| {
+                                    r.as_ref().err().map(|e| format!("held-out view {v}: {e}"))
+                                })
+                            })
+                        })
+                    })
                     .unwrap_or_default(),
             };
             let ms = if f.folds.is_empty() {
@@ -246,6 +274,7 @@ fn decide(
                 },
                 held_out_rms_all_px: pooled(e, |_| true),
                 failed_folds: failed.len(),
+                evaluated_views: k,
                 folds: f.folds.len(),
                 failure,
                 eligible: ok,
@@ -298,6 +327,7 @@ fn decide(
                 Ok(ModelSelection {
                     fold_rule,
                     margin: OVERFIT_MARGIN,
+                    views: n,
                     compared_views,
                     chosen: cli_name(f.model),
                     reason: "no candidate could be scored on held-out views (too few views, or \
@@ -346,6 +376,7 @@ fn decide(
     Ok(ModelSelection {
         fold_rule,
         margin: OVERFIT_MARGIN,
+        views: n,
         compared_views,
         candidates,
         chosen: cli_name(f.model),
@@ -353,6 +384,11 @@ fn decide(
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
         calibration,
     })
+}
+
+/// Held-out views of the set (as many as views: every view is held out once).
+fn s_views(s: &ModelSelection) -> usize {
+    s.views
 }
 
 /// The decision table as text.
@@ -370,19 +406,20 @@ pub fn to_text(s: &ModelSelection) -> String {
     );
     let _ = writeln!(
         out,
-        "  {:<9} {:>12} {:>12} {:>8} {:>8} {:>10}  chosen",
-        "model", "training px", "held-out px", "params", "failed", "ms/fit"
+        "  {:<9} {:>12} {:>12} {:>7} {:>13} {:>10} {:>8}  chosen",
+        "model", "training px", "held-out px", "params", "failed folds", "evaluated", "ms/fit"
     );
     let fmt = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |x| format!("{x:.4}"));
     for c in &s.candidates {
         let _ = writeln!(
             out,
-            "  {:<9} {:>12} {:>12} {:>8} {:>8} {:>10.1}  {}",
+            "  {:<9} {:>12} {:>12} {:>7} {:>13} {:>10} {:>8.1}  {}",
             c.model,
             fmt(c.training_rms_px),
             fmt(c.held_out_rms_px),
             c.n_params,
             format!("{}/{}", c.failed_folds, c.folds),
+            format!("{}/{}", c.evaluated_views, s_views(s)),
             c.ms_per_fit,
             if c.chosen { "✓" } else { "" }
         );

@@ -1,0 +1,205 @@
+//! Cross-validation of `calibrate` (obscura::calibrate::cross_validation) on synthetic scenes
+//! with known truth (obscura::calibrate::synthetic).
+//!
+//! Expectations checked:
+//! * pure noise: the spread of the estimates across subsets is what σ predicts —
+//!   spread / σ-spread within [0.5, 2] for fx, fy, cx, cy under leave-one-out and random
+//!   halves; the held-out RMS is the noise's: √2·noise·√((2N − 6)/2N) for N corners per view
+//!   (the pose absorbs 6 of the 2N coordinates), plus the intrinsics' error, within 10 %;
+//! * model mismatch (opencv4 fitted to a kb4 fisheye): the spread exceeds σ (ratio > 2, the
+//!   verdict says so) and the held-out RMS is several times the noise;
+//! * a subset that cannot be fitted is counted with its reason, and the rest still run;
+//! * the same seed gives the same report, another seed other halves.
+
+use obscura::calibrate::cross_validation::{
+    CrossValidation, CrossValidationOptions, EXCESS_MESSAGE, SchemeReport, cross_validate,
+    random_halves,
+};
+use obscura::calibrate::held_out::held_out_view;
+use obscura::calibrate::synthetic::{Scene, SceneOptions};
+use obscura::calibrate::{CalibrationOptions, calibrate};
+use obscura_core::camera::distortion::LensModel;
+
+fn run(scene: &Scene, model: LensModel, halves: usize, seed: u64) -> CrossValidation {
+    let options = CalibrationOptions {
+        model,
+        ..CalibrationOptions::default()
+    };
+    let full = calibrate(&scene.observations, &options).expect("full fit");
+    let cv = CrossValidationOptions {
+        halves,
+        seed,
+        ..CrossValidationOptions::default()
+    };
+    let report = cross_validate(&scene.observations, &options, &full, &cv, &|_| {});
+    eprint!("{}", obscura::calibrate::cross_validation::to_text(&report));
+    report
+}
+
+fn ratio(r: &SchemeReport, name: &str) -> f64 {
+    r.parameters
+        .iter()
+        .find(|p| p.name == name)
+        .map_or(f64::NAN, |p| p.ratio)
+}
+
+#[test]
+fn pure_noise_spread_matches_sigma() {
+    let noise = 0.3;
+    let scene = Scene::generate(&SceneOptions {
+        views: 24,
+        noise_px: noise,
+        seed: 5,
+        ..SceneOptions::default()
+    })
+    .unwrap();
+    let cv = run(&scene, LensModel::OpenCv5, 20, 1);
+    let loo = cv.leave_one_out.as_ref().expect("leave-one-out runs for 24 views");
+    let halves = cv.random_halves.as_ref().expect("halves");
+    // Every fit converges but for an occasional half that the closed-form start cannot
+    // initialise (reported as a failure, not counted in the spread).
+    assert_eq!(loo.succeeded, 24);
+    assert!(halves.succeeded >= 18, "{}", halves.succeeded);
+    assert_eq!(halves.succeeded + halves.failures.iter().map(|f| f.count).sum::<usize>(), 20);
+    for r in [loo, halves] {
+        for name in ["fx", "fy", "cx", "cy"] {
+            let q = ratio(r, name);
+            assert!((0.5..=2.0).contains(&q), "{} {name}: ratio {q}", r.scheme);
+        }
+    }
+    assert!(!cv.verdict.contains(EXCESS_MESSAGE), "{}", cv.verdict);
+    // Held-out RMS against the noise level of the truth.
+    let n: f64 = 54.0;
+    let expected = noise * 2f64.sqrt() * ((2.0 * n - 6.0) / (2.0 * n)).sqrt();
+    for r in [loo, halves] {
+        let q = r.held_out_rms_px / expected;
+        eprintln!("{}: held-out RMS / noise level = {q:.4}", r.scheme);
+        assert!((0.95..1.10).contains(&q), "{}: {q}", r.scheme);
+    }
+}
+
+#[test]
+fn held_out_pose_fit_with_the_true_camera_gives_the_noise() {
+    let noise = 0.25;
+    let scene = Scene::generate(&SceneOptions {
+        views: 12,
+        noise_px: noise,
+        seed: 9,
+        ..SceneOptions::default()
+    })
+    .unwrap();
+    let obs = &scene.observations;
+    let (mut cost, mut corners) = (0.0, 0usize);
+    for (k, v) in obs.views.iter().enumerate() {
+        let h = held_out_view(LensModel::OpenCv5, &scene.intrinsics, obs, v).unwrap();
+        // The pose is the truth's within the noise: 0.25 px at f = 800 is 3e-4 rad.
+        assert!(h.pose.rotation.angle_to(&scene.poses[k].rotation) < 3e-3);
+        cost += h.cost_px2;
+        corners += h.n_corners;
+    }
+    let rms = (cost / corners as f64).sqrt();
+    let expected = noise * 2f64.sqrt() * ((2.0 * 54.0 - 6.0_f64) / (2.0 * 54.0)).sqrt();
+    eprintln!("held-out RMS {rms:.5} px, expected {expected:.5} px");
+    assert!((rms / expected - 1.0).abs() < 0.06, "{rms} vs {expected}");
+}
+
+/// A fisheye (KB4, f = 380 px on 1280×960: ≈ 118° across the width) fitted with opencv4.
+fn fisheye_scene(seed: u64, noise: f64) -> Scene {
+    Scene::generate(&SceneOptions {
+        model: LensModel::KannalaBrandt4,
+        intrinsics: Some(vec![
+            380.0, 381.0, 641.3, 478.6, 0.0, 0.02, -0.004, 0.001, -1e-4,
+        ]),
+        views: 24,
+        noise_px: noise,
+        seed,
+        distance: [0.3, 0.6],
+        ..SceneOptions::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn model_mismatch_spread_exceeds_sigma() {
+    let noise = 0.2;
+    let scene = fisheye_scene(3, noise);
+    let cv = run(&scene, LensModel::OpenCv4, 10, 1);
+    let loo = cv.leave_one_out.as_ref().unwrap();
+    let halves = cv.random_halves.as_ref().unwrap();
+    let worst = |r: &SchemeReport| {
+        ["fx", "fy", "cx", "cy", "k1", "k2"]
+            .iter()
+            .map(|n| ratio(r, n))
+            .fold(0.0, f64::max)
+    };
+    eprintln!("max ratio: loo {:.2}, halves {:.2}", worst(loo), worst(halves));
+    assert!(worst(loo) > 3.0 && worst(halves) > 3.0);
+    assert!(cv.verdict.contains(EXCESS_MESSAGE), "{}", cv.verdict);
+    assert!(loo.held_out_rms_px > 3.0 * noise, "{}", loo.held_out_rms_px);
+    // The same data with the true model: no excess.
+    let right = run(&scene, LensModel::KannalaBrandt4, 10, 1);
+    let r = right.leave_one_out.as_ref().unwrap();
+    assert!(worst(r) < 2.0, "{}", worst(r));
+    assert!(r.held_out_rms_px < 0.5 * loo.held_out_rms_px);
+}
+
+#[test]
+fn failed_subsets_are_counted_not_fatal() {
+    // 5 views: a half has 2 views, fewer than a calibration needs (3); leave-one-out fits 4.
+    let scene = Scene::generate(&SceneOptions {
+        views: 5,
+        seed: 3,
+        ..SceneOptions::default()
+    })
+    .unwrap();
+    let cv = run(&scene, LensModel::OpenCv5, 4, 1);
+    let halves = cv.random_halves.as_ref().unwrap();
+    assert_eq!((halves.fits, halves.succeeded), (4, 0));
+    assert_eq!(halves.failures.len(), 1);
+    assert_eq!(halves.failures[0].count, 4);
+    assert!(
+        halves.failures[0].reason.contains("views"),
+        "{}",
+        halves.failures[0].reason
+    );
+    assert!(halves.held_out_rms_px.is_nan() && halves.worst_view.is_none());
+    // Leave-one-out fits 4 views each: each fit either converges or is counted as failed.
+    let loo = cv.leave_one_out.as_ref().unwrap();
+    let failed: usize = loo.failures.iter().map(|f| f.count).sum();
+    assert_eq!((loo.fits, loo.succeeded + failed), (5, 5));
+    assert!(loo.succeeded >= 3, "{}", loo.succeeded);
+    let text = obscura::calibrate::cross_validation::to_text(&cv);
+    assert!(text.contains("0 of 4 fits converged"), "{text}");
+    assert!(text.contains("4 failed: "), "{text}");
+}
+
+#[test]
+fn deterministic_for_a_seed() {
+    let scene = Scene::generate(&SceneOptions {
+        views: 10,
+        seed: 4,
+        ..SceneOptions::default()
+    })
+    .unwrap();
+    let a = run(&scene, LensModel::OpenCv5, 4, 77);
+    let b = run(&scene, LensModel::OpenCv5, 4, 77);
+    let strip = |c: &CrossValidation| {
+        let mut v = obscura::calibrate::cross_validation::to_json_value(c);
+        // Timings differ between runs; everything else must not.
+        for s in ["leave_one_out", "random_halves"] {
+            v[s]["ms_per_fit"] = serde_json::Value::Null;
+            v[s]["wall_ms"] = serde_json::Value::Null;
+            for f in v[s]["fit_records"].as_array_mut().unwrap() {
+                f["ms"] = serde_json::Value::Null;
+            }
+        }
+        v
+    };
+    assert_eq!(strip(&a), strip(&b));
+    assert_ne!(random_halves(10, 4, 77), random_halves(10, 4, 78));
+    for s in random_halves(10, 4, 77) {
+        let mut all: Vec<usize> = s.training.iter().chain(&s.held_out).copied().collect();
+        all.sort_unstable();
+        assert_eq!(all, (0..10).collect::<Vec<_>>());
+    }
+}
