@@ -76,7 +76,8 @@ pub struct Candidate {
     pub training_rms_px: Option<f64>,
     /// Pooled held-out RMS over the views common to all eligible candidates (px).
     pub held_out_rms_px: Option<f64>,
-    /// The same over every view this candidate could evaluate (px).
+    /// The same over every view this candidate could evaluate (px; shown in brackets for an
+    /// ineligible candidate).
     pub held_out_rms_all_px: Option<f64>,
     /// Folds whose fit failed.
     pub failed_folds: usize,
@@ -105,6 +106,8 @@ pub struct ModelSelection {
     pub views: usize,
     /// Views compared (held out and evaluated by every eligible candidate).
     pub compared_views: usize,
+    /// Most held-out views any candidate evaluated.
+    pub max_evaluated: usize,
     /// The table, in [`CANDIDATES`] order.
     pub candidates: Vec<Candidate>,
     /// The chosen model (CLI name).
@@ -329,6 +332,7 @@ fn decide(
                     margin: OVERFIT_MARGIN,
                     views: n,
                     compared_views,
+                    max_evaluated,
                     chosen: cli_name(f.model),
                     reason: "no candidate could be scored on held-out views (too few views, or \
                              every subset fit failed): the default opencv5 is kept"
@@ -343,12 +347,10 @@ fn decide(
     if let Some(c) = candidates.get_mut(chosen) {
         c.chosen = true;
     }
-    let best_model = candidates
+    let (best_model, best_params) = candidates
         .iter()
-        .filter(|c| c.held_out_rms_px == Some(best))
-        .map(|c| c.model)
-        .next()
-        .unwrap_or("-");
+        .find(|c| c.eligible && c.held_out_rms_px == Some(best))
+        .map_or(("-", 0), |c| (c.model, c.n_params));
     let chosen_c = &candidates[chosen];
     let reason = if chosen_c.model == best_model {
         format!(
@@ -360,14 +362,13 @@ fn decide(
         )
     } else {
         format!(
-            "{} ({:.4} px held out) is within {:.0} % of the lowest, {best_model}'s {:.4} px, with \
-             fewer parameters ({} vs more): the more complex model does not predict held-out \
-             views meaningfully better",
+            "{} ({:.4} px held out, {} parameters) is within {:.0} % of the lowest, {best_model}'s \
+             {best:.4} px with {best_params} parameters: the more complex model does not predict \
+             held-out views meaningfully better",
             chosen_c.model,
             chosen_c.held_out_rms_px.unwrap_or(f64::NAN),
+            chosen_c.n_params,
             100.0 * OVERFIT_MARGIN,
-            best,
-            chosen_c.n_params
         )
     };
     let mut fitted = fitted;
@@ -378,6 +379,7 @@ fn decide(
         margin: OVERFIT_MARGIN,
         views: n,
         compared_views,
+        max_evaluated,
         candidates,
         chosen: cli_name(f.model),
         reason,
@@ -411,20 +413,36 @@ pub fn to_text(s: &ModelSelection) -> String {
     );
     let fmt = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |x| format!("{x:.4}"));
     for c in &s.candidates {
+        // An ineligible candidate's held-out RMS over the views it could evaluate, in brackets.
+        let held = match (c.held_out_rms_px, c.held_out_rms_all_px) {
+            (Some(e), _) => format!("{e:.4}"),
+            (None, Some(e)) => format!("({e:.4})"),
+            (None, None) => "-".to_owned(),
+        };
         let _ = writeln!(
             out,
             "  {:<9} {:>12} {:>12} {:>7} {:>13} {:>10} {:>8.1}  {}",
             c.model,
             fmt(c.training_rms_px),
-            fmt(c.held_out_rms_px),
+            held,
             c.n_params,
             format!("{}/{}", c.failed_folds, c.folds),
             format!("{}/{}", c.evaluated_views, s_views(s)),
             c.ms_per_fit,
             if c.chosen { "✓" } else { "" }
         );
+        if !c.eligible && c.training_rms_px.is_some() {
+            let _ = writeln!(
+                out,
+                "            not eligible: evaluates {} of the {} views another candidate evaluates \
+                 (at most {:.0} % may be missing)",
+                c.evaluated_views,
+                s.max_evaluated,
+                100.0 * MAX_MISSING_VIEWS
+            );
+        }
         if !c.failure.is_empty() {
-            let _ = writeln!(out, "            {}", c.failure);
+            let _ = writeln!(out, "            first failure: {}", c.failure);
         }
     }
     let _ = writeln!(out, "  chosen: {} — {}", s.chosen, s.reason);
