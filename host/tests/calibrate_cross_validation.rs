@@ -54,13 +54,19 @@ fn pure_noise_spread_matches_sigma() {
     })
     .unwrap();
     let cv = run(&scene, LensModel::OpenCv5, 20, 1);
-    let loo = cv.leave_one_out.as_ref().expect("leave-one-out runs for 24 views");
+    let loo = cv
+        .leave_one_out
+        .as_ref()
+        .expect("leave-one-out runs for 24 views");
     let halves = cv.random_halves.as_ref().expect("halves");
     // Every fit converges but for an occasional half that the closed-form start cannot
     // initialise (reported as a failure, not counted in the spread).
     assert_eq!(loo.succeeded, 24);
     assert!(halves.succeeded >= 18, "{}", halves.succeeded);
-    assert_eq!(halves.succeeded + halves.failures.iter().map(|f| f.count).sum::<usize>(), 20);
+    assert_eq!(
+        halves.succeeded + halves.failures.iter().map(|f| f.count).sum::<usize>(),
+        20
+    );
     for r in [loo, halves] {
         for name in ["fx", "fy", "cx", "cy"] {
             let q = ratio(r, name);
@@ -132,7 +138,11 @@ fn model_mismatch_spread_exceeds_sigma() {
             .map(|n| ratio(r, n))
             .fold(0.0, f64::max)
     };
-    eprintln!("max ratio: loo {:.2}, halves {:.2}", worst(loo), worst(halves));
+    eprintln!(
+        "max ratio: loo {:.2}, halves {:.2}",
+        worst(loo),
+        worst(halves)
+    );
     assert!(worst(loo) > 3.0 && worst(halves) > 3.0);
     assert!(cv.verdict.contains(EXCESS_MESSAGE), "{}", cv.verdict);
     assert!(loo.held_out_rms_px > 3.0 * noise, "{}", loo.held_out_rms_px);
@@ -202,4 +212,132 @@ fn deterministic_for_a_seed() {
         all.sort_unstable();
         assert_eq!(all, (0..10).collect::<Vec<_>>());
     }
+}
+
+fn obscura() -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_obscura"));
+    c.current_dir(std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".."));
+    c
+}
+
+const CORNERS: &str = "calib-data/calibrate/right_corners.json";
+
+#[test]
+fn cli_cross_validate_json_and_text() {
+    let out = obscura()
+        .args(["calibrate", "--corners", CORNERS, "--square", "25"])
+        .args(["--cross-validate", "6", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The calibration document is unchanged, the object follows it.
+    assert_eq!(doc["format"], "obscura-calibration");
+    assert!(doc.get("model_selection").is_none());
+    let cv = &doc["cross_validation"];
+    assert_eq!(cv["model"], "opencv5");
+    assert_eq!(cv["views"], 13);
+    let halves = &cv["random_halves"];
+    assert_eq!(halves["fits"], 6);
+    assert_eq!(halves["fit_records"].as_array().unwrap().len(), 6);
+    assert_eq!(halves["training_views"], 6.0);
+    let loo = &cv["leave_one_out"];
+    assert_eq!(loo["fits"], 13);
+    let names: Vec<&str> = loo["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"]
+    );
+    // The value column is the full fit's.
+    assert_eq!(loo["parameters"][0]["value"], doc["fx"]);
+    assert_eq!(loo["parameters"][0]["sigma"], doc["stddev"]["fx"]);
+    let held = loo["held_out_rms_px"].as_f64().unwrap();
+    let train = doc["rms_px"].as_f64().unwrap();
+    // Held-out views are predicted a little worse than the fitted ones, never better by much.
+    assert!(
+        held > 0.9 * train && held < 2.0 * train,
+        "{held} vs {train}"
+    );
+    assert!(loo["ms_per_fit"].as_f64().unwrap() > 0.0);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("random-halves: 6 fits"), "{stderr}");
+
+    let text = obscura()
+        .args(["calibrate", "--corners", CORNERS, "--square", "25"])
+        .args(["--cross-validate", "3", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(text.status.success());
+    let t = String::from_utf8_lossy(&text.stdout);
+    for needle in [
+        "cross-validation (opencv5, 13 views",
+        "leave-one-out: 13 of 13 fits converged",
+        "random-halves: ",
+        "ms per fit",
+        "ratio",
+        "held-out RMS",
+        "verdict: ",
+    ] {
+        assert!(t.contains(needle), "missing {needle:?} in\n{t}");
+    }
+}
+
+#[test]
+fn cli_model_auto_json() {
+    let out = obscura()
+        .args(["calibrate", "--corners", CORNERS, "--square", "25"])
+        .args([
+            "--model",
+            "auto",
+            "--cross-validate",
+            "2",
+            "--json",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let sel = &doc["model_selection"];
+    let candidates = sel["candidates"].as_array().unwrap();
+    let models: Vec<&str> = candidates
+        .iter()
+        .map(|c| c["model"].as_str().unwrap())
+        .collect();
+    assert_eq!(models, ["opencv4", "kb4", "opencv5", "opencv8", "opencv12"]);
+    let chosen: Vec<&serde_json::Value> =
+        candidates.iter().filter(|c| c["chosen"] == true).collect();
+    assert_eq!(chosen.len(), 1);
+    assert_eq!(chosen[0]["model"], sel["chosen"]);
+    assert_eq!(sel["fold_rule"], "leave-one-out");
+    // The calibration output is the chosen model's fit on all views.
+    let model = obscura::calibrate::lens::parse_model(sel["chosen"].as_str().unwrap()).unwrap();
+    assert_eq!(doc["model"], model.name());
+    assert_eq!(doc["rms_px"], chosen[0]["training_rms_px"]);
+    assert_eq!(doc["cross_validation"]["model"], sel["chosen"]);
+}
+
+#[test]
+fn cli_rejects_fewer_than_two_halves() {
+    let out = obscura()
+        .args(["calibrate", "--corners", CORNERS, "--square", "25"])
+        .args(["--cross-validate", "1"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("at least 2 halves"), "{e}");
 }

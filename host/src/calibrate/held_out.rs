@@ -23,13 +23,13 @@
 //! rest of the excess over the training RMS is the camera's error on this view.
 
 use nalgebra::{DVector, Vector6};
-use obscura_core::{Rotation3, UnitQuaternion};
 use obscura_core::camera::distortion::{
     KannalaBrandt4, LensModel, OpenCv4, OpenCv5, OpenCv8, OpenCv12, UndistortOptions,
 };
 use obscura_core::fit::homography2;
 use obscura_core::linalg::{Matrix3, Point2, Vector3};
 use obscura_core::transform2::Transform2;
+use obscura_core::{Rotation3, UnitQuaternion};
 
 use super::lens::CalibrationLens;
 use super::observations::{Observations, View};
@@ -263,7 +263,10 @@ fn initial_pose<L: CalibrationLens<N>, const N: usize>(
     let q = UnitQuaternion::from_rotation_arc(&mean, &Vector3::z())
         .map(|q| Rotation3::from_quaternion(&q))
         .map_err(|_| HeldOutError::TooFewRays { found: 0 })?;
-    let (mut src, mut dst) = (Vec::with_capacity(rays.len()), Vec::with_capacity(rays.len()));
+    let (mut src, mut dst) = (
+        Vec::with_capacity(rays.len()),
+        Vec::with_capacity(rays.len()),
+    );
     for (b, r) in &rays {
         let v = q.rotate(r);
         if v.z >= MIN_RAY_COS * v.norm() {
