@@ -180,7 +180,10 @@ fn failed_subsets_are_counted_not_fatal() {
     assert!(loo.succeeded >= 3, "{}", loo.succeeded);
     let text = obscura::calibrate::cross_validation::to_text(&cv);
     assert!(text.contains("0 of 4 fits converged"), "{text}");
-    assert!(text.contains("4 failed: "), "{text}");
+    assert!(
+        text.contains("4 failed: e.g. too few usable views"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -328,6 +331,41 @@ fn cli_model_auto_json() {
     assert_eq!(doc["model"], model.name());
     assert_eq!(doc["rms_px"], chosen[0]["training_rms_px"]);
     assert_eq!(doc["cross_validation"]["model"], sel["chosen"]);
+}
+
+#[test]
+fn cli_random_subsets_of_m_views() {
+    let out = obscura()
+        .args(["calibrate", "--corners", CORNERS, "--square", "25"])
+        .args([
+            "--cross-validate",
+            "5",
+            "--cv-views",
+            "8",
+            "--json",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &doc["cross_validation"]["random_halves"];
+    assert_eq!(r["scheme"], "random-subsets");
+    for f in r["fit_records"].as_array().unwrap() {
+        assert_eq!(f["training_views"], 8);
+        assert_eq!(f["held_out_views"].as_array().unwrap().len(), 5);
+    }
+    // Fewer views than a calibration needs is a usage error.
+    let bad = obscura()
+        .args(["calibrate", "--corners", CORNERS, "--square", "25"])
+        .args(["--cross-validate", "5", "--cv-views", "2"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
 }
 
 #[test]

@@ -8,7 +8,8 @@
 //!   [`LEAVE_ONE_OUT_MAX_VIEWS`] (the cost grows as n², and beyond that the halves already
 //!   measure the spread);
 //! * **random halves** — K fits, each on ⌊n/2⌋ views drawn by a seeded SplitMix64 shuffle
-//!   ([`super::synthetic::Rng`]), the other ⌈n/2⌉ held out.
+//!   ([`super::synthetic::Rng`]), the other ⌈n/2⌉ held out (or on m views each with
+//!   [`CrossValidationOptions::subset_views`], e.g. to check 8-view calibrations).
 //!
 //! **Held-out error.** Each view a fit did not use is evaluated with the camera fixed and
 //! only its pose fitted ([`super::held_out`]); the report gives √(Σ‖e‖²/ΣN) over all held-out
@@ -75,6 +76,8 @@ pub struct CrossValidationOptions {
     pub halves: usize,
     /// Seed of the halves.
     pub seed: u64,
+    /// Training views per random subset; `None` for halves (⌊n/2⌋).
+    pub subset_views: Option<usize>,
     /// Leave-one-out when the set has at most this many views (0: never).
     pub leave_one_out_max_views: usize,
 }
@@ -84,6 +87,7 @@ impl Default for CrossValidationOptions {
         Self {
             halves: DEFAULT_HALVES,
             seed: DEFAULT_SEED,
+            subset_views: None,
             leave_one_out_max_views: LEAVE_ONE_OUT_MAX_VIEWS,
         }
     }
@@ -131,11 +135,18 @@ fn permutation(n: usize, rng: &mut Rng) -> Vec<usize> {
 /// ```
 #[must_use]
 pub fn random_halves(n: usize, k: usize, seed: u64) -> Vec<Subset> {
+    random_subsets(n, k, n / 2, seed)
+}
+
+/// `k` random subsets of `m` of n views (`m` clamped to n − 1, so a view is always held out),
+/// the rest held out, drawn by a seeded shuffle.
+#[must_use]
+pub fn random_subsets(n: usize, k: usize, m: usize, seed: u64) -> Vec<Subset> {
     let mut rng = Rng::new(seed);
     (0..k)
         .map(|_| {
             let p = permutation(n, &mut rng);
-            let (a, b) = p.split_at(n / 2);
+            let (a, b) = p.split_at(m.min(n.saturating_sub(1)));
             let (mut training, mut held_out) = (a.to_vec(), b.to_vec());
             training.sort_unstable();
             held_out.sort_unstable();
@@ -286,7 +297,8 @@ pub struct ParameterSpread {
 /// Failed fits with one reason.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FailureCount {
-    /// The calibrator's error.
+    /// The calibrator's error (the first of its kind: reasons that differ only in numbers
+    /// are one kind).
     pub reason: String,
     /// How many fits failed with it.
     pub count: usize,
@@ -327,7 +339,7 @@ pub struct FitRecord {
 /// The report of one scheme.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SchemeReport {
-    /// `leave-one-out` or `random-halves`.
+    /// `leave-one-out`, `random-halves` or `random-subsets` (m views each).
     pub scheme: &'static str,
     /// Fits attempted.
     pub fits: usize,
@@ -374,25 +386,39 @@ pub struct CrossValidation {
     pub leave_one_out: Option<SchemeReport>,
     /// Why leave-one-out was not run (empty when it was).
     pub leave_one_out_note: String,
-    /// The random halves, if any were asked for.
+    /// The random halves (or subsets of m views), if any were asked for.
     pub random_halves: Option<SchemeReport>,
     /// One line: whether the spread is what σ predicts.
     pub verdict: String,
 }
 
+/// Failures grouped by kind: reasons equal once their numbers (corner, view, RMS) are
+/// masked; each group keeps its first reason as the example.
 fn group_failures<'a>(items: impl Iterator<Item = (usize, &'a str)>) -> Vec<FailureCount> {
+    let kind = |r: &str| -> String {
+        r.chars()
+            .map(|c| if c.is_ascii_digit() { '#' } else { c })
+            .collect()
+    };
+    let mut keys: Vec<String> = Vec::new();
     let mut out: Vec<FailureCount> = Vec::new();
     for (i, reason) in items {
-        match out.iter_mut().find(|f| f.reason == reason) {
-            Some(f) => {
-                f.count += 1;
-                f.subsets.push(i);
+        let k = kind(reason);
+        match keys.iter().position(|x| *x == k) {
+            Some(j) => {
+                if let Some(f) = out.get_mut(j) {
+                    f.count += 1;
+                    f.subsets.push(i);
+                }
             }
-            None => out.push(FailureCount {
-                reason: reason.to_owned(),
-                count: 1,
-                subsets: vec![i],
-            }),
+            None => {
+                keys.push(k);
+                out.push(FailureCount {
+                    reason: reason.to_owned(),
+                    count: 1,
+                    subsets: vec![i],
+                });
+            }
         }
     }
     out
@@ -611,8 +637,10 @@ pub fn cross_validate(
             ),
         )
     };
-    let random_halves =
-        (cv.halves > 0).then(|| run("random-halves", random_halves(n, cv.halves, cv.seed)));
+    let random_halves = (cv.halves > 0).then(|| match cv.subset_views {
+        Some(m) => run("random-subsets", random_subsets(n, cv.halves, m, cv.seed)),
+        None => run("random-halves", random_halves(n, cv.halves, cv.seed)),
+    });
     let verdict = verdict(leave_one_out.as_ref(), random_halves.as_ref());
     CrossValidation {
         model: cli_name(full.model),
@@ -659,7 +687,13 @@ fn scheme_text(s: &mut String, r: &SchemeReport, views: usize) {
         r.scheme, r.succeeded, r.fits, r.training_views, r.ms_per_fit, r.wall_ms
     );
     for f in &r.failures {
-        let _ = writeln!(s, "    {} failed: {}", f.count, f.reason);
+        let _ = writeln!(
+            s,
+            "    {} failed: {}{}",
+            f.count,
+            if f.count > 1 { "e.g. " } else { "" },
+            f.reason
+        );
     }
     let _ = writeln!(
         s,

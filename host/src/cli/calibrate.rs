@@ -74,6 +74,9 @@ pub struct CalibrateArgs {
     /// Seed of the --cross-validate halves.
     #[arg(long, value_name = "SEED", default_value_t = DEFAULT_SEED)]
     pub cv_seed: u64,
+    /// With --cross-validate: fit random subsets of M views instead of halves.
+    #[arg(long, value_name = "M", requires = "cross_validate")]
+    pub cv_views: Option<usize>,
     /// Parameters to keep fixed (comma-separated or repeated): aspect, principal-point,
     /// zero-tangential, k1..k6, s1..s4, skew.
     #[arg(long, value_name = "PARAM", value_delimiter = ',')]
@@ -332,6 +335,14 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
             "--cross-validate {k}: at least {MIN_HALVES} halves are needed to measure a spread"
         )));
     }
+    if let Some(m) = args.cv_views
+        && m < crate::calibrate::degeneracy::MIN_VIEWS
+    {
+        return Err(CalibrateCommandError::Arguments(format!(
+            "--cv-views {m}: a calibration needs at least {} views",
+            crate::calibrate::degeneracy::MIN_VIEWS
+        )));
+    }
     if args.mrcal.is_some() && !is_auto(args) && opts.model.mrcal_name().is_none() {
         return Err(CalibrateError::UnsupportedModel {
             model: opts.model,
@@ -431,6 +442,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         let cv = CrossValidationOptions {
             halves: k,
             seed: args.cv_seed,
+            subset_views: args.cv_views,
             leave_one_out_max_views: LEAVE_ONE_OUT_MAX_VIEWS,
         };
         cross_validation::cross_validate(&obs, &opts, &cal, &cv, &|line: &str| {

@@ -218,6 +218,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         model: args.model.clone(),
         cross_validate: None,
         cv_seed: crate::calibrate::cross_validation::DEFAULT_SEED,
+        cv_views: None,
         fix: args.fix.clone(),
         aspect_ratio: 1.0,
         free_skew: false,
