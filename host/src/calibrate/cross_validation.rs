@@ -27,6 +27,9 @@
 //! ratio = s / s_σ                      ≈ 1 when σ describes the errors, ≫ 1 when it does not
 //! ```
 //!
+//! for n ≥ 2 views and 1 ≤ m < n (s needs at least two successful fits; otherwise NaN,
+//! written as null in the JSON).
+//!
 //! A ratio above [`SPREAD_EXCESS_RATIO`] is reported as "the uncertainty is dominated by
 //! something σ does not model": σ comes from the residuals alone and assumes independent
 //! corner errors and a lens model that fits, so correlated corner errors or a model misfit
@@ -53,7 +56,7 @@ use super::synthetic::Rng;
 pub const LEAVE_ONE_OUT_MAX_VIEWS: usize = 40;
 /// Default number of random halves.
 pub const DEFAULT_HALVES: usize = 10;
-/// Default seed of the random halves.
+/// Default seed of the random halves (any fixed value: it makes runs reproducible).
 pub const DEFAULT_SEED: u64 = 13;
 /// A spread above 2× what σ predicts is reported as excess: with K ≈ 10 overlapping fits the
 /// spread itself is uncertain by ≈ ±1/√(2(K − 1)) ≈ ±25 %, so ratios up to ≈ 1.5 arise from

@@ -289,7 +289,9 @@ fn initial_pose<L: CalibrationLens<N>, const N: usize>(
     })
 }
 
-/// The pose of H ∝ [r₁ r₂ t] (module docs, step 1).
+/// The pose of H ∝ [r₁ r₂ t] (module docs, step 1): λ = ±1/√(‖h₁‖‖h₂‖) with the sign of
+/// h₃,z (t_z > 0), defined for a board not seen edge-on (‖h₁‖‖h₂‖ > 0) and not through the
+/// camera centre (h₃,z ≠ 0).
 fn pose_from_normalised_homography(h: &Matrix3<f64>) -> Result<Pose, HeldOutError> {
     let (h1, h2, h3): (Vector3<f64>, Vector3<f64>, Vector3<f64>) = (
         h.column(0).into_owned(),

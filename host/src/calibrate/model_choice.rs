@@ -50,15 +50,16 @@ pub const CANDIDATES: [LensModel; 5] = [
 ];
 
 /// A more complex model is chosen only if its held-out RMS is more than 5 % below that of the
-/// simplest model within the margin. A model that fits the lens better lowers the held-out
-/// error by tens of per cent (the wrong family leaves ≥ 2× the noise on fisheye data); an extra
-/// coefficient that only fits noise changes it by ≈ p/(2N) ≈ 0.1–1 % (p extra parameters
-/// estimated from N corners) plus the paired scatter of the held-out estimate across views,
-/// measured at 1–3 % on the synthetic scenes. 5 % sits between the two.
+/// simplest model within the margin (dimensionless, relative to the lowest held-out RMS).
+/// Measured: coefficients that only fit noise change the held-out RMS by 0.1–0.5 % (opencv4 →
+/// opencv12 on synthetic OpenCV scenes) and by ≤ 0.3 % on the bundled photos, while a model
+/// that does not fit the lens costs ≥ 5 % (kb4 on synthetic barrel data: +5.5 %) up to 5×
+/// (opencv4 on fisheye-800). 5 % sits above the first and at the bottom of the second; an
+/// improvement that small is not worth the extra coefficients' variance away from the views.
 pub const OVERFIT_MARGIN: f64 = 0.05;
 /// Folds when the set is too large for leave-one-out.
 pub const AUTO_FOLDS: usize = 10;
-/// Seed of the folds.
+/// Seed of the folds (any fixed value: it makes the choice reproducible).
 pub const AUTO_SEED: u64 = 13;
 /// A candidate that cannot evaluate more than 10 % of the held-out views the best-covering
 /// candidate evaluates is not eligible (module docs): more than an occasional failed subset
