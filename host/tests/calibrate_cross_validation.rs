@@ -126,6 +126,31 @@ fn fisheye_scene(seed: u64, noise: f64) -> Scene {
 }
 
 #[test]
+fn held_out_pose_fit_starts_fisheye_views_far_off_axis() {
+    // Boards near the edge of a 118° fisheye: a pinhole homography of their rays (normalised
+    // by d_z) would be ill-conditioned; the virtual camera along the mean ray is not.
+    let noise = 0.2;
+    let scene = fisheye_scene(3, noise);
+    let obs = &scene.observations;
+    let mut worst_angle = 0.0_f64;
+    let (mut cost, mut corners) = (0.0, 0usize);
+    for (k, v) in obs.views.iter().enumerate() {
+        let h = held_out_view(LensModel::KannalaBrandt4, &scene.intrinsics, obs, v)
+            .unwrap_or_else(|e| panic!("view {k}: {e}"));
+        worst_angle = worst_angle.max(h.pose.rotation.angle_to(&scene.poses[k].rotation));
+        cost += h.cost_px2;
+        corners += h.n_corners;
+    }
+    let rms = (cost / corners as f64).sqrt();
+    let expected = noise * 2f64.sqrt() * ((2.0 * 54.0 - 6.0_f64) / (2.0 * 54.0)).sqrt();
+    eprintln!(
+        "fisheye held-out RMS {rms:.5} px (expected {expected:.5}), worst rotation error {worst_angle:.2e} rad"
+    );
+    assert!((rms / expected - 1.0).abs() < 0.06, "{rms} vs {expected}");
+    assert!(worst_angle < 5e-3);
+}
+
+#[test]
 fn model_mismatch_spread_exceeds_sigma() {
     let noise = 0.2;
     let scene = fisheye_scene(3, noise);
