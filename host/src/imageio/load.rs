@@ -1,4 +1,5 @@
-//! Decoding PNG and JPEG files into grey [`ImageF32`]s.
+//! Decoding PNG, JPEG, PNM, TIFF and BMP files into grey [`ImageF32`]s (the formats of the
+//! [module docs](super#formats-read)).
 
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
@@ -18,8 +19,9 @@ const LUMA_B: f32 = 0.114;
 /// (8 bytes per pixel) would be 2 GiB; the decoder refuses more than this.
 const MAX_DECODE_BYTES: u64 = MAX_PIXELS * 8;
 
-/// Largest image file read (bytes): 1 GiB. No PNG or JPEG of [`MAX_PIXELS`] needs more; a
-/// bigger file is refused before it is read into memory.
+/// Largest image file read (bytes): 1 GiB. No compressed file of [`MAX_PIXELS`] needs more, nor
+/// an uncompressed 8-bit grey one (PGM, TIFF, BMP: 256 MiB of samples); a bigger file is
+/// refused before it is read into memory.
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
 /// A decoded image and what the file held.
@@ -33,8 +35,9 @@ pub struct LoadedImage {
     pub channels: u8,
 }
 
-/// Reads and decodes an image file (PNG or JPEG; 8/16-bit; grey, grey + alpha, RGB, RGBA) into
-/// a grey image with full scale 1.0 (see the [module docs](super)).
+/// Reads and decodes an image file (PNG, JPEG, PNM, TIFF or BMP — recognised by content, not by
+/// name; 8/16-bit; grey, grey + alpha, RGB, RGBA) into a grey image with full scale 1.0 (see the
+/// [module docs](super#formats-read)).
 ///
 /// # Errors
 /// [`ImageIoError::Io`] if the file cannot be read, [`ImageIoError::Decode`] if it is not a
@@ -64,7 +67,7 @@ pub fn load_grey(path: &Path) -> Result<LoadedImage, ImageIoError> {
     decode_named(&bytes, path)
 }
 
-/// Decodes an in-memory PNG or JPEG (as [`load_grey`]).
+/// Decodes an in-memory image file (as [`load_grey`]).
 ///
 /// # Errors
 /// As [`load_grey`], with an empty path in the error.
@@ -77,6 +80,10 @@ pub fn load_grey(path: &Path) -> Result<LoadedImage, ImageIoError> {
 /// assert_eq!(back.bit_depth, 16);
 /// assert!((back.image.get(3, 1).unwrap() - 1.0).abs() < 1e-6);
 /// assert!(decode_grey(b"not an image").is_err());
+/// // A 16-bit binary PGM written by hand: 2×1 pixels, big-endian samples 0 and 65535.
+/// let pgm = [&b"P5 2 1 65535\n"[..], &[0, 0, 0xFF, 0xFF]].concat();
+/// let grey = decode_grey(&pgm).unwrap();
+/// assert_eq!((grey.bit_depth, grey.image.get(0, 0), grey.image.get(1, 0)), (16, Some(0.0), Some(1.0)));
 /// ```
 pub fn decode_grey(bytes: &[u8]) -> Result<LoadedImage, ImageIoError> {
     decode_named(bytes, Path::new(""))

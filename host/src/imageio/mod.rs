@@ -1,5 +1,37 @@
-//! Grey floating-point images: the in-memory type, loading (PNG, JPEG; 8/16-bit; grey or colour)
-//! and writing (PNG, 8 or 16 bits).
+//! Grey floating-point images: the in-memory type, loading (PNG, JPEG, PNM, TIFF, BMP; 8/16-bit;
+//! grey or colour) and writing (PNG, 8 or 16 bits).
+//!
+//! # Formats read
+//! The format is recognised from the file's first bytes (its *magic number*), never from its
+//! name, so a `.dat` file that holds a PNG is read and a `.png` that holds text is refused:
+//!
+//! | format | variants | bit depths |
+//! |---|---|---|
+//! | PNG | grey, grey + alpha, RGB, RGBA, palette | 8, 16 |
+//! | JPEG | grey, YCbCr (baseline and progressive) | 8 |
+//! | PNM | PBM (`P1`, `P4`), PGM (`P2`, `P5`), PPM (`P3`, `P6`), PAM (`P7`) | 1 (PBM), 8, 16 (`maxval` up to 65535) |
+//! | TIFF | grey, RGB, RGBA, CMYK; uncompressed, LZW, Deflate, PackBits, JPEG, CCITT | 8, 16 (32-bit float RGB) |
+//! | BMP | grey (palette), RGB, RGBA | 1–8 (palette), 16, 24, 32 |
+//!
+//! A PNM sample is scaled by its file's `maxval` (a 12-bit PGM with `maxval` 4095 reaches 1.0
+//! at 4095); a PBM's black (bit 1) is 0.0 and white 1.0. TIFF and BMP files of other layouts
+//! (float grey, YCbCr TIFF, 64-bit samples) are refused with the decoder's message.
+//!
+//! The two samples in `calib-data/imageio/` (made by its `make_samples.py`), a 16-bit PGM and
+//! the same board as a 1-bit PBM:
+//! ```
+//! use obscura::detect::{BoardSize, Detector};
+//! use obscura::imageio::load_grey;
+//! let pgm = load_grey("../calib-data/imageio/board-16bit.pgm".as_ref())?;
+//! let pbm = load_grey("../calib-data/imageio/board.pbm".as_ref())?;
+//! assert_eq!((pgm.bit_depth, pgm.channels, pgm.image.width(), pgm.image.height()), (16, 1, 112, 84));
+//! assert!(pbm.image.data().iter().all(|&v| v == 0.0 || v == 1.0));
+//! let board = BoardSize::new(4, 3)?;
+//! for img in [&pgm.image, &pbm.image] {
+//!     assert!(Detector::default().detect(img, board).is_ok_and(|b| b.is_full()));
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! Every image Obscura works on is an [`ImageF32`]: one grey channel, row-major, `f32` samples.
 //! Loaded images are scaled to **full scale = 1.0** (an 8-bit code value `v` becomes `v / 255`, a
