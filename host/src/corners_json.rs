@@ -1,49 +1,115 @@
 //! `corners.json`: detected checkerboard corners, one entry per image, written by
-//! `obscura detect` and read by the calibrator.
+//! `obscura detect` and read by the calibrator — or written by another detector: only what a
+//! generic detector knows is required (the image, its size, the corners and, for a partial
+//! board, their board indices).
 //!
-//! # Schema (version 1)
+//! # Schema (version 2)
 //! ```text
 //! {
-//!   "format": "obscura-corners",          required, exactly this string
-//!   "version": 1,                         required, exactly 1
-//!   "board": [W, H],                      inner corners per row, rows (integers ≥ 2)
-//!   "images": [                           one object per input image, in input order
-//!     {                                   — a found board:
-//!       "image": "path/as/given.png",
-//!       "found": true,
-//!       "image_size": [w, h],             pixels (integers ≥ 1)
-//!       "corners": [[x, y], …],           W·H entries, row-major (W per row), pixels;
-//!                                         (0, 0) = centre of the top-left pixel; every
-//!                                         coordinate finite and in [−0.5, size − 0.5]
-//!       "corner_sigma": [σ, …],           W·H, per-axis std. dev. estimate (px), ≥ 0
-//!       "corner_residual": [q, …],        W·H, normalised symmetry residual, ≥ 0
-//!       "corner_status": ["ok", …]        W·H, one of ok | asymmetric | saturated |
-//!                                         near_border | low_contrast | not_converged
-//!                                         (see obscura::detect::RefineStatus)
+//!   "format": "obscura-corners",          optional; when present exactly this string
+//!   "version": 2,                         optional; 1 or 2 (absent: read as 2)
+//!   "board": [W, H],                      required: inner corners per row, rows (integers ≥ 2)
+//!   "images": [                           required: one object per input image, in input order
+//!     {                                   — a found board (full or partial):
+//!       "image": "path/as/given.png",     required
+//!       "found": true,                    optional when "corners" is present (absent: true)
+//!       "partial": true,                  optional: true exactly when fewer than W·H corners
+//!                                         (written only then; when present it must agree)
+//!       "image_size": [w, h],             required: pixels (integers ≥ 1)
+//!       "corners": [[x, y], …],           required: 1 to W·H entries, pixels; (0, 0) = centre
+//!                                         of the top-left pixel; every coordinate finite and
+//!                                         in [−0.5, size − 0.5]
+//!       "indices": [[row, col], …],       the board index of each corner, same count as
+//!                                         "corners", each inside the board (row < H,
+//!                                         col < W), none twice, any order. Required when
+//!                                         there are fewer than W·H corners; optional for a
+//!                                         full board, where absent means row-major (W per
+//!                                         row). Written for every found board.
+//!       "corner_sigma": [σ, …],           optional: per corner, per-axis std. dev. estimate
+//!                                         (px), ≥ 0; absent: ABSENT_SIGMA_PX (1 px) each
+//!       "corner_residual": [q, …],        optional: per corner, normalised symmetry residual,
+//!                                         ≥ 0; absent: 0 each
+//!       "corner_status": ["ok", …]        optional: per corner, one of ok | asymmetric |
+//!                                         saturated | near_border | low_contrast |
+//!                                         not_converged (obscura::detect::RefineStatus);
+//!                                         absent: "ok" each
 //!     },
 //!     {                                   — no board:
-//!       "image": "…",
-//!       "found": false,
-//!       "image_size": [w, h] or null,     null when the file could not be decoded
-//!       "reason": "partial_board",        unreadable | no_board | partial_board |
-//!                                         wrong_board_size | low_quality
-//!       "detail": "partial board: 40 of 54 corners",   human-readable
+//!       "image": "…",                     required
+//!       "found": false,                   required
+//!       "image_size": [w, h] or null,     required; null when the file could not be decoded
+//!       "reason": "partial_board",        optional (absent: no_board): unreadable | no_board |
+//!                                         partial_board | wrong_board_size | low_quality
+//!       "detail": "partial board: 5 of 54 corners",   optional, human-readable
 //!       … the reason's fields:            unreadable: "message" (string);
-//!                                         partial_board: "found", "expected";
+//!                                         partial_board: "found_corners", "expected";
 //!                                         wrong_board_size: "grid" [cols, rows];
 //!                                         low_quality: "failed", "expected"
 //!     }
 //!   ]
 //! }
 //! ```
-//! The corner order and the meaning of corner (row i, col j) are those of
-//! [`crate::detect`](crate::detect#corner-ordering): board point (j·s, i·s, 0).
+//! Corner (row i, col j) is the board point (j·s, i·s, 0) for square size s — the meaning of
+//! [`crate::detect`](crate::detect#corner-ordering). The reader returns every board's corners in
+//! board order (row-major by index), whatever order the file lists them in. Of a partial board,
+//! the indices need only be consistent *within the image* (see
+//! [partial boards](crate::detect#partial-boards)).
+//!
+//! **What the calibrator does with the optional per-corner fields:** nothing. Every corner of
+//! a found board — partial or full, flagged or not — enters the fit with weight 1, as in
+//! OpenCV's `calibrateCamera`; robust outlier rejection works on the residuals of the fit.
+//! σ, residual and status are kept for the reader's and `obscura detect`'s reports (a file
+//! without them reads as all corners "ok", residual 0, σ [`ABSENT_SIGMA_PX`]), and written
+//! back explicitly when Obscura re-writes the file.
+//!
+//! **Versions.** Version 2 added `indices` and `partial` (partial boards); a version 1 file
+//! (full boards only, every per-corner field present) is a valid version 2 file and is read as
+//! such. The writer writes version 2 because a version 1 reader refuses unknown fields, so it
+//! could not read the `indices` written for every board.
 //!
 //! The reader ([`parse_corners`], [`read_corners`]) accepts exactly this schema: a missing,
-//! unknown or ill-typed field, a corner count other than W·H, a non-finite or out-of-image
+//! unknown or ill-typed field, a corner count of 0 or more than W·H, indices that do not match
+//! the corners (outside the board, twice, another count), a non-finite or out-of-image
 //! coordinate is an error naming the file, the field (a JSON path such as
 //! `images[3].corners[12][0]`) and the problem.
 //!
+//! A minimal file, as another tool would write it — a full board (row-major, no indices), a
+//! partial board (three corners with their indices) and an image without a board:
+//! ```
+//! use obscura::corners_json::parse_corners;
+//! use obscura::detect::{BoardIndex, RefineStatus};
+//! let text = r#"{
+//!   "board": [3, 2],
+//!   "images": [
+//!     {"image": "left.png", "image_size": [640, 480],
+//!      "corners": [[100, 80], [150, 80], [200, 81], [100, 130], [150, 130.5], [200, 131]]},
+//!     {"image": "right.png", "image_size": [640, 480],
+//!      "corners": [[350, 250], [300, 200], [350, 201]],
+//!      "indices": [[1, 2], [0, 1], [0, 2]]},
+//!     {"image": "blank.png", "found": false, "image_size": [640, 480]}
+//!   ]
+//! }"#;
+//! let file = parse_corners(text, "minimal.json".as_ref()).unwrap();
+//! let full = file.images[0].outcome.as_ref().unwrap();
+//! assert!(full.is_full());
+//! assert_eq!(full.indices[4], BoardIndex { row: 1, col: 1 });
+//! assert_eq!(full.corners[4].position, [150.0, 130.5]);
+//! assert_eq!(full.corners[4].status, RefineStatus::Converged); // absent status: "ok"
+//! let part = file.images[1].outcome.as_ref().unwrap();
+//! assert!(!part.is_full());
+//! assert_eq!(part.indices, [BoardIndex { row: 0, col: 1 }, BoardIndex { row: 0, col: 2 },
+//!                           BoardIndex { row: 1, col: 2 }]);       // sorted into board order
+//! assert_eq!(part.corners[2].position, [350.0, 250.0]);
+//! assert!(file.images[2].outcome.is_err());
+//! // A partial board needs its indices; an index off the board is named by its JSON path.
+//! let e = parse_corners(&text.replace(r#",
+//!      "indices": [[1, 2], [0, 1], [0, 2]]"#, ""), "m.json".as_ref()).unwrap_err();
+//! assert!(e.to_string().starts_with("m.json: images[1].indices: missing"), "{e}");
+//! let e = parse_corners(&text.replace("[[1, 2], [0, 1]", "[[2, 2], [0, 1]"), "m.json".as_ref());
+//! assert!(e.unwrap_err().to_string().contains("images[1].indices[0]: (row 2, col 2) is outside"));
+//! ```
+//!
+//! What the writer writes reads back equal:
 //! ```
 //! use obscura::corners_json::{CornersFile, ImageEntry, parse_corners, to_json};
 //! use obscura::detect::{BoardSize, NotFound};
@@ -66,12 +132,23 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Map, Value};
 
-use crate::detect::{BoardCorners, BoardSize, Corner, NotFound, RefineStatus};
+use crate::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound, RefineStatus};
 
 /// The value of the `format` field.
 pub const FORMAT: &str = "obscura-corners";
-/// The schema version written and accepted.
-pub const VERSION: u64 = 1;
+/// The schema version written (2: `indices` and partial boards), and the newest read.
+pub const VERSION: u64 = 2;
+/// The oldest schema version read (1: full boards only; a valid version 2 file).
+pub const MIN_VERSION: u64 = 1;
+/// σ (px) of a corner whose file has no `corner_sigma`: "unknown", taken as one pixel — a
+/// plain detector's typical uncertainty, the same for every corner (the calibrator does not
+/// read σ; see the module docs).
+pub const ABSENT_SIGMA_PX: f64 = 1.0;
+/// Normalised residual of a corner whose file has no `corner_residual`.
+pub const ABSENT_RESIDUAL: f64 = 0.0;
+/// Status of a corner whose file has no `corner_status`: converged (`"ok"`), since another
+/// detector reports only the corners it accepted.
+pub const ABSENT_STATUS: RefineStatus = RefineStatus::Converged;
 
 /// A whole `corners.json`.
 #[derive(Clone, Debug, PartialEq)]
@@ -176,6 +253,9 @@ fn write_entry(s: &mut String, e: &ImageEntry) {
     match &e.outcome {
         Ok(b) => {
             let _ = writeln!(s, "      \"found\": true,");
+            if !b.is_full() {
+                let _ = writeln!(s, "      \"partial\": true,");
+            }
             let _ = writeln!(s, "      \"image_size\": {size},");
             let list = |f: &dyn Fn(&Corner) -> String| {
                 b.corners.iter().map(f).collect::<Vec<_>>().join(", ")
@@ -185,6 +265,12 @@ fn write_entry(s: &mut String, e: &ImageEntry) {
                 "      \"corners\": [{}],",
                 list(&|c| format!("[{}, {}]", num(c.position[0]), num(c.position[1])))
             );
+            let indices: Vec<String> = b
+                .indices
+                .iter()
+                .map(|k| format!("[{}, {}]", k.row, k.col))
+                .collect();
+            let _ = writeln!(s, "      \"indices\": [{}],", indices.join(", "));
             let _ = writeln!(s, "      \"corner_sigma\": [{}],", list(&|c| num(c.sigma)));
             let _ = writeln!(
                 s,
@@ -348,17 +434,21 @@ impl Reader<'_> {
 
     fn file(&self, root: &Value) -> R<CornersFile> {
         let m = self.object(root, "", &["format", "version", "board", "images"])?;
-        let (v, f) = self.get(m, "", "format")?;
-        if self.string(v, &f)? != FORMAT {
-            return self.err(&f, format!("expected {FORMAT:?}"));
+        if let Some(v) = m.get("format")
+            && self.string(v, "format")? != FORMAT
+        {
+            return self.err("format", format!("expected {FORMAT:?}"));
         }
-        let (v, f) = self.get(m, "", "version")?;
-        let version = self.uint(v, &f, 0)?;
-        if version as u64 != VERSION {
-            return self.err(
-                &f,
-                format!("version {version} is not supported (expected {VERSION})"),
-            );
+        if let Some(v) = m.get("version") {
+            let version = self.uint(v, "version", 0)?;
+            if !(MIN_VERSION..=VERSION).contains(&(version as u64)) {
+                return self.err(
+                    "version",
+                    format!(
+                        "version {version} is not supported (expected {MIN_VERSION} to {VERSION})"
+                    ),
+                );
+            }
         }
         let (v, f) = self.get(m, "", "board")?;
         let [w, h] = self.pair(v, &f, 0)?;
@@ -382,8 +472,10 @@ impl Reader<'_> {
             &[
                 "image",
                 "found",
+                "partial",
                 "image_size",
                 "corners",
+                "indices",
                 "corner_sigma",
                 "corner_residual",
                 "corner_status",
@@ -398,9 +490,24 @@ impl Reader<'_> {
         )?;
         let (iv, f) = self.get(m, field, "image")?;
         let image = self.string(iv, &f)?.to_owned();
-        let (fv, f) = self.get(m, field, "found")?;
-        let Some(found) = fv.as_bool() else {
-            return self.err(&f, format!("expected true or false, found {}", kind(fv)));
+        let found = match m.get("found") {
+            Some(fv) => match fv.as_bool() {
+                Some(b) => b,
+                None => {
+                    return self.err(
+                        &format!("{field}.found"),
+                        format!("expected true or false, found {}", kind(fv)),
+                    );
+                }
+            },
+            // A generic detector lists the boards it found: corners mean found.
+            None if m.contains_key("corners") => true,
+            None => {
+                return self.err(
+                    &format!("{field}.found"),
+                    "missing (an entry without \"corners\" needs \"found\": false)",
+                );
+            }
         };
         let (sv, sf) = self.get(m, field, "image_size")?;
         let image_size = if sv.is_null() && !found {
@@ -408,75 +515,32 @@ impl Reader<'_> {
         } else {
             Some(self.pair(sv, &sf, 1)?)
         };
-        let allowed_found = [
-            "image",
-            "found",
-            "image_size",
-            "corners",
-            "corner_sigma",
-            "corner_residual",
-            "corner_status",
-        ];
         if found {
+            let allowed_found = [
+                "image",
+                "found",
+                "partial",
+                "image_size",
+                "corners",
+                "indices",
+                "corner_sigma",
+                "corner_residual",
+                "corner_status",
+            ];
             if let Some(k) = m.keys().find(|k| !allowed_found.contains(&k.as_str())) {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is true");
             }
-            let [w, h] = image_size.unwrap_or([0, 0]);
-            let n = board.corner_count();
-            let (cv, cf) = self.get(m, field, "corners")?;
-            let pts = self.array(cv, &cf, Some(n))?;
-            let (sv, sgf) = self.get(m, field, "corner_sigma")?;
-            let sig = self.array(sv, &sgf, Some(n))?;
-            let (rv, rf) = self.get(m, field, "corner_residual")?;
-            let res = self.array(rv, &rf, Some(n))?;
-            let (tv, tf) = self.get(m, field, "corner_status")?;
-            let st = self.array(tv, &tf, Some(n))?;
-            let mut corners = Vec::with_capacity(n);
-            for (k, (((p, s), r), t)) in pts.iter().zip(sig).zip(res).zip(st).enumerate() {
-                let pf = format!("{cf}[{k}]");
-                let xy = self.array(p, &pf, Some(2))?;
-                let mut pos = [0.0; 2];
-                for (d, (c, lim)) in xy.iter().zip([w, h]).enumerate() {
-                    let name = format!("{pf}[{d}]");
-                    let val = self.finite(c, &name)?;
-                    if !(-0.5..=lim as f64 - 0.5).contains(&val) {
-                        return self.err(
-                            &name,
-                            format!("{val} is outside the image [-0.5, {}]", lim as f64 - 0.5),
-                        );
-                    }
-                    pos[d] = val;
-                }
-                let nonneg = |v: &Value, name: String| -> R<f64> {
-                    let x = self.finite(v, &name)?;
-                    if x < 0.0 {
-                        return self.err(&name, format!("{x} is negative"));
-                    }
-                    Ok(x)
-                };
-                let sigma = nonneg(s, format!("{sgf}[{k}]"))?;
-                let residual = nonneg(r, format!("{rf}[{k}]"))?;
-                let tn = format!("{tf}[{k}]");
-                let name = self.string(t, &tn)?;
-                let Some(status) = RefineStatus::from_name(name) else {
-                    return self.err(&tn, format!("unknown status {name:?}"));
-                };
-                corners.push(Corner {
-                    position: pos,
-                    sigma,
-                    residual,
-                    status,
-                });
-            }
+            let board_corners = self.found_board(m, field, board, image_size.unwrap_or([0, 0]))?;
             return Ok(ImageEntry {
                 image,
                 image_size,
-                outcome: BoardCorners::full(board, corners)
-                    .map_err(|e| NotFound::Unreadable(e.to_string())),
+                outcome: Ok(board_corners),
             });
         }
         for k in [
+            "partial",
             "corners",
+            "indices",
             "corner_sigma",
             "corner_residual",
             "corner_status",
@@ -485,8 +549,11 @@ impl Reader<'_> {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is false");
             }
         }
-        let (rv, rf) = self.get(m, field, "reason")?;
-        let reason = self.string(rv, &rf)?;
+        let rf = format!("{field}.reason");
+        let reason = match m.get("reason") {
+            Some(rv) => self.string(rv, &rf)?,
+            None => "no_board",
+        };
         if let Some(d) = m.get("detail") {
             self.string(d, &format!("{field}.detail"))?;
         }
@@ -520,6 +587,175 @@ impl Reader<'_> {
             image_size,
             outcome: Err(outcome),
         })
+    }
+
+    /// The corners of a found board (full or partial), in board order.
+    fn found_board(
+        &self,
+        m: &Map<String, Value>,
+        field: &str,
+        board: BoardSize,
+        [w, h]: [usize; 2],
+    ) -> R<BoardCorners> {
+        let full = board.corner_count();
+        let (cv, cf) = self.get(m, field, "corners")?;
+        let pts = self.array(cv, &cf, None)?;
+        let n = pts.len();
+        if n == 0 {
+            return self.err(
+                &cf,
+                "no corners (an image without a board is written with \"found\": false)",
+            );
+        }
+        if n > full {
+            return self.err(
+                &cf,
+                format!("expected at most {full} entries (the {board} board), found {n}"),
+            );
+        }
+        let partial = n < full;
+        if let Some(pv) = m.get("partial") {
+            let pf = format!("{field}.partial");
+            match pv.as_bool() {
+                None => {
+                    return self.err(&pf, format!("expected true or false, found {}", kind(pv)));
+                }
+                Some(true) if !partial => {
+                    return self.err(&pf, format!("true, but the board has all {full} corners"));
+                }
+                Some(false) if partial => {
+                    return self.err(
+                        &pf,
+                        format!("false, but the board has {n} of {full} corners"),
+                    );
+                }
+                Some(_) => {}
+            }
+        }
+        let indices = match m.get("indices") {
+            Some(iv) => self.indices(iv, &format!("{field}.indices"), board, n)?,
+            None if partial => {
+                return self.err(
+                    &format!("{field}.indices"),
+                    format!(
+                        "missing: required when a board has fewer than its {full} corners \
+                         (this one has {n})"
+                    ),
+                );
+            }
+            None => (0..board.rows())
+                .flat_map(|row| (0..board.cols()).map(move |col| BoardIndex { row, col }))
+                .collect(),
+        };
+        let optional = |key: &str| -> R<Option<(&Vec<Value>, String)>> {
+            match m.get(key) {
+                None => Ok(None),
+                Some(v) => {
+                    let f = format!("{field}.{key}");
+                    Ok(Some((self.array(v, &f, Some(n))?, f)))
+                }
+            }
+        };
+        let sig = optional("corner_sigma")?;
+        let res = optional("corner_residual")?;
+        let st = optional("corner_status")?;
+        let nonneg = |v: &Value, name: String| -> R<f64> {
+            let x = self.finite(v, &name)?;
+            if x < 0.0 {
+                return self.err(&name, format!("{x} is negative"));
+            }
+            Ok(x)
+        };
+        let mut labelled = Vec::with_capacity(n);
+        for (k, (p, &index)) in pts.iter().zip(&indices).enumerate() {
+            let pf = format!("{cf}[{k}]");
+            let xy = self.array(p, &pf, Some(2))?;
+            let mut pos = [0.0; 2];
+            for (d, (c, lim)) in xy.iter().zip([w, h]).enumerate() {
+                let name = format!("{pf}[{d}]");
+                let val = self.finite(c, &name)?;
+                if !(-0.5..=lim as f64 - 0.5).contains(&val) {
+                    return self.err(
+                        &name,
+                        format!("{val} is outside the image [-0.5, {}]", lim as f64 - 0.5),
+                    );
+                }
+                pos[d] = val;
+            }
+            let sigma = match &sig {
+                Some((a, f)) => nonneg(&a[k], format!("{f}[{k}]"))?,
+                None => ABSENT_SIGMA_PX,
+            };
+            let residual = match &res {
+                Some((a, f)) => nonneg(&a[k], format!("{f}[{k}]"))?,
+                None => ABSENT_RESIDUAL,
+            };
+            let status = match &st {
+                Some((a, f)) => {
+                    let tn = format!("{f}[{k}]");
+                    let name = self.string(&a[k], &tn)?;
+                    match RefineStatus::from_name(name) {
+                        Some(s) => s,
+                        None => return self.err(&tn, format!("unknown status {name:?}")),
+                    }
+                }
+                None => ABSENT_STATUS,
+            };
+            labelled.push((
+                index,
+                Corner {
+                    position: pos,
+                    sigma,
+                    residual,
+                    status,
+                },
+            ));
+        }
+        // Checked above (count, inside the board, none twice): cannot fail; reported as the
+        // field if it ever does.
+        BoardCorners::labelled(board, labelled).or_else(|e| self.err(&cf, e.to_string()))
+    }
+
+    /// `indices`: `n` pairs `[row, col]` inside `board`, none twice.
+    fn indices(&self, v: &Value, field: &str, board: BoardSize, n: usize) -> R<Vec<BoardIndex>> {
+        let Some(a) = v.as_array() else {
+            return self.err(field, format!("expected an array, found {}", kind(v)));
+        };
+        if a.len() != n {
+            return self.err(
+                field,
+                format!(
+                    "{} entries, expected {n} (one per corner of \"corners\")",
+                    a.len()
+                ),
+            );
+        }
+        let mut first_at = std::collections::HashMap::with_capacity(n);
+        let mut out = Vec::with_capacity(n);
+        for (k, e) in a.iter().enumerate() {
+            let f = format!("{field}[{k}]");
+            let [row, col] = self.pair(e, &f, 0)?;
+            if row >= board.rows() || col >= board.cols() {
+                return self.err(
+                    &f,
+                    format!(
+                        "(row {row}, col {col}) is outside the {board} board (rows 0 to {}, \
+                         cols 0 to {})",
+                        board.rows() - 1,
+                        board.cols() - 1
+                    ),
+                );
+            }
+            let index = BoardIndex { row, col };
+            if let Some(j) = first_at.insert(index, k) {
+                return self.err(
+                    &f,
+                    format!("(row {row}, col {col}) appears twice (also {field}[{j}])"),
+                );
+            }
+            out.push(index);
+        }
+        Ok(out)
     }
 }
 

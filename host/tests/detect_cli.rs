@@ -170,7 +170,7 @@ fn reader_accepts_the_schema() {
 fn reader_names_file_field_and_problem() {
     let cases = [
         (
-            GOOD.replace("\"version\": 1", "\"version\": 2"),
+            GOOD.replace("\"version\": 1", "\"version\": 3"),
             "version",
             "not supported",
         ),
@@ -190,9 +190,10 @@ fn reader_names_file_field_and_problem() {
             "outside the image",
         ),
         (
+            // Fewer corners than the board has, without their board indices.
             GOOD.replace("[[10, 10], ", "["),
-            "images[0].corners",
-            "expected 6 entries",
+            "images[0].indices",
+            "missing: required when a board has fewer than its 6 corners",
         ),
         (
             GOOD.replace("\"asymmetric\"", "\"great\""),
@@ -205,8 +206,8 @@ fn reader_names_file_field_and_problem() {
             "unknown reason",
         ),
         (
-            GOOD.replace("\"found\": true,", ""),
-            "images[0].found",
+            GOOD.replace("\"found\": false,", ""),
+            "images[1].found",
             "missing",
         ),
         (
