@@ -9,6 +9,12 @@
 //! …                                   of obscura's corners (board point (j·s, i·s, 0))
 //! right02.jpg - - -                 an image without a board: one row of `-`
 //! ```
+//! A [partial board](crate::detect#partial-boards) is written as mrcal stores one: all W·H rows
+//! in board order, each corner that is not visible as `filename -1 -1 -1` (mrcal marks an
+//! observation to ignore by a negative weight, and a negative coordinate is never a detection).
+//! [`VnlImage::board_corners`] and [`VnlFile::to_corners_file`] read such rows back into a
+//! partial board with the visible corners and their board indices.
+//!
 //! The rows of one image are consecutive. A `-` coordinate or weight, a negative coordinate, or
 //! (for a `weight` column) a weight ≤ 0 marks a corner that was not detected — mrcal's rules
 //! (`mrcal.compute_chessboard_corners`). The fourth column is a `weight` (what [`to_vnl`]
@@ -43,13 +49,39 @@
 //! let e = parse_vnl(&text.replace("20.25", "nan"), "corners.vnl".as_ref(), board).unwrap_err();
 //! assert_eq!(e.to_string(), "corners.vnl:5: y: \"nan\" is not a finite number");
 //! ```
+//!
+//! A partial board: the corners that are not visible are `-1 -1 -1` rows, and come back as
+//! the same partial board.
+//! ```
+//! use obscura::corners_vnl::{parse_vnl, to_vnl};
+//! use obscura::corners_json::{CornersFile, ImageEntry};
+//! use obscura::detect::{BoardCorners, BoardIndex, BoardSize, Corner, RefineStatus};
+//! let board = BoardSize::new(3, 2).unwrap();
+//! let corner = |x: f64| Corner { position: [x, 5.0], sigma: 1.0, residual: 0.0,
+//!                                status: RefineStatus::Converged };
+//! let part = BoardCorners::labelled(board, vec![
+//!     (BoardIndex { row: 0, col: 1 }, corner(20.0)), (BoardIndex { row: 1, col: 2 }, corner(30.0))]).unwrap();
+//! let file = CornersFile { board, images: vec![
+//!     ImageEntry { image: "p.png".into(), image_size: Some([64, 48]), outcome: Ok(part.clone()) }]};
+//! let text = to_vnl(&file).unwrap();
+//! assert_eq!(text, "# filename x y weight\np.png -1 -1 -1\np.png 20 5 1\np.png -1 -1 -1\n\
+//!                   p.png -1 -1 -1\np.png -1 -1 -1\np.png 30 5 1\n");
+//! let back = parse_vnl(&text, "c.vnl".as_ref(), board).unwrap().to_corners_file(board, Some([64, 48]));
+//! assert_eq!(back.images[0].outcome, Ok(part));
+//! ```
 
 use std::collections::HashMap;
 use std::fmt::{self, Write as _};
 use std::path::{Path, PathBuf};
 
-use crate::corners_json::CornersFile;
-use crate::detect::BoardSize;
+use crate::corners_json::{
+    ABSENT_RESIDUAL, ABSENT_SIGMA_PX, ABSENT_STATUS, CornersFile, ImageEntry,
+};
+use crate::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound};
+
+/// The row written for a corner of a partial board that is not visible: x, y and weight −1
+/// (mrcal ignores an observation of negative weight; [`parse_vnl`] reads it as not detected).
+const MISSING_ROW: &str = "-1 -1 -1";
 
 /// Largest `corners.vnl` read (bytes): 1 GiB, some ten million corners.
 pub const MAX_VNL_BYTES: u64 = 1 << 30;
@@ -87,6 +119,64 @@ pub struct VnlImage {
     pub corners: Option<Vec<VnlCorner>>,
 }
 
+impl VnlImage {
+    /// The board of this image: the detected rows as labelled corners (row `k / W`, column
+    /// `k % W` for row `k` of the image; a partial board when some rows are not detected).
+    /// The vnlog weight is not a corner property of Obscura's and is dropped; σ, residual and
+    /// status take `corners.json`'s defaults for absent fields
+    /// ([`ABSENT_SIGMA_PX`](crate::corners_json::ABSENT_SIGMA_PX), …).
+    ///
+    /// # Errors
+    /// [`NotFound::NoBoard`] for an image without a board or without a single detected row.
+    pub fn board_corners(&self, board: BoardSize) -> Result<BoardCorners, NotFound> {
+        let Some(rows) = &self.corners else {
+            return Err(NotFound::NoBoard);
+        };
+        let w = board.cols().max(1);
+        let labelled: Vec<(BoardIndex, Corner)> = rows
+            .iter()
+            .enumerate()
+            .filter_map(|(k, r)| {
+                r.map(|(position, _)| {
+                    (
+                        BoardIndex {
+                            row: k / w,
+                            col: k % w,
+                        },
+                        Corner {
+                            position,
+                            sigma: ABSENT_SIGMA_PX,
+                            residual: ABSENT_RESIDUAL,
+                            status: ABSENT_STATUS,
+                        },
+                    )
+                })
+            })
+            .collect();
+        BoardCorners::labelled(board, labelled).map_err(|_| NotFound::NoBoard)
+    }
+}
+
+impl VnlFile {
+    /// The images as a [`CornersFile`] of `board` (see [`VnlImage::board_corners`]); a vnlog has
+    /// no image sizes, so every image gets `image_size`.
+    #[must_use]
+    pub fn to_corners_file(&self, board: BoardSize, image_size: Option<[usize; 2]>) -> CornersFile {
+        CornersFile {
+            board,
+            images: self
+                .images
+                .iter()
+                .map(|i| ImageEntry {
+                    image: i.image.clone(),
+                    image_size,
+                    outcome: i.board_corners(board),
+                })
+                .collect(),
+        }
+    }
+}
+
 /// A parsed `corners.vnl`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VnlFile {
@@ -122,8 +212,9 @@ impl fmt::Display for VnlError {
     }
 }
 
-/// The `corners.vnl` text of a corners file: a `weight` column of 1 for every corner of a
-/// found board, one `- - -` row per image without one (module docs).
+/// The `corners.vnl` text of a corners file: W·H rows per found board in board order, a
+/// `weight` of 1 for every visible corner and `-1 -1 -1` for each corner a partial board lacks;
+/// one `- - -` row per image without a board (module docs).
 ///
 /// # Errors
 /// [`VnlError`] for an image name that a vnlog row cannot hold (empty, white space, a leading
@@ -147,12 +238,34 @@ pub fn to_vnl(file: &CornersFile) -> Result<String, VnlError> {
         }
         match &e.outcome {
             Ok(b) => {
-                for c in &b.corners {
+                let mut rows: Vec<Option<[f64; 2]>> = vec![None; file.board.corner_count()];
+                for (k, c) in b.iter() {
                     let [x, y] = c.position;
                     if !(x.is_finite() && y.is_finite()) {
                         return Err(err(name, format!("corner ({x}, {y}) is not finite")));
                     }
-                    let _ = writeln!(s, "{name} {x} {y} 1");
+                    match rows.get_mut(k.linear(file.board)) {
+                        Some(r) => *r = Some(c.position),
+                        None => {
+                            return Err(err(
+                                name,
+                                format!(
+                                    "board index (row {}, col {}) is outside the {} board",
+                                    k.row, k.col, file.board
+                                ),
+                            ));
+                        }
+                    }
+                }
+                for r in rows {
+                    match r {
+                        Some([x, y]) => {
+                            let _ = writeln!(s, "{name} {x} {y} 1");
+                        }
+                        None => {
+                            let _ = writeln!(s, "{name} {MISSING_ROW}");
+                        }
+                    }
                 }
             }
             Err(_) => {
