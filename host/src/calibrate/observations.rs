@@ -5,13 +5,15 @@
 //! A W×H board with square `s` has the points (j·s, i·s, 0) for corner (row i, col j), corner
 //! index i·W + j (the detector's order, [`crate::detect`]). A view lists the corners it uses;
 //! each has a weight w ≥ 0 that multiplies its squared residual (1 for a plain least-squares
-//! fit like OpenCV's; 0 removes it).
+//! fit like OpenCV's; 0 removes it). A view of a [partial board](crate::detect#partial-boards)
+//! lists only its visible corners, each with the board point of its own board index
+//! ([`Observations::push_view`]); [`View::is_partial`] tells them apart.
 
 use obscura_core::linalg::Point3;
 
 use super::error::CalibrateError;
 use crate::corners_json::CornersFile;
-use crate::detect::{BoardSize, NotFound};
+use crate::detect::{BoardIndex, BoardSize, NotFound};
 
 /// One observed corner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,6 +38,36 @@ pub struct View {
 }
 
 impl View {
+    /// `true` when the view holds fewer corners than the `board` has (a partial board).
+    #[must_use]
+    pub fn is_partial(&self, board: BoardSize) -> bool {
+        self.corners.len() < board.corner_count()
+    }
+
+    /// `"partial: 31 of 54 corners"` for a partial view (what calibrate's per-view line says),
+    /// `None` for a full one.
+    ///
+    /// ```
+    /// use obscura::calibrate::Observations;
+    /// use obscura::detect::{BoardIndex, BoardSize};
+    /// let board = BoardSize::new(3, 2).unwrap();
+    /// let mut obs = Observations::new(board, 1.0, [64, 48]).unwrap();
+    /// let at = |row, col| BoardIndex { row, col };
+    /// obs.push_view("p.png", &[(at(0, 0), [1.0, 1.0]), (at(0, 1), [9.0, 1.0]),
+    ///                          (at(1, 1), [9.0, 9.0])]).unwrap();
+    /// assert_eq!(obs.views[0].partial_note(board).as_deref(), Some("partial: 3 of 6 corners"));
+    /// ```
+    #[must_use]
+    pub fn partial_note(&self, board: BoardSize) -> Option<String> {
+        self.is_partial(board).then(|| {
+            format!(
+                "partial: {} of {} corners",
+                self.corners.len(),
+                board.corner_count()
+            )
+        })
+    }
+
     /// Number of corners with a positive weight.
     #[must_use]
     pub fn n_used(&self) -> usize {
@@ -143,9 +175,77 @@ impl Observations {
         Ok(())
     }
 
-    /// The observations of a `corners.json`: every image with a board becomes a view (all
-    /// corners, weight 1, including those the detector flagged); images without one are
-    /// returned with the detector's reason.
+    /// Adds a view from labelled corners — `(board index, pixel)` in any order, at least one —
+    /// all with weight 1: exactly these corners, each with the board point of its index (a
+    /// partial board's view; a full board in any order gives the same view as
+    /// [`push_full_view`](Self::push_full_view)).
+    ///
+    /// # Errors
+    /// [`CalibrateError::InvalidObservations`] for no corner, an index outside the board, an
+    /// index twice or a non-finite pixel.
+    ///
+    /// ```
+    /// use obscura::calibrate::Observations;
+    /// use obscura::detect::{BoardIndex, BoardSize};
+    /// let mut obs = Observations::new(BoardSize::new(4, 3).unwrap(), 0.5, [64, 48]).unwrap();
+    /// obs.push_view("a.png", &[(BoardIndex { row: 2, col: 1 }, [3.0, 4.0]),
+    ///                          (BoardIndex { row: 0, col: 3 }, [8.0, 1.0])]).unwrap();
+    /// let v = &obs.views[0];
+    /// assert_eq!((v.corners[0].index, v.corners[1].index), (3, 9)); // board order
+    /// assert_eq!(v.corners[1].board_point, obscura_core::linalg::Point3::new(0.5, 1.0, 0.0));
+    /// assert!(obs.push_view("b.png", &[(BoardIndex { row: 3, col: 0 }, [1.0, 1.0])]).is_err());
+    /// ```
+    pub fn push_view(
+        &mut self,
+        image: impl Into<String>,
+        corners: &[(BoardIndex, [f64; 2])],
+    ) -> Result<(), CalibrateError> {
+        let image = image.into();
+        let bad = |m: String| Err(CalibrateError::InvalidObservations(format!("{image}: {m}")));
+        if corners.is_empty() {
+            return bad("no corners".into());
+        }
+        let mut sorted: Vec<(usize, BoardIndex, [f64; 2])> = Vec::with_capacity(corners.len());
+        for &(k, pixel) in corners {
+            if k.row >= self.board.rows() || k.col >= self.board.cols() {
+                return bad(format!(
+                    "board index (row {}, col {}) is outside the {} board",
+                    k.row, k.col, self.board
+                ));
+            }
+            if !(pixel[0].is_finite() && pixel[1].is_finite()) {
+                return bad(format!(
+                    "corner (row {}, col {}) is not finite",
+                    k.row, k.col
+                ));
+            }
+            sorted.push((k.linear(self.board), k, pixel));
+        }
+        sorted.sort_by_key(|c| c.0);
+        if let Some(w) = sorted.windows(2).find(|w| w[0].0 == w[1].0) {
+            return bad(format!(
+                "board index (row {}, col {}) appears twice",
+                w[0].1.row, w[0].1.col
+            ));
+        }
+        let corners = sorted
+            .into_iter()
+            .map(|(index, _, pixel)| CornerObservation {
+                index,
+                board_point: board_point(self.board, self.square, index),
+                pixel,
+                weight: 1.0,
+            })
+            .collect();
+        self.views.push(View { image, corners });
+        Ok(())
+    }
+
+    /// The observations of a `corners.json`: every image with a board becomes a view of
+    /// exactly its corners — all W·H of a full board, the visible ones of a partial board, each
+    /// at the board point of its board index — with weight 1, including those the detector
+    /// flagged (σ, residual and status are not read); images without one are returned with the
+    /// detector's reason.
     ///
     /// # Errors
     /// [`CalibrateError::InvalidObservations`] if no image has a size, or the found images
@@ -182,8 +282,9 @@ impl Observations {
         for e in &file.images {
             match &e.outcome {
                 Ok(b) => {
-                    let pixels: Vec<[f64; 2]> = b.corners.iter().map(|c| c.position).collect();
-                    obs.push_full_view(e.image.clone(), &pixels)?;
+                    let labelled: Vec<(BoardIndex, [f64; 2])> =
+                        b.iter().map(|(k, c)| (k, c.position)).collect();
+                    obs.push_view(e.image.clone(), &labelled)?;
                 }
                 Err(reason) => skipped.push(SkippedImage {
                     image: e.image.clone(),

@@ -36,6 +36,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::lens::coefficient_names;
+use super::observations::Observations;
 use super::params::N_PINHOLE;
 use super::result::Calibration;
 
@@ -282,6 +283,24 @@ pub fn to_json(c: &Calibration) -> String {
 /// The human-readable report.
 #[must_use]
 pub fn to_text(c: &Calibration) -> String {
+    to_text_noted(c, &|_| None)
+}
+
+/// [`to_text`] with `partial: 31 of 54 corners` on the line of each view whose observations in
+/// `obs` are a partial board ([`View::partial_note`](super::observations::View::partial_note);
+/// views are matched by image).
+#[must_use]
+pub fn to_text_observed(c: &Calibration, obs: &Observations) -> String {
+    to_text_noted(c, &|image| {
+        obs.views
+            .iter()
+            .find(|v| v.image == image)
+            .and_then(|v| v.partial_note(obs.board))
+    })
+}
+
+/// The report, with `note(image)` appended to a view's corner count.
+fn to_text_noted(c: &Calibration, note: &dyn Fn(&str) -> Option<String>) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -319,7 +338,7 @@ pub fn to_text(c: &Calibration) -> String {
     for v in &c.views {
         let _ = writeln!(
             s,
-            "  {}: RMS {:.4} px, {} corners{}, rvec [{:.6}, {:.6}, {:.6}], tvec [{:.6}, {:.6}, {:.6}]",
+            "  {}: RMS {:.4} px, {} corners{}{}, rvec [{:.6}, {:.6}, {:.6}], tvec [{:.6}, {:.6}, {:.6}]",
             v.image,
             v.rms_px,
             v.n_corners,
@@ -328,6 +347,7 @@ pub fn to_text(c: &Calibration) -> String {
             } else {
                 String::new()
             },
+            note(&v.image).map_or_else(String::new, |n| format!(", {n}")),
             v.rvec[0],
             v.rvec[1],
             v.rvec[2],

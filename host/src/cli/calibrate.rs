@@ -27,13 +27,13 @@ use crate::calibrate::{
 use crate::cli::detect::{describe, detect_file};
 use crate::cli::inputs::{expand_inputs, find_duplicates};
 use crate::corners_json::{CornersFile, CornersJsonError, ImageEntry, read_corners, to_json};
-use crate::detect::{BoardSize, Detector, DetectorSettings};
+use crate::detect::{BoardSize, Detector};
 
 /// Arguments of `obscura calibrate`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct CalibrateArgs {
-    /// Images to detect the board in (PNG or JPEG); a directory stands for its files; or use
-    /// --corners.
+    /// Images to detect the board in (PNG, JPEG, PNM, TIFF, BMP); a directory stands for its
+    /// files; or use --corners.
     #[arg(
         value_name = "IMAGES",
         required_unless_present = "corners",
@@ -90,6 +90,11 @@ pub struct CalibrateArgs {
     /// Images processed in parallel during detection (default: the number of CPUs).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+    /// Fewest visible corners for a partial board to be used (as `obscura detect
+    /// --min-corners`; default obscura::detect::DEFAULT_MIN_CORNERS).
+    #[arg(long, value_name = "N", default_value_t = crate::detect::DEFAULT_MIN_CORNERS,
+          value_parser = crate::cli::detect::parse_min_corners)]
+    pub min_corners: usize,
     /// Print each solver iteration.
     #[arg(short, long)]
     pub verbose: bool,
@@ -200,7 +205,7 @@ fn detect_images(
         unique
             .par_iter()
             .map_init(
-                || Detector::new(DetectorSettings::default()),
+                || Detector::new(crate::cli::detect::detector_settings(args.min_corners)),
                 |det, path| {
                     let entry = detect_file(det, path, board);
                     let k = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -367,7 +372,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
     let text = if args.json {
         output::to_json(&cal)
     } else {
-        output::to_text(&cal)
+        output::to_text_observed(&cal, &obs)
     };
     std::io::stdout()
         .lock()

@@ -1,11 +1,13 @@
 //! `obscura detect IMAGES... --board WxH [--out corners.json]`.
 //!
-//! Loads every image (PNG or JPEG, 8/16-bit, grey or colour), finds the board, refines the
+//! Loads every image (PNG, JPEG, PNM, TIFF or BMP; 8/16-bit; grey or colour), finds the board, refines the
 //! corners and writes [`corners.json`](crate::corners_json) to `--out` or standard output.
 //! Images are processed in parallel (`--jobs`); the JSON lists them in the order given. One
 //! line per image goes to standard error as it finishes (`[k/n] path: found …` or
 //! `… : not found: reason`), which doubles as progress on long runs. An image that cannot be
-//! read, or holds no complete board, is reported with its reason and the run goes on.
+//! read, or holds no board with at least `--min-corners` visible corners, is reported with its
+//! reason and the run goes on; a [partial board](crate::detect#partial-boards) with enough
+//! corners is written with its board indices (`found … corners, partial: 31 of 54`).
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -16,13 +18,13 @@ use rayon::prelude::*;
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::cli::inputs::{InputsError, expand_inputs};
 use crate::corners_json::{CornersFile, ImageEntry, to_json};
-use crate::detect::{BoardSize, Detector, DetectorSettings, NotFound};
+use crate::detect::{BoardSize, DEFAULT_MIN_CORNERS, Detector, DetectorSettings, NotFound};
 use crate::imageio::{ImageIoError, load_grey};
 
 /// Arguments of `obscura detect`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct DetectArgs {
-    /// Images to search (PNG or JPEG; 8/16-bit; grey or colour); a directory stands for its
+    /// Images to search (PNG, JPEG, PNM, TIFF or BMP; 8/16-bit; grey or colour); a directory stands for its
     /// files.
     #[arg(required = true, value_name = "IMAGES")]
     pub images: Vec<PathBuf>,
@@ -35,12 +37,50 @@ pub struct DetectArgs {
     /// Images processed in parallel (default: the number of CPUs).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+    /// Fewest visible corners for a partial board (cut by the image border or occluded) to be
+    /// reported as found; a full board always is. At least 4.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MIN_CORNERS, value_parser = parse_min_corners)]
+    pub min_corners: usize,
     /// Do not print a line per image.
     #[arg(long)]
     pub quiet: bool,
     /// Overwrite an existing --out file (by default it is an error, exit 6).
     #[arg(long)]
     pub force: bool,
+}
+
+/// Smallest `--min-corners`: a view's initial pose comes from a homography, which needs 4
+/// corners.
+pub const MIN_MIN_CORNERS: usize = 4;
+
+/// Parses `--min-corners N` (an integer ≥ [`MIN_MIN_CORNERS`]).
+///
+/// # Errors
+/// A message for clap when `text` is not such an integer.
+///
+/// ```
+/// use obscura::cli::detect::parse_min_corners;
+/// assert_eq!(parse_min_corners("20"), Ok(20));
+/// assert!(parse_min_corners("3").unwrap_err().contains("at least 4"));
+/// assert!(parse_min_corners("many").is_err());
+/// ```
+pub fn parse_min_corners(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n >= MIN_MIN_CORNERS => Ok(n),
+        Ok(n) => Err(format!(
+            "{n} is too few: at least {MIN_MIN_CORNERS} corners (a view's pose needs a homography)"
+        )),
+        Err(_) => Err(format!("{text:?} is not a whole number of corners")),
+    }
+}
+
+/// The detector settings of a run: the defaults with `min_corners`.
+#[must_use]
+pub fn detector_settings(min_corners: usize) -> DetectorSettings {
+    DetectorSettings {
+        min_corners,
+        ..DetectorSettings::default()
+    }
 }
 
 /// What a run did.
@@ -137,7 +177,7 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
         images
             .par_iter()
             .map_init(
-                || Detector::new(DetectorSettings::default()),
+                || Detector::new(detector_settings(args.min_corners)),
                 |det, path| {
                     let entry = detect_file(det, path, args.board);
                     let k = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -189,8 +229,17 @@ pub fn describe(entry: &ImageEntry) -> String {
             } else {
                 String::new()
             };
+            let partial = if b.is_full() {
+                String::new()
+            } else {
+                format!(
+                    ", partial: {} of {}",
+                    b.corners.len(),
+                    b.board.corner_count()
+                )
+            };
             format!(
-                "{}: found {} corners (max residual {:.3}{flags})",
+                "{}: found {} corners{partial} (max residual {:.3}{flags})",
                 entry.image,
                 b.corners.len(),
                 b.max_residual()

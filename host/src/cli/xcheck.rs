@@ -26,7 +26,7 @@ use crate::xcheck::{ImageSource, XcheckError, XcheckInput, XcheckOptions, cross_
 /// Arguments of `obscura xcheck`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct XcheckArgs {
-    /// Images to detect the board in (PNG or JPEG); or use --corners or --scene.
+    /// Images to detect the board in (PNG, JPEG, PNM, TIFF or BMP); or use --corners or --scene.
     #[arg(value_name = "IMAGES", required_unless_present_any = ["corners", "scene"], conflicts_with_all = ["corners", "scene"])]
     pub images: Vec<PathBuf>,
     /// A corners.json written by `obscura detect` (its images, where they can be found, feed
@@ -228,6 +228,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         mrcal: None,
         save_corners: None,
         jobs: None,
+        min_corners: crate::detect::DEFAULT_MIN_CORNERS,
         verbose: false,
         quiet: true,
         force: false,
