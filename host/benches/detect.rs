@@ -138,6 +138,8 @@ fn main() {
         c.ours_min_ms = times.first().copied().unwrap_or(f64::NAN);
         c.ours = result
             .and_then(|r| r.ok())
+            // Compared with OpenCV's whole boards corner by corner: full boards only.
+            .filter(|b| b.is_full())
             .map(|b| b.corners.iter().map(|k| k.position).collect());
     }
 

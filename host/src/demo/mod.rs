@@ -281,8 +281,9 @@ pub fn detection_accuracy(detections: &[ImageEntry], truth: &TruthFile) -> Detec
     let (mut n, mut sum2, mut max) = (0usize, 0.0f64, 0.0f64);
     for (entry, view) in detections.iter().zip(&truth.views) {
         let Ok(found) = &entry.outcome else { continue };
-        for (c, t) in found.corners.iter().zip(&view.corners) {
-            if let Some(t) = t {
+        // Each corner against the truth of its board index (a partial board lists fewer).
+        for (k, c) in found.iter() {
+            if let Some(Some(t)) = view.corners.get(k.linear(found.board)) {
                 let d = (c.position[0] - t[0]).hypot(c.position[1] - t[1]);
                 n += 1;
                 sum2 += d * d;

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::detect::{BoardSize, Detector};
+use crate::detect::{BoardCorners, BoardSize, Detector};
 use crate::imageio::ImageF32;
 use crate::render::Renderer;
 use crate::scene::{Scene, load_scene};
@@ -29,7 +29,8 @@ pub struct Capture {
     pub views: Vec<usize>,
     /// True corner pixels per rendered view (board order; `None` where not visible).
     pub truth: Vec<Vec<Option<[f64; 2]>>>,
-    /// Detected corners per rendered view (`None`: not found).
+    /// Detected corners per rendered view, all W·H in board order (`None`: not found, or only
+    /// a partial board — the report's measurements compare full boards, corner by corner).
     pub detected: Vec<Option<Vec<[f64; 2]>>>,
     /// The grey images, if kept.
     pub images: Vec<ImageF32>,
@@ -82,6 +83,7 @@ pub fn capture(
             detector
                 .detect(&grey, board)
                 .ok()
+                .filter(BoardCorners::is_full)
                 .map(|b| b.corners.iter().map(|c| c.position).collect())
         } else {
             None
@@ -114,8 +116,27 @@ pub fn capture(
 /// RMS distance (px) between `found` and the true corners (those visible), and their count.
 #[must_use]
 pub fn corner_rms(found: &[[f64; 2]], truth: &[Option<[f64; 2]>]) -> (f64, usize) {
+    rms_of_pairs(found.iter().zip(truth))
+}
+
+/// [`corner_rms`] of a found board, full or partial: each corner against the truth of its
+/// own board index.
+#[must_use]
+pub fn board_rms(found: &BoardCorners, truth: &[Option<[f64; 2]>]) -> (f64, usize) {
+    let board = found.board;
+    rms_of_pairs(
+        found
+            .iter()
+            .filter_map(|(k, c)| truth.get(k.linear(board)).map(|t| (&c.position, t))),
+    )
+}
+
+/// RMS distance over the pairs whose truth is visible, and their number.
+fn rms_of_pairs<'a>(
+    pairs: impl Iterator<Item = (&'a [f64; 2], &'a Option<[f64; 2]>)>,
+) -> (f64, usize) {
     let (mut sum, mut n) = (0.0, 0usize);
-    for (c, t) in found.iter().zip(truth) {
+    for (c, t) in pairs {
         if let Some(t) = t {
             sum += (c[0] - t[0]).powi(2) + (c[1] - t[1]).powi(2);
             n += 1;

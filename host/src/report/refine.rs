@@ -17,7 +17,7 @@ use crate::detect::{
     Detector, DetectorSettings, MAX_ITERATIONS, RefineSettings, RefineStatus, refine_corner,
 };
 
-use super::capture::{Capture, corner_rms};
+use super::capture::{Capture, board_rms};
 use super::table::{Cell, Knob, Row};
 use super::timing::median_seconds;
 
@@ -112,8 +112,7 @@ pub fn measure(cap: &Capture, repeats: usize) -> Vec<RefinePoint> {
             let (mut sum2, mut n, mut found) = (0.0, 0usize, 0usize);
             for (img, truth) in cap.images.iter().zip(&cap.truth) {
                 if let Ok(b) = detector.detect(img, cap.board) {
-                    let pos: Vec<[f64; 2]> = b.corners.iter().map(|c| c.position).collect();
-                    let (rms, k) = corner_rms(&pos, truth);
+                    let (rms, k) = board_rms(&b, truth);
                     if k > 0 {
                         sum2 += rms * rms * k as f64;
                         n += k;

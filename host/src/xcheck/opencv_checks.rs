@@ -125,9 +125,26 @@ fn detection_checks(input: &XcheckInput, report: &mut XcheckReport) -> Result<()
             e.outcome
                 .as_ref()
                 .ok()
+                // findChessboardCorners reports whole boards only: a partial board has
+                // nothing to compare with (its views still enter the calibration check,
+                // with the object points of their indices).
+                .filter(|b| b.is_full())
                 .map(|b| (k, e, b.corners.iter().map(|c| c.position).collect()))
         })
         .collect();
+    let partial = input
+        .corners
+        .images
+        .iter()
+        .filter(|e| e.outcome.as_ref().is_ok_and(|b| !b.is_full()))
+        .count();
+    if partial > 0 {
+        report.notes.push(format!(
+            "OpenCV's detector: {partial} partial board(s) not compared (findChessboardCorners \
+             finds whole boards only); their views enter the calibration checks with the \
+             object points of their board indices"
+        ));
+    }
     let mut pairs = Vec::new();
     let mut truth_ours = Vec::new();
     let mut truth_theirs = Vec::new();
