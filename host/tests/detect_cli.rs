@@ -248,3 +248,40 @@ fn reader_names_file_field_and_problem() {
     let e = read_corners("/nonexistent/corners.json".as_ref()).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/corners.json"));
 }
+
+#[test]
+fn min_corners_flag_has_the_documented_default_and_a_lower_bound() {
+    for sub in ["detect", "calibrate"] {
+        let help = obscura().args([sub, "--help"]).output().unwrap();
+        let text = String::from_utf8_lossy(&help.stdout);
+        let default = format!("[default: {}]", obscura::detect::DEFAULT_MIN_CORNERS);
+        let line = text
+            .lines()
+            .find(|l| l.contains("--min-corners <N>"))
+            .unwrap_or_else(|| panic!("{sub}: {text}"));
+        assert!(line.contains(&default), "{sub}: {line}");
+    }
+    let photo = support::photos()[0].clone();
+    let run = obscura()
+        .arg("detect")
+        .arg(&photo)
+        .args(["--board", "9x6", "--min-corners", "3"])
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("--min-corners") && stderr.contains("at least 4"),
+        "{stderr}"
+    );
+    // A full board is found whatever the threshold.
+    let run = obscura()
+        .arg("detect")
+        .arg(&photo)
+        .args(["--board", "9x6", "--min-corners", "54", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    let f = parse_corners(&String::from_utf8_lossy(&run.stdout), "out".as_ref()).unwrap();
+    assert!(f.images[0].outcome.as_ref().is_ok_and(|b| b.is_full()));
+}

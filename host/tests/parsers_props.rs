@@ -15,9 +15,12 @@ use obscura::calibrate::io::cameramodel::parse_cameramodel;
 use obscura::calibrate::io::opencv_yaml::parse_opencv_yaml;
 use obscura::calibrate::mrcal_model::to_cameramodel;
 use obscura::calibrate::opencv_yaml::to_yaml;
-use obscura::corners_json::{parse_corners, to_json};
+use obscura::corners_json::{
+    ABSENT_RESIDUAL, ABSENT_SIGMA_PX, ABSENT_STATUS, CornersFile, ImageEntry, parse_corners,
+    to_json,
+};
 use obscura::corners_vnl::{parse_vnl, to_vnl};
-use obscura::detect::BoardSize;
+use obscura::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound, RefineStatus};
 use obscura::scene::parse_scene;
 use obscura_core::camera::distortion::LensModel;
 use proptest::prelude::*;
@@ -183,8 +186,150 @@ fn names_file(msg: &str, file: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The status names of `corners.json`.
+const STATUS_NAMES: &[&str] = &[
+    "ok",
+    "asymmetric",
+    "saturated",
+    "near_border",
+    "low_contrast",
+    "not_converged",
+];
+
+/// Image size of the generated corners files.
+const SIZE: [usize; 2] = [640, 480];
+
+/// One generated board: which of the W·H corners are present (at least one), and for each a
+/// position in `[0, size − 0.5]` (non-negative, so that a `corners.vnl` row of it is a
+/// detection), σ, residual and status.
+fn board_entry(
+    board: BoardSize,
+) -> impl Strategy<Value = Result<Vec<(BoardIndex, Corner)>, NotFound>> {
+    let n = board.corner_count();
+    let corner = (
+        0.0..=(SIZE[0] as f64 - 0.5),
+        0.0..=(SIZE[1] as f64 - 0.5),
+        0.0..2.0f64,
+        0.0..1.0f64,
+        0..STATUS_NAMES.len(),
+    );
+    prop_oneof![
+        1 => Just(Err(NotFound::NoBoard)),
+        6 => (prop::collection::vec(any::<bool>(), n), prop::collection::vec(corner, n)).prop_map(
+            move |(keep, corners)| {
+                let mut out: Vec<(BoardIndex, Corner)> = keep
+                    .iter()
+                    .zip(corners)
+                    .enumerate()
+                    .filter(|(_, (k, _))| **k)
+                    .map(|(i, (_, (x, y, sigma, residual, st)))| {
+                        (
+                            BoardIndex { row: i / board.cols(), col: i % board.cols() },
+                            Corner {
+                                position: [x, y],
+                                sigma,
+                                residual,
+                                status: RefineStatus::from_name(STATUS_NAMES[st]).unwrap(),
+                            },
+                        )
+                    })
+                    .collect();
+                if out.is_empty() {
+                    out.push((
+                        BoardIndex { row: 0, col: 0 },
+                        Corner { position: [1.0, 2.0], sigma: 0.1, residual: 0.0, status: RefineStatus::Converged },
+                    ));
+                }
+                Ok(out)
+            }
+        ),
+    ]
+}
+
+/// A corners file of full and partial boards on a board of 2–6 × 2–5 corners.
+fn corners_file() -> impl Strategy<Value = CornersFile> {
+    (2usize..=6, 2usize..=5)
+        .prop_flat_map(|(w, h)| {
+            let board = BoardSize::new(w, h).unwrap();
+            (Just(board), prop::collection::vec(board_entry(board), 1..5))
+        })
+        .prop_map(|(board, entries)| CornersFile {
+            board,
+            images: entries
+                .into_iter()
+                .enumerate()
+                .map(|(k, e)| ImageEntry {
+                    image: format!("view_{k:03}.png"),
+                    image_size: Some(SIZE),
+                    outcome: e.map(|c| BoardCorners::labelled(board, c).unwrap()),
+                })
+                .collect(),
+        })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn partial_boards_round_trip_through_corners_json(file in corners_file()) {
+        let text = to_json(&file);
+        let back = parse_corners(&text, Path::new("p.json"));
+        prop_assert_eq!(back.as_ref().ok(), Some(&file), "{:?}\n{}", back.as_ref().err(), text);
+        for e in &file.images {
+            if let Ok(b) = &e.outcome {
+                // "partial" is written exactly for partial boards.
+                let block = text.split(&format!("\"{}\"", e.image)).nth(1).unwrap_or("");
+                let block = block.split("\"image\"").next().unwrap_or("");
+                prop_assert_eq!(block.contains("\"partial\": true"), !b.is_full());
+            }
+        }
+    }
+
+    #[test]
+    fn partial_boards_round_trip_through_corners_vnl(file in corners_file()) {
+        let text = to_vnl(&file).unwrap();
+        let n = file.board.corner_count();
+        let rows = text.lines().skip(1).count();
+        let expected_rows: usize = file.images.iter().map(|e| if e.outcome.is_ok() { n } else { 1 }).sum();
+        prop_assert_eq!(rows, expected_rows);
+        let back = parse_vnl(&text, Path::new("p.vnl"), file.board)
+            .unwrap()
+            .to_corners_file(file.board, Some(SIZE));
+        prop_assert_eq!(back.images.len(), file.images.len());
+        for (a, b) in file.images.iter().zip(&back.images) {
+            prop_assert_eq!(&a.image, &b.image);
+            match (&a.outcome, &b.outcome) {
+                (Ok(x), Ok(y)) => {
+                    // Positions and indices exactly; a vnlog has no σ, residual or status.
+                    prop_assert_eq!(&x.indices, &y.indices);
+                    for (p, q) in x.corners.iter().zip(&y.corners) {
+                        prop_assert_eq!(p.position, q.position);
+                        prop_assert_eq!((q.sigma, q.residual, q.status), (ABSENT_SIGMA_PX, ABSENT_RESIDUAL, ABSENT_STATUS));
+                    }
+                }
+                (Err(_), Err(NotFound::NoBoard)) => {}
+                (x, y) => prop_assert!(false, "{:?} read back as {:?}", x, y),
+            }
+        }
+    }
+
+    #[test]
+    fn partial_corners_json_mutated(file in corners_file(), muts in mutations()) {
+        let text = apply(&to_json(&file), &muts);
+        match parse_corners(&text, Path::new("c.json")) {
+            Ok(f) => {
+                for e in &f.images {
+                    if let Ok(b) = &e.outcome {
+                        prop_assert_eq!(b.corners.len(), b.indices.len());
+                        prop_assert!(b.indices.windows(2).all(|w| w[0] < w[1]));
+                        prop_assert!(b.indices.iter().all(|k| k.row < f.board.rows() && k.col < f.board.cols()));
+                    }
+                }
+                prop_assert_eq!(parse_corners(&to_json(&f), Path::new("again")).ok(), Some(f));
+            }
+            Err(e) => names_file(&e.to_string(), "c.json")?,
+        }
+    }
 
     #[test]
     fn scene_toml_mutated(muts in mutations()) {
@@ -269,12 +414,21 @@ proptest! {
     }
 
     #[test]
-    fn image_bytes_mutated(muts in mutations(), png in any::<bool>()) {
-        let bytes = if png {
-            let img = obscura::imageio::ImageF32::from_fn(24, 16, |x, y| ((x / 4 + y / 4) % 2) as f32);
-            obscura::imageio::encode_png(&img, obscura::imageio::PngDepth::Sixteen).unwrap()
-        } else {
-            std::fs::read(support::workspace().join("calib-data/photos/opencv-right/right01.jpg")).unwrap()
+    fn image_bytes_mutated(muts in mutations(), kind in 0..6usize) {
+        let img = obscura::imageio::ImageF32::from_fn(24, 16, |x, y| ((x / 4 + y / 4) % 2) as f32);
+        let other = |format: image::ImageFormat| {
+            let grey = image::GrayImage::from_fn(24, 16, |x, y| image::Luma([((x / 4 + y / 4) % 2 * 255) as u8]));
+            let mut out = std::io::Cursor::new(Vec::new());
+            image::DynamicImage::ImageLuma8(grey).write_to(&mut out, format).unwrap();
+            out.into_inner()
+        };
+        let bytes = match kind {
+            0 => obscura::imageio::encode_png(&img, obscura::imageio::PngDepth::Sixteen).unwrap(),
+            1 => std::fs::read(support::workspace().join("calib-data/photos/opencv-right/right01.jpg")).unwrap(),
+            2 => other(image::ImageFormat::Tiff),
+            3 => other(image::ImageFormat::Bmp),
+            4 => std::fs::read(support::workspace().join("calib-data/imageio/board-16bit.pgm")).unwrap(),
+            _ => std::fs::read(support::workspace().join("calib-data/imageio/board.pbm")).unwrap(),
         };
         // Images are binary: only the byte-level edits apply.
         let mut b = bytes;

@@ -90,8 +90,8 @@ pub struct CalibrateArgs {
     /// Images processed in parallel during detection (default: the number of CPUs).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
-    /// Fewest visible corners for a partial board to be used (as `obscura detect
-    /// --min-corners`; default obscura::detect::DEFAULT_MIN_CORNERS).
+    /// Fewest visible corners for a partial board to be used, as `obscura detect
+    /// --min-corners` (default: obscura::detect::DEFAULT_MIN_CORNERS).
     #[arg(long, value_name = "N", default_value_t = crate::detect::DEFAULT_MIN_CORNERS,
           value_parser = crate::cli::detect::parse_min_corners)]
     pub min_corners: usize,

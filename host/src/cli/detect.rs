@@ -38,7 +38,8 @@ pub struct DetectArgs {
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Fewest visible corners for a partial board (cut by the image border or occluded) to be
-    /// reported as found; a full board always is. At least 4.
+    /// reported as found; a full board always is. At least 4 (default:
+    /// obscura::detect::DEFAULT_MIN_CORNERS).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MIN_CORNERS, value_parser = parse_min_corners)]
     pub min_corners: usize,
     /// Do not print a line per image.
