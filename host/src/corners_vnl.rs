@@ -124,7 +124,7 @@ impl VnlImage {
     /// `k % W` for row `k` of the image; a partial board when some rows are not detected).
     /// The vnlog weight is not a corner property of Obscura's and is dropped; σ, residual and
     /// status take `corners.json`'s defaults for absent fields
-    /// ([`ABSENT_SIGMA_PX`](crate::corners_json::ABSENT_SIGMA_PX), …).
+    /// ([`ABSENT_SIGMA_PX`], …).
     ///
     /// # Errors
     /// [`NotFound::NoBoard`] for an image without a board or without a single detected row.
