@@ -50,9 +50,10 @@ pub struct DetectArgs {
     pub force: bool,
 }
 
-/// Smallest `--min-corners`: a view's initial pose comes from a homography, which needs 4
-/// corners.
-pub const MIN_MIN_CORNERS: usize = 4;
+/// Smallest `--min-corners`: the calibrator's fewest corners per view
+/// ([`MIN_VIEW_CORNERS`](crate::calibrate::solve::MIN_VIEW_CORNERS), the 4 of the homography
+/// that gives the view's initial pose), so that every board reported can be used.
+pub const MIN_MIN_CORNERS: usize = crate::calibrate::solve::MIN_VIEW_CORNERS;
 
 /// Parses `--min-corners N` (an integer ≥ [`MIN_MIN_CORNERS`]).
 ///
