@@ -88,7 +88,8 @@ mod smooth;
 
 pub use board::{BoardSize, BoardSizeError};
 pub use refine::{
-    MAX_ITERATIONS, MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings, RefineStatus,
+    BORDER_REACH_PX, MAX_ITERATIONS, MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings,
+    RefineStatus,
 };
 
 use crate::imageio::ImageF32;

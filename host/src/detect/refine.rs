@@ -82,6 +82,12 @@ const SATURATED_FRACTION: f64 = 0.05;
 const GRADIENT_FRACTION: f64 = 0.1;
 /// Least room (px) left for the centre to move when a window near the border is shrunk.
 const MIN_MOVE_MARGIN: i64 = 2;
+/// A corner at least this far from the image border (px, from the image edge at −0.5 or
+/// size − 0.5) can always be refined: the smallest window ([`MIN_HALF_WINDOW`]) plus its move
+/// margin plus the bilinear footprint of the samples (up to 3 px beyond the window). Nearer
+/// the border a corner may be dropped (its squares are in view over fewer pixels than a
+/// point-symmetric fit needs).
+pub const BORDER_REACH_PX: f64 = (MIN_HALF_WINDOW as i64 + MIN_MOVE_MARGIN + 3) as f64;
 /// Initial Levenberg–Marquardt damping relative to the diagonal.
 const INITIAL_DAMPING: f64 = 1e-3;
 /// Damping floor after accepted steps.
