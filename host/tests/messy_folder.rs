@@ -15,7 +15,7 @@
 //! | empty.jpg | zero bytes | skipped: unreadable (empty file) |
 //! | notes.png | text with an image extension | skipped: unreadable |
 //! | no_board.png | a smooth textured image without a board | skipped: no board |
-//! | partial_board.png | right02 with its right half painted grey | skipped: partial board |
+//! | partial_board.png | right02 painted grey from x = 250: cut inside the image, not by its border | skipped: partial board |
 //! | wrong_board.png | a rendered 7×5 board | skipped: not a 9x6 board |
 
 mod support;
@@ -102,7 +102,7 @@ fn messy_folder() -> (tempfile::TempDir, Vec<String>) {
     let partial = ImageF32::from_fn(
         640,
         480,
-        |x, y| if x < 330 { two.get(x, y).unwrap() } else { 0.5 },
+        |x, y| if x < 250 { two.get(x, y).unwrap() } else { 0.5 },
     );
     save_png(&d.join("partial_board.png"), &partial, PngDepth::Eight).unwrap();
     save_png(
