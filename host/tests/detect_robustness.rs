@@ -345,3 +345,110 @@ fn corner_2_saturated_acute_corners() {
         }
     }
 }
+
+/// Two 9×6 boards side by side in one image: the detector reports one of them whole, every
+/// corner on that board (never a grid mixing the two), in the order of its truth (9 + 6 is odd,
+/// so the labelling is unique).
+#[test]
+fn two_boards_in_one_image_give_one_whole_board() {
+    use support::synth::camera_homography;
+    let (w, h) = (960usize, 480usize);
+    let left = Scene::new(
+        w,
+        h,
+        9,
+        6,
+        camera_homography(
+            9,
+            6,
+            600.0,
+            [239.5, 239.5],
+            22.0,
+            0.3,
+            -0.2,
+            0.05,
+            [0.0, 0.0],
+        ),
+    )
+    .render();
+    let right = Scene::new(
+        w,
+        h,
+        9,
+        6,
+        camera_homography(
+            9,
+            6,
+            600.0,
+            [719.5, 239.5],
+            24.0,
+            -0.25,
+            0.3,
+            -0.1,
+            [0.0, 0.0],
+        ),
+    )
+    .render();
+    let img = ImageF32::from_fn(w, h, |x, y| {
+        if x < w / 2 {
+            left.image.get(x, y).unwrap()
+        } else {
+            right.image.get(x, y).unwrap()
+        }
+    });
+    let found = Detector::default().detect(&img, b96()).unwrap();
+    assert!(found.is_full());
+    let max_err = |truth: &[[f64; 2]]| {
+        found
+            .iter()
+            .map(|(k, c)| {
+                let t = truth[k.linear(b96())];
+                (t[0] - c.position[0]).hypot(t[1] - c.position[1])
+            })
+            .fold(0.0, f64::max)
+    };
+    let (el, er) = (max_err(&left.truth), max_err(&right.truth));
+    assert!(
+        el < 0.1 || er < 0.1,
+        "max error vs left board {el:.3}, vs right {er:.3}"
+    );
+}
+
+/// A mirrored print (the image flipped left to right): the corners are the same planar grid,
+/// labelled without mirroring on screen (board x turned to y is clockwise), so the view's
+/// pose stays a rotation and the labelling is valid for one camera.
+#[test]
+fn mirrored_print_is_labelled_as_a_rotation() {
+    let img = photo(1);
+    let (w, h) = (img.width(), img.height());
+    let flipped = ImageF32::from_fn(w, h, |x, y| img.get(w - 1 - x, y).unwrap());
+    let b = Detector::default().detect(&flipped, b96()).unwrap();
+    assert!(b.is_full());
+    let at = |r: usize, c: usize| b.corners[r * 9 + c].position;
+    let mut hand = 0.0;
+    for r in 0..5 {
+        for c in 0..8 {
+            let (p, q, s) = (at(r, c), at(r, c + 1), at(r + 1, c));
+            let (ex, ey) = ([q[0] - p[0], q[1] - p[1]], [s[0] - p[0], s[1] - p[1]]);
+            let cross = ex[0] * ey[1] - ex[1] * ey[0];
+            assert!(cross > 0.0, "cell ({r}, {c}) mirrored");
+            hand += cross;
+        }
+    }
+    assert!(hand > 0.0);
+    // The same corners as the original photo's, mirrored: a geometric check of the positions.
+    let orig = Detector::default().detect(&img, b96()).unwrap();
+    for c in &b.corners {
+        let m = [(w - 1) as f64 - c.position[0], c.position[1]];
+        let d = orig
+            .corners
+            .iter()
+            .map(|o| (o.position[0] - m[0]).hypot(o.position[1] - m[1]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d < 0.05,
+            "mirrored corner {:?} is {d:.3} px from any original corner",
+            c.position
+        );
+    }
+}

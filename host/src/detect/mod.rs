@@ -39,6 +39,14 @@
 //!    is consistent across images as long as the board is not turned by more than ≈ 45° (or
 //!    90° for W ≠ H) between them; use a board with W + H odd when it matters.
 //!
+//! **Wrong input.** A mirrored print (or a mirrored image) is the same planar grid: rule 2
+//! labels it without mirroring, so its view has an ordinary pose and the labelling is valid
+//! for one camera (only the cross-view index consistency of rule 3 differs from a normal
+//! print). With two boards of the requested size in view, one of them is reported whole; a
+//! grid never mixes corners of the two (growth follows one lattice). A board of another size
+//! is reported as the wrong size, or — when the image border may hide the rest — as a partial
+//! view of the requested one, never as a full board.
+//!
 //! # Partial boards
 //! A board cut by the image border or partly occluded still yields every corner that is
 //! visible, as long as at least [`DetectorSettings::min_corners`] of them form one connected
