@@ -14,8 +14,11 @@
 //!   true corner;
 //! * **cost**: median ms per image over the repetitions, one thread.
 //!
-//! OpenCV is not run by the report (it has no OpenCV dependency); its figures on real photos
-//! come from `cargo bench -p obscura --bench detect_real`.
+//! Beside it, **OpenCV** on the same rendered images when Debian's `python3-opencv` is there
+//! (`/usr/bin/python3`, or `$OBSCURA_PYTHON`): `calib-data/opencv/detect_both.py` runs the
+//! classic `findChessboardCorners` + `cornerSubPix` and `findChessboardCornersSB` on one
+//! thread; the row gives how many required boards each finds (OpenCV returns full boards
+//! only) and the classic detector's median ms per image. Without cv2 the columns say so.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -43,7 +46,7 @@ pub const HARD_SCENES: [&str; 4] = [
 pub const QUICK_VIEW_STEP: usize = 4;
 /// Corners this close to the border (px) are not required (the refinement window would leave
 /// the image).
-pub const BORDER_MARGIN_PX: f64 = 1.5;
+pub const BORDER_MARGIN_PX: f64 = crate::detect::BORDER_REACH_PX;
 /// A reported corner lies on a true corner within this distance (far below any square).
 pub const MATCH_RADIUS_PX: f64 = 0.5;
 
@@ -72,6 +75,102 @@ pub struct DetectionPoint {
     pub wrong: usize,
     /// Median ms per image.
     pub ms_per_image: f64,
+    /// OpenCV on the same images, when python3 with cv2 could be run.
+    pub opencv: Option<OpenCvPoint>,
+}
+
+/// OpenCV's detectors on one scene's images (required views only).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct OpenCvPoint {
+    /// cv2 version.
+    pub version: String,
+    /// Required boards found (whole) by `findChessboardCorners`.
+    pub classic_found: usize,
+    /// Required boards found (whole) by `findChessboardCornersSB`.
+    pub sb_found: usize,
+    /// Median ms per image of the classic detector with `cornerSubPix`.
+    pub classic_ms: f64,
+    /// Median ms per image of `findChessboardCornersSB`.
+    pub sb_ms: f64,
+}
+
+/// The interpreter that has cv2 (Debian's `python3-opencv` installs it for
+/// `/usr/bin/python3`); `OBSCURA_PYTHON` overrides.
+fn python() -> String {
+    std::env::var("OBSCURA_PYTHON").unwrap_or_else(|_| "/usr/bin/python3".into())
+}
+
+/// Runs `calib-data/opencv/detect_both.py` on `images` (written as 8-bit PNGs to a temporary
+/// folder); `required[k]` says whether image k counts. `None` when python3/cv2 cannot be run
+/// or its output cannot be read (the report then says OpenCV was not run).
+fn opencv_on(
+    calib_data: &Path,
+    board: BoardSize,
+    images: &[ImageF32],
+    required: &[bool],
+) -> Option<OpenCvPoint> {
+    let script = calib_data.join("opencv").join("detect_both.py");
+    if !script.is_file() {
+        return None;
+    }
+    let dir = std::env::temp_dir().join(format!(
+        "obscura-report-opencv-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ));
+    std::fs::create_dir_all(&dir).ok()?;
+    let result = (|| {
+        let mut paths = Vec::with_capacity(images.len());
+        for (k, img) in images.iter().enumerate() {
+            let p = dir.join(format!("view_{k:03}.png"));
+            crate::imageio::save_png(&p, img, crate::imageio::PngDepth::Eight).ok()?;
+            paths.push(p);
+        }
+        let out = std::process::Command::new(python())
+            .arg(&script)
+            .arg("--board")
+            .arg(board.to_string())
+            .args(["--reps", "1"])
+            .args(&paths)
+            .output()
+            .ok()?;
+        if !out.status.success() {
+            return None;
+        }
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
+        let list = v.get("images")?.as_array()?;
+        let mut p = OpenCvPoint {
+            version: v.get("cv2_version")?.as_str()?.to_owned(),
+            ..OpenCvPoint::default()
+        };
+        let (mut cms, mut sms) = (Vec::new(), Vec::new());
+        for (e, &req) in list.iter().zip(required) {
+            let found = |d: &str| {
+                e.get(d)
+                    .and_then(|x| x.get("found"))
+                    .and_then(serde_json::Value::as_bool)
+                    .unwrap_or(false)
+            };
+            let ms = |d: &str| {
+                e.get(d)
+                    .and_then(|x| x.get("ms"))
+                    .and_then(serde_json::Value::as_f64)
+            };
+            if req {
+                p.classic_found += usize::from(found("classic"));
+                p.sb_found += usize::from(found("sb"));
+            }
+            cms.extend(ms("classic"));
+            sms.extend(ms("sb"));
+        }
+        p.classic_ms = median(&mut cms);
+        p.sb_ms = median(&mut sms);
+        Some(p)
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    result
 }
 
 /// Quarter turn k of a grid index (never a mirror).
@@ -180,6 +279,7 @@ pub fn measure(
         };
         let (mut sum2, mut matched) = (0.0, 0usize);
         let mut images: Vec<ImageF32> = Vec::new();
+        let mut required_views: Vec<bool> = Vec::new();
         for k in (0..scene.views.len()).step_by(step) {
             let img = renderer
                 .render_view(k, &|_| {})
@@ -206,6 +306,7 @@ pub fn measure(
                 }
             }
             images.push(img);
+            required_views.push(required);
         }
         p.rms_px = if matched > 0 {
             (sum2 / matched as f64).sqrt()
@@ -221,6 +322,7 @@ pub fn measure(
             times.push(start.elapsed().as_secs_f64());
         }
         p.ms_per_image = 1e3 * median(&mut times) / images.len().max(1) as f64;
+        p.opencv = opencv_on(calib_data, board, &images, &required_views);
         out.push(p);
     }
     Ok(out)
@@ -242,6 +344,19 @@ pub fn knob(points: &[DetectionPoint], quick: bool) -> Knob {
                 Cell::from(p.found_full),
                 Cell::Text(format!("{}/{}", p.recalled, p.detectable)),
                 Cell::from(p.wrong),
+                Cell::Text(p.opencv.as_ref().map_or_else(
+                    || "not run".to_owned(),
+                    |o| format!("{}/{}", o.classic_found, p.required),
+                )),
+                Cell::Text(p.opencv.as_ref().map_or_else(
+                    || "not run".to_owned(),
+                    |o| format!("{}/{}", o.sb_found, p.required),
+                )),
+                Cell::Text(
+                    p.opencv
+                        .as_ref()
+                        .map_or_else(|| "—".to_owned(), |o| format!("{:.1}", o.classic_ms)),
+                ),
             ],
         })
         .collect();
@@ -261,9 +376,12 @@ pub fn knob(points: &[DetectionPoint], quick: bool) -> Knob {
              partial); recalled = required corners a reported corner lies on (≤ {MATCH_RADIUS_PX} px); \
              error = RMS of the reported corners vs truth.json; wrong = reported corners whose \
              index disagrees with the view's best rigid relabelling of the grid (k·90° turn + \
-             shift, no mirror) or that lie on no true corner. Obscura only: the report does not \
-             run OpenCV (see `cargo bench -p obscura --bench detect_real` for OpenCV on real \
-             photos; module docs of `host/src/report/detection.rs`)."
+             shift, no mirror) or that lie on no true corner. OpenCV columns: required boards \
+             found whole by `findChessboardCorners` (+ `cornerSubPix`) and by \
+             `findChessboardCornersSB` on the same images, and the classic detector's ms/image, \
+             run through `calib-data/opencv/detect_both.py` when python3 with cv2 is installed \
+             (\"not run\" otherwise; OpenCV returns full boards only; real photos: `cargo bench \
+             -p obscura --bench detect_real`)."
         ),
         "ms/image",
         "corner RMS px",
@@ -273,6 +391,9 @@ pub fn knob(points: &[DetectionPoint], quick: bool) -> Knob {
             "found whole",
             "corners recalled",
             "wrong index",
+            "OpenCV classic found",
+            "OpenCV SB found",
+            "OpenCV classic ms/image",
         ],
         rows,
         0.03,
