@@ -12,6 +12,7 @@
 //! * [`lens`] — the fitted models (the core's distortion types) and their coefficient names;
 //! * [`params`] — the free-parameter layout and the fix options (OpenCV's flags);
 //! * [`zhang`] — homographies, closed-form K with its rank test, pose from a homography;
+//! * [`init`] — the generic start (no pinhole assumed) for fisheye and wide lenses;
 //! * [`pose`] — camera_from_board poses with multiplicative rotation updates;
 //! * [`problem`] — residuals and the block normal equations (analytic Jacobians of the core);
 //! * [`schur`] — Jacobi scaling and the Schur-complement solve;
@@ -34,6 +35,7 @@ pub mod covariance;
 pub mod coverage;
 pub mod degeneracy;
 pub mod error;
+pub mod init;
 pub mod io;
 pub mod lens;
 pub mod lm;

@@ -194,6 +194,27 @@ impl<'a, L: CalibrationLens<N>, const N: usize> Problem<'a, L, N> {
             .collect()
     }
 
+    /// [`Self::all_residuals`] without stopping at a corner that cannot be projected: `None`
+    /// for that corner (every corner, weight 0 included), and `None` overall only for an
+    /// invalid camera.
+    #[must_use]
+    pub fn all_residuals_lenient(&self, state: &State) -> Option<Vec<Vec<Option<[f64; 2]>>>> {
+        let camera = self.camera(&state.intrinsics).ok()?;
+        Some(
+            self.obs
+                .views
+                .iter()
+                .zip(&state.poses)
+                .map(|(view, pose)| {
+                    view.corners
+                        .iter()
+                        .map(|c| Self::residual(&camera, pose, c).ok())
+                        .collect()
+                })
+                .collect(),
+        )
+    }
+
     /// The cost Σ w‖π − u‖² at `state`.
     ///
     /// # Errors

@@ -6,6 +6,7 @@ use obscura_core::camera::distortion::LensModel;
 use super::covariance::Covariance;
 use super::coverage::Coverage;
 use super::degeneracy::NormalSpread;
+use super::init::InitSummary;
 use super::lm::LmReport;
 use super::observations::SkippedImage;
 use super::params::{CX, CY, FX, FY, N_PINHOLE, SKEW};
@@ -50,8 +51,11 @@ pub struct Outlier {
 /// What the solver did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverSummary {
-    /// Zhang's closed form (the starting intrinsics).
+    /// Zhang's closed form; when it failed (or for kb4, where it is not used, when it failed),
+    /// the starting pinhole of the generic start with `inverse_condition` 0.
     pub zhang: ZhangIntrinsics,
+    /// How the start was found ([`super::init`]).
+    pub init: InitSummary,
     /// The last Levenberg–Marquardt run.
     pub lm: LmReport,
     /// Levenberg–Marquardt runs (1 + outlier rounds + re-solves after fixing parameters).

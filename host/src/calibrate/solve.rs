@@ -14,6 +14,7 @@ use super::degeneracy::{
     rank_deficiency, unobservable_coefficients,
 };
 use super::error::CalibrateError;
+use super::init::{BaseProjection, InitSummary, StartMethod, generic_start};
 use super::lens::CalibrationLens;
 use super::lm::{LmOptions, LmOutcome, LmProgress, LmReport, levenberg_marquardt};
 use super::observations::{Observations, SkippedImage};
@@ -24,7 +25,8 @@ use super::result::{Calibration, Outlier, SolverSummary, ViewResult};
 use super::robust::{RobustOptions, classify, robust_sigma, threshold};
 use super::schur::{Scaling, reduce_undamped};
 use super::zhang::{
-    ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography_fit,
+    ZhangError, ZhangIntrinsics, ZhangOptions, intrinsics, pose_from_homography,
+    view_homography_fit,
 };
 
 /// Fewest corners a view needs to be used: the four of a homography (the pose and the view's
@@ -255,8 +257,9 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     };
     check_unknowns(&work, &layout)?;
 
-    // Zhang's closed form with the constraints that are known.
-    progress(Progress::Stage("closed form (Zhang)"));
+    // The start: Zhang's closed form for the pinhole-based models when it is plausible, the
+    // generic start (init module) otherwise and always for kb4.
+    progress(Progress::Stage("initialisation"));
     let [w, h] = obs.image_size;
     let centre = [(w as f64 - 1.0) * 0.5, (h as f64 - 1.0) * 0.5];
     let zopts = ZhangOptions {
@@ -264,64 +267,87 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         principal_point: options.fixes.has(Fix::PrincipalPoint).then_some(centre),
         aspect: layout.aspect(),
     };
-    let zhang = intrinsics(&hs, obs.image_size, &zopts).map_err(zhang_error)?;
-    let mut pin = zhang.pinhole;
-    if let Some(a) = layout.aspect() {
-        let f = (pin[FX] * pin[FY] / a).sqrt();
-        pin[FX] = f;
-        pin[FY] = a * f;
+    let zhang = intrinsics(&hs, obs.image_size, &zopts);
+    // Too few views and exactly parallel boards are facts about the data, not about the
+    // pinhole assumption: they stay errors for every model.
+    if let Err(e @ (ZhangError::TooFewViews { .. } | ZhangError::DegenerateViews { .. })) = zhang {
+        return Err(zhang_error(e));
     }
-    if options.fixes.has(Fix::PrincipalPoint) {
-        pin[CX] = centre[0];
-        pin[CY] = centre[1];
-    }
-    if !layout.is_free(SKEW) {
-        pin[SKEW] = 0.0;
-    }
-    let k0 = Matrix3::new(
-        pin[FX], pin[SKEW], pin[CX], 0.0, pin[FY], pin[CY], 0.0, 0.0, 1.0,
-    );
-    let mut poses = Vec::with_capacity(hs.len());
-    for (hk, v) in hs.iter().zip(&work.views) {
-        poses.push(
-            pose_from_homography(&k0, hk).map_err(|e| {
-                CalibrateError::Numerical(format!("initial pose of {}: {e}", v.image))
-            })?,
-        );
-    }
-    // Every used corner must be in front of the camera at its initial pose.
-    let mut k = 0;
-    while k < work.views.len() {
-        let behind = match (work.views.get(k), poses.get(k)) {
-            (Some(v), Some(p)) => v
-                .corners
-                .iter()
-                .filter(|c| c.weight > 0.0)
-                .any(|c| !(p.transform(&c.board_point).z > 0.0)),
-            _ => false,
-        };
-        if behind {
-            let v = work.views.remove(k);
-            poses.remove(k);
-            let reason =
-                "its corners do not fit a view of the board (the initial pose puts some behind \
-                 the camera)"
-                    .to_owned();
-            warnings.push(format!("view {} not used: {reason}", v.image));
-            skipped.push(SkippedImage {
-                image: v.image,
-                reason,
-            });
-        } else {
-            k += 1;
+    let (mut runs, mut total_iterations) = (0usize, 0usize);
+    let zhang_start = if options.model == LensModel::KannalaBrandt4 {
+        Err("a fisheye's board images are not pinhole homographies".to_owned())
+    } else {
+        match &zhang {
+            Ok(z) => zhang_poses(z, &hs, &work, options, &layout, centre),
+            Err(e) => Err(e.to_string()),
         }
-    }
-    if work.views.len() < MIN_VIEWS {
-        return Err(CalibrateError::TooFewViews {
-            found: work.views.len(),
-            needed: MIN_VIEWS,
-        });
-    }
+    };
+    let (pin, poses, init) = match zhang_start {
+        Ok((pin, poses)) => (
+            pin,
+            poses,
+            InitSummary {
+                method: StartMethod::Zhang,
+                start_pinhole: pin,
+                zhang_not_used: None,
+                search_score_px: None,
+                presolve_rms_px: None,
+                evaluations: 0,
+            },
+        ),
+        Err(why) => {
+            let base = if options.model == LensModel::KannalaBrandt4 {
+                BaseProjection::Equidistant
+            } else {
+                BaseProjection::Perspective
+            };
+            if options.model != LensModel::KannalaBrandt4 {
+                warnings.push(format!(
+                    "Zhang's closed form not used ({why}): generic start ({}, principal point \
+                     at the centre, focal length searched)",
+                    base.name()
+                ));
+            }
+            let g = generic_start(&work.views, obs.image_size, base, layout.aspect(), centre)
+                .map_err(|e| CalibrateError::DegenerateViews {
+                    detail: format!(
+                        "no starting camera: {e} (Zhang's closed form: {why}); the corners do \
+                         not look like views of one plane board through one lens"
+                    ),
+                })?;
+            let (pin, poses, rms) = presolve::<L, N>(
+                &mut work,
+                &layout,
+                g.pinhole,
+                g.poses.clone(),
+                &options.lm,
+                &mut warnings,
+                &mut runs,
+                &mut total_iterations,
+            );
+            (
+                pin,
+                poses,
+                InitSummary {
+                    method: StartMethod::Generic(base),
+                    start_pinhole: pin,
+                    zhang_not_used: Some(why),
+                    search_score_px: Some(g.score_px),
+                    presolve_rms_px: rms,
+                    evaluations: g.evaluations,
+                },
+            )
+        }
+    };
+    let zhang = match zhang {
+        Ok(z) => z,
+        // The starting pinhole in the closed form's place (inverse condition 0: no closed form).
+        Err(_) => ZhangIntrinsics {
+            pinhole: init.start_pinhole,
+            inverse_condition: 0.0,
+            unknowns: 0,
+        },
+    };
     let spread = normal_spread(&poses);
     if let Some(detail) = spread.parallel_message() {
         return Err(CalibrateError::DegenerateViews { detail });
@@ -354,8 +380,6 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         .iter()
         .map(|v| v.corners.iter().map(|c| c.weight).collect())
         .collect();
-    let mut runs = 0;
-    let mut total_iterations = 0;
     let mut outlier_threshold = None;
     let mut flags: Vec<Vec<bool>> = base.iter().map(|b| vec![false; b.len()]).collect();
     let mut lm_run = |work: &Observations,
@@ -666,6 +690,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         coverage: cover,
         solver: SolverSummary {
             zhang,
+            init,
             lm,
             runs,
             total_iterations,
@@ -673,6 +698,146 @@ fn run<L: CalibrationLens<N>, const N: usize>(
             outlier_threshold_px: outlier_threshold,
         },
     })
+}
+
+/// The closed form's start: K from Zhang (with the fixed parameters imposed) and a pose per
+/// view from its homography, or why it is not a usable start: a principal point outside the
+/// image (no real lens has one; the closed form was misled by distortion or noise), a pose
+/// that cannot be formed, or a corner behind the camera at its pose.
+fn zhang_poses(
+    z: &ZhangIntrinsics,
+    hs: &[Matrix3<f64>],
+    work: &Observations,
+    options: &CalibrationOptions,
+    layout: &Layout,
+    centre: [f64; 2],
+) -> Result<([f64; 5], Vec<Pose>), String> {
+    let mut pin = z.pinhole;
+    if let Some(a) = layout.aspect() {
+        let f = (pin[FX] * pin[FY] / a).sqrt();
+        pin[FX] = f;
+        pin[FY] = a * f;
+    }
+    if options.fixes.has(Fix::PrincipalPoint) {
+        pin[CX] = centre[0];
+        pin[CY] = centre[1];
+    }
+    if !layout.is_free(SKEW) {
+        pin[SKEW] = 0.0;
+    }
+    let [w, h] = work.image_size.map(|v| v as f64);
+    if !((-0.5..=w - 0.5).contains(&pin[CX]) && (-0.5..=h - 0.5).contains(&pin[CY])) {
+        return Err(format!(
+            "its principal point ({:.0}, {:.0}) is outside the {}×{} image",
+            pin[CX], pin[CY], work.image_size[0], work.image_size[1]
+        ));
+    }
+    let k0 = Matrix3::new(
+        pin[FX], pin[SKEW], pin[CX], 0.0, pin[FY], pin[CY], 0.0, 0.0, 1.0,
+    );
+    let mut poses = Vec::with_capacity(hs.len());
+    for (hk, v) in hs.iter().zip(&work.views) {
+        let p = pose_from_homography(&k0, hk).map_err(|e| format!("pose of {}: {e}", v.image))?;
+        if v.corners
+            .iter()
+            .any(|c| c.weight > 0.0 && !(p.transform(&c.board_point).z > 0.0))
+        {
+            return Err(format!(
+                "its pose of {} puts corners behind the camera",
+                v.image
+            ));
+        }
+        poses.push(p);
+    }
+    Ok((pin, poses))
+}
+
+/// Iteration cap of the pre-solve: it only has to bring the core parameters near their
+/// minimum for the base model (the full solve follows); 50 LM iterations are ≈ 5× what it
+/// takes on the fisheye sets.
+const PRESOLVE_MAX_ITERATIONS: usize = 50;
+
+/// The pre-solve of the generic start (init module docs, step 5): Levenberg–Marquardt on the
+/// free core parameters (fx, fy, cx, cy as the fixes allow) and the poses, with every
+/// distortion coefficient fixed at 0 (the base model). Corners the start cannot project (in
+/// front of the camera, inside the valid region) are left out of the pre-solve; any that the
+/// pre-solved camera still cannot project get weight 0 in `work`, with a warning. Returns the
+/// pinhole, the poses and the pre-solve's RMS (`None` if it could not run; the start is then
+/// returned unchanged).
+#[allow(clippy::too_many_arguments)]
+fn presolve<L: CalibrationLens<N>, const N: usize>(
+    work: &mut Observations,
+    layout: &Layout,
+    pinhole: [f64; 5],
+    poses: Vec<Pose>,
+    lm: &LmOptions,
+    warnings: &mut Vec<String>,
+    runs: &mut usize,
+    total_iterations: &mut usize,
+) -> ([f64; 5], Vec<Pose>, Option<f64>) {
+    let mut core = layout.clone();
+    for raw in N_PINHOLE..N_PINHOLE + N {
+        core = core.with_fixed(raw);
+    }
+    let mut intr = pinhole.to_vec();
+    intr.resize(N_PINHOLE + N, 0.0);
+    let mut state = State {
+        intrinsics: intr,
+        poses,
+    };
+    let mask = |work: &Observations, state: &State| -> Option<Observations> {
+        let problem = Problem::<L, N>::new(work, core.clone());
+        let res = problem.all_residuals_lenient(state)?;
+        let mut masked = work.clone();
+        for (v, r) in masked.views.iter_mut().zip(&res) {
+            for (c, e) in v.corners.iter_mut().zip(r) {
+                if e.is_none() {
+                    c.weight = 0.0;
+                }
+            }
+        }
+        Some(masked)
+    };
+    let mut rms = None;
+    if let Some(masked) = mask(work, &state) {
+        let problem = Problem::<L, N>::new(&masked, core.clone());
+        let opts = LmOptions {
+            max_iterations: PRESOLVE_MAX_ITERATIONS,
+            ..*lm
+        };
+        if let Ok(out) = levenberg_marquardt(&problem, state.clone(), &opts, |_| {}) {
+            *runs += 1;
+            *total_iterations += out.report.iterations;
+            let n = masked.n_used().max(1);
+            rms = Some((out.report.final_cost / n as f64).sqrt());
+            state = out.state;
+        }
+    }
+    // Corners the (pre-solved) start still cannot project are left out, with a warning.
+    let problem = Problem::<L, N>::new(work, core.clone());
+    if let Some(res) = problem.all_residuals_lenient(&state) {
+        for (v, r) in work.views.iter_mut().zip(&res) {
+            let mut lost = 0;
+            for (c, e) in v.corners.iter_mut().zip(r) {
+                if c.weight > 0.0 && e.is_none() {
+                    c.weight = 0.0;
+                    lost += 1;
+                }
+            }
+            if lost > 0 {
+                warnings.push(format!(
+                    "view {}: {lost} corner(s) left out: the starting camera cannot project them \
+                     (behind the camera or outside the model's valid region)",
+                    v.image
+                ));
+            }
+        }
+    }
+    let mut pin = [0.0; 5];
+    for (p, x) in pin.iter_mut().zip(&state.intrinsics) {
+        *p = *x;
+    }
+    (pin, state.poses, rms)
 }
 
 /// Position of corner `index` in the view's list.
