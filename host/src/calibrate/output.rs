@@ -17,6 +17,8 @@
 //!   "views": [ { "image", "rms_px", "rvec": [3], "tvec": [3], "n_corners", "n_outliers",
 //!                "stddev_rvec": [3], "stddev_tvec": [3] } ],
 //!   "outliers": [ { "view", "image", "corner", "row", "col", "residual_px" } ],
+//!                                             residual_px null for a corner the model
+//!                                             cannot project (beyond its valid region)
 //!   "outlier_threshold_px": … or null,
 //!   "skipped": [ { "image", "reason" } ],
 //!   "warnings": [ strings ],
@@ -25,16 +27,28 @@
 //!   "solver": { "status", "iterations", "total_iterations", "runs", "rejected_steps",
 //!               "initial_cost_px2", "final_cost_px2", "lambda",
 //!               "zhang": { "fx", "fy", "cx", "cy", "skew", "inverse_condition" },
-//!               "normal_spread_deg", "max_tilt_deg" }
+//!               "init": { "method": "zhang" | "generic", "base": null | "equidistant" |
+//!                         "perspective", "fx", "fy", "cx", "cy",
+//!                         "zhang_not_used": null | reason, "search_score_px": … or null,
+//!                         "presolve_rms_px": … or null },
+//!               "normal_spread_deg", "max_tilt_deg" },
+//!   "misfit": { "noise_px",                   σ from neighbouring corners' differences
+//!               "underfit_from_px": … or null, "edge_radial_bias_px": … or null,
+//!               "bands": [ { "r_min_px", "r_max_px", "n", "rms_px", "radial_mean_px",
+//!                            "radial_se_px" } ],
+//!               "views": [ { "image", "n", "rms_px", "chi2_per_dof", "z",
+//!                            "neighbour_correlation" } ],
+//!               "messages": [ strings ] }
 //! }
 //! ```
-//! Non-finite numbers (none are produced) would be written as `null`.
+//! Non-finite numbers are written as `null` (only an outlier's residual can be one).
 
 use std::fmt::Write as _;
 
 use serde::Serialize;
 use serde_json::Value;
 
+use super::init::{BaseProjection, StartMethod};
 use super::lens::coefficient_names;
 use super::params::N_PINHOLE;
 use super::result::Calibration;
@@ -107,7 +121,50 @@ struct ZhangDoc {
 }
 
 #[derive(Serialize)]
-struct SolverDoc {
+struct InitDoc<'a> {
+    method: &'static str,
+    base: Option<&'static str>,
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    zhang_not_used: Option<&'a str>,
+    search_score_px: Option<f64>,
+    presolve_rms_px: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct BandDoc {
+    r_min_px: f64,
+    r_max_px: f64,
+    n: usize,
+    rms_px: f64,
+    radial_mean_px: f64,
+    radial_se_px: f64,
+}
+
+#[derive(Serialize)]
+struct ViewMisfitDoc<'a> {
+    image: &'a str,
+    n: usize,
+    rms_px: f64,
+    chi2_per_dof: f64,
+    z: f64,
+    neighbour_correlation: f64,
+}
+
+#[derive(Serialize)]
+struct MisfitDoc<'a> {
+    noise_px: f64,
+    underfit_from_px: Option<f64>,
+    edge_radial_bias_px: Option<f64>,
+    bands: Vec<BandDoc>,
+    views: Vec<ViewMisfitDoc<'a>>,
+    messages: &'a [String],
+}
+
+#[derive(Serialize)]
+struct SolverDoc<'a> {
     status: &'static str,
     iterations: usize,
     total_iterations: usize,
@@ -117,6 +174,7 @@ struct SolverDoc {
     final_cost_px2: f64,
     lambda: f64,
     zhang: ZhangDoc,
+    init: InitDoc<'a>,
     normal_spread_deg: f64,
     max_tilt_deg: f64,
 }
@@ -148,7 +206,8 @@ struct Doc<'a> {
     warnings: &'a [String],
     correlation: CorrelationDoc<'a>,
     coverage: CoverageDoc<'a>,
-    solver: SolverDoc,
+    solver: SolverDoc<'a>,
+    misfit: MisfitDoc<'a>,
 }
 
 fn document(c: &Calibration) -> Doc<'_> {
@@ -259,8 +318,63 @@ fn document(c: &Calibration) -> Doc<'_> {
                 skew: z.pinhole[4],
                 inverse_condition: z.inverse_condition,
             },
+            init: {
+                let i = &c.solver.init;
+                let (method, base) = match i.method {
+                    StartMethod::Zhang => ("zhang", None),
+                    StartMethod::Generic(BaseProjection::Equidistant) => {
+                        ("generic", Some("equidistant"))
+                    }
+                    StartMethod::Generic(BaseProjection::Perspective) => {
+                        ("generic", Some("perspective"))
+                    }
+                };
+                InitDoc {
+                    method,
+                    base,
+                    fx: i.start_pinhole[0],
+                    fy: i.start_pinhole[1],
+                    cx: i.start_pinhole[2],
+                    cy: i.start_pinhole[3],
+                    zhang_not_used: i.zhang_not_used.as_deref(),
+                    search_score_px: i.search_score_px,
+                    presolve_rms_px: i.presolve_rms_px,
+                }
+            },
             normal_spread_deg: c.solver.normal_spread.max_pairwise_deg,
             max_tilt_deg: c.solver.normal_spread.max_tilt_deg,
+        },
+        misfit: MisfitDoc {
+            noise_px: c.misfit.noise_px,
+            underfit_from_px: c.misfit.underfit_from_px,
+            edge_radial_bias_px: c.misfit.edge_radial_bias_px,
+            bands: c
+                .misfit
+                .bands
+                .iter()
+                .map(|b| BandDoc {
+                    r_min_px: b.r_min_px,
+                    r_max_px: b.r_max_px,
+                    n: b.n,
+                    rms_px: b.rms_px,
+                    radial_mean_px: b.radial_mean_px,
+                    radial_se_px: b.radial_se_px,
+                })
+                .collect(),
+            views: c
+                .misfit
+                .views
+                .iter()
+                .map(|v| ViewMisfitDoc {
+                    image: &v.image,
+                    n: v.n,
+                    rms_px: v.rms_px,
+                    chi2_per_dof: v.chi2_per_dof,
+                    z: v.z,
+                    neighbour_correlation: v.neighbour_correlation,
+                })
+                .collect(),
+            messages: &c.misfit.messages,
         },
     }
 }
@@ -315,6 +429,35 @@ pub fn to_text(c: &Calibration) -> String {
         c.solver.lm.final_cost
     );
     let _ = writeln!(s, "  |corr(fx, t_z)| max {:.6}", c.max_corr_fx_tz);
+    let i = &c.solver.init;
+    let _ = match i.method {
+        StartMethod::Zhang => writeln!(s, "  start: Zhang's closed form"),
+        StartMethod::Generic(base) => writeln!(
+            s,
+            "  start: generic ({}), fx {:.3} cx {:.3} cy {:.3} after the core pre-solve{}",
+            base.name(),
+            i.start_pinhole[0],
+            i.start_pinhole[2],
+            i.start_pinhole[3],
+            i.presolve_rms_px
+                .map_or_else(String::new, |r| format!(" (RMS {r:.3} px)"))
+        ),
+    };
+    if !c.misfit.bands.is_empty() {
+        let _ = writeln!(
+            s,
+            "misfit: noise σ ≈ {:.4} px per coordinate (from neighbouring corners); RMS by \
+             radius from the principal point:",
+            c.misfit.noise_px
+        );
+        for b in &c.misfit.bands {
+            let _ = writeln!(
+                s,
+                "  r {:>6.0}–{:<6.0} px: {:>5} corners, RMS {:.4} px, radial mean {:+.4} ± {:.4} px",
+                b.r_min_px, b.r_max_px, b.n, b.rms_px, b.radial_mean_px, b.radial_se_px
+            );
+        }
+    }
     let _ = writeln!(s, "views:");
     for v in &c.views {
         let _ = writeln!(

@@ -8,6 +8,7 @@ use super::coverage::Coverage;
 use super::degeneracy::NormalSpread;
 use super::init::InitSummary;
 use super::lm::LmReport;
+use super::misfit::Misfit;
 use super::observations::SkippedImage;
 use super::params::{CX, CY, FX, FY, N_PINHOLE, SKEW};
 use super::zhang::ZhangIntrinsics;
@@ -105,6 +106,8 @@ pub struct Calibration {
     pub max_corr_fx_tz: f64,
     /// Coverage of the image by the used corners.
     pub coverage: Coverage,
+    /// Where and by how much the model underfits ([`super::misfit`]).
+    pub misfit: Misfit,
     /// What the solver did.
     pub solver: SolverSummary,
 }

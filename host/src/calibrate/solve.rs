@@ -1,6 +1,9 @@
-//! The calibration pipeline: usable views → Zhang's closed form → parallel-views check →
-//! unobservable coefficients fixed → Levenberg–Marquardt → outlier rounds → covariance and
-//! rank check (re-solving with an unobservable coefficient fixed) → warnings and the result.
+//! The calibration pipeline: usable views → start (Zhang's closed form, or the generic start
+//! of [`super::init`] with its pre-solve) → parallel-views check → unobservable coefficients
+//! fixed → Levenberg–Marquardt → outlier rounds (isolated corners, [`super::robust`]; views
+//! dropped only for a measured labelling error, [`super::labelling`]) → covariance and rank
+//! check (re-solving with an unobservable coefficient fixed) → misfit diagnosis
+//! ([`super::misfit`]) → warnings and the result.
 
 use obscura_core::camera::distortion::{
     KannalaBrandt4, LensModel, OpenCv4, OpenCv5, OpenCv8, OpenCv12,
@@ -15,14 +18,16 @@ use super::degeneracy::{
 };
 use super::error::CalibrateError;
 use super::init::{BaseProjection, InitSummary, StartMethod, generic_start};
+use super::labelling::{LABEL_CHECK_FRACTION, camera_side, check_view};
 use super::lens::CalibrationLens;
 use super::lm::{LmOptions, LmOutcome, LmProgress, LmReport, levenberg_marquardt};
+use super::misfit::diagnose;
 use super::observations::{Observations, SkippedImage};
 use super::params::{CX, CY, FX, FY, Fix, Fixes, Layout, N_PINHOLE, SKEW};
 use super::pose::Pose;
 use super::problem::{Problem, ProjectionFailure, State};
 use super::result::{Calibration, Outlier, SolverSummary, ViewResult};
-use super::robust::{RobustOptions, classify, robust_sigma, threshold};
+use super::robust::{RobustOptions, classify_isolated, robust_sigma, threshold};
 use super::schur::{Scaling, reduce_undamped};
 use super::zhang::{
     ZhangError, ZhangIntrinsics, ZhangOptions, intrinsics, pose_from_homography,
@@ -35,9 +40,13 @@ use super::zhang::{
 pub const MIN_VIEW_CORNERS: usize = 4;
 
 /// A view whose homography leaves an RMS residual above this fraction of the board's extent
-/// in the image is not an image of the board (scrambled corners, another pattern): lens
-/// distortion leaves a few per cent at most (≈ 3 % for a 16 % barrel at the image corners).
-pub const MAX_HOMOGRAPHY_RESIDUAL: f64 = 0.2;
+/// in the image is not an image of the board (scrambled corners, another pattern): a scrambled
+/// order leaves ≥ 100 % (its pixels are spread over the board at random), while lens
+/// distortion leaves a few per cent for ordinary lenses (≈ 3 % for a 16 % barrel at the image
+/// corners) and up to ≈ 30 % for a board at 55° off axis in a fisheye (measured on the
+/// synthetic fisheye of `calibrate_misfit`: 29 %). 0.5 separates the two with margin on both
+/// sides; it must not drop a real fisheye's edge views, which carry its distortion.
+pub const MAX_HOMOGRAPHY_RESIDUAL: f64 = 0.5;
 
 /// Options of [`calibrate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -414,33 +423,27 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 let sigma = robust_sigma(&res);
                 let tau = threshold(sigma, options.robust.threshold);
                 outlier_threshold = Some(tau);
-                let new_flags = classify(&res, tau);
-                if new_flags == flags {
+                let indices: Vec<Vec<usize>> = work
+                    .views
+                    .iter()
+                    .map(|v| v.corners.iter().map(|c| c.index).collect())
+                    .collect();
+                let new_flags = classify_isolated(&res, &indices, obs.board.cols(), tau);
+                // A view is dropped only for a measured labelling error (labelling module),
+                // never for its count of outliers: misfit is diagnosed, not deleted.
+                let bad =
+                    mislabelled_views::<L, N>(&work, &layout, &outcome.state, &new_flags, tau);
+                if new_flags == flags && bad.is_empty() {
                     break;
                 }
                 flags = new_flags;
                 set_weights(&mut work, &base, &flags);
-                // A view with most of its corners flagged does not fit the others as a whole
-                // (a mis-ordered or different board): it is dropped, not its corners.
-                let bad: Vec<usize> = (0..work.views.len())
-                    .filter(|&k| {
-                        work.views
-                            .get(k)
-                            .is_some_and(|v| 2 * v.n_used() < v.corners.len())
-                    })
-                    .collect();
-                for &k in bad.iter().rev() {
+                for (k, reason) in bad.into_iter().rev() {
                     let v = work.views.remove(k);
                     base.remove(k);
                     flags.remove(k);
                     outcome.state.poses.remove(k);
                     state.poses.remove(k);
-                    let reason = format!(
-                        "inconsistent with the other views: {} of its {} corners are outliers \
-                         (a mis-ordered or different board?)",
-                        v.corners.len() - v.n_used(),
-                        v.corners.len()
-                    );
                     warnings.push(format!("view {} dropped: {reason}", v.image));
                     skipped.push(SkippedImage {
                         image: v.image,
@@ -455,6 +458,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 }
                 check_unknowns(&work, &layout)?;
                 progress(Progress::Stage("re-solve without outliers"));
+                exclude_unprojectable::<L, N>(&mut work, &layout, &outcome.state, &mut flags);
                 outcome = lm_run(&work, &layout, outcome.state.clone(), &mut progress)?;
             }
         }
@@ -549,9 +553,25 @@ fn run<L: CalibrationLens<N>, const N: usize>(
 
     let state = outcome.state;
     let problem = Problem::<L, N>::new(&work, layout.clone());
-    let residuals = problem
-        .all_residuals(&state)
+    // Every used corner projects at the solution (the LM's last linearization); a corner left
+    // out (weight 0) may not (beyond the model's valid region): its residual is NaN, reported
+    // as null.
+    problem
+        .cost(&state)
         .map_err(|f| projection_error(&work, f))?;
+    let residuals: Vec<Vec<[f64; 2]>> = problem
+        .all_residuals_lenient(&state)
+        .ok_or_else(|| CalibrateError::Numerical("the solution's camera is invalid".into()))?
+        .into_iter()
+        .map(|v| v.into_iter().map(|e| e.unwrap_or([f64::NAN; 2])).collect())
+        .collect();
+    let misfit = diagnose(
+        &work.views,
+        &residuals,
+        obs.board.cols(),
+        [state.intrinsics[CX], state.intrinsics[CY]],
+    );
+    warnings.extend(misfit.messages.iter().cloned());
 
     // Standard deviations of the raw parameters.
     let n_raw = layout.n_raw();
@@ -688,6 +708,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         covariance: cov,
         max_corr_fx_tz: max_corr,
         coverage: cover,
+        misfit,
         solver: SolverSummary {
             zhang,
             init,
@@ -838,6 +859,104 @@ fn presolve<L: CalibrationLens<N>, const N: usize>(
         *p = *x;
     }
     (pin, state.poses, rms)
+}
+
+/// The views whose labelling is measurably wrong (labelling module), with the reason. Only
+/// suspicious views are re-fitted: more than [`LABEL_CHECK_FRACTION`] of their corners
+/// flagged, or the camera on the other side of the board than in most views.
+fn mislabelled_views<L: CalibrationLens<N>, const N: usize>(
+    work: &Observations,
+    layout: &Layout,
+    state: &State,
+    flags: &[Vec<bool>],
+    tau: f64,
+) -> Vec<(usize, String)> {
+    let problem = Problem::<L, N>::new(work, layout.clone());
+    let Ok(camera) = problem.camera(&state.intrinsics) else {
+        return Vec::new();
+    };
+    let sides: Vec<f64> = state.poses.iter().map(camera_side).collect();
+    let front = sides.iter().filter(|&&s| s > 0.0).count();
+    let back = sides.iter().filter(|&&s| s < 0.0).count();
+    // A majority of at least two thirds decides which side the board is seen from.
+    let majority = if 3 * front >= 2 * sides.len() {
+        Some(1.0)
+    } else if 3 * back >= 2 * sides.len() {
+        Some(-1.0)
+    } else {
+        None
+    };
+    let mut out = Vec::new();
+    for (k, v) in work.views.iter().enumerate() {
+        let flagged = flags.get(k).map_or(0, |f| f.iter().filter(|&&x| x).count());
+        let suspicious = flagged as f64 > LABEL_CHECK_FRACTION * v.corners.len() as f64
+            || majority.is_some_and(|m| sides.get(k).is_some_and(|&s| s != m));
+        if !suspicious {
+            continue;
+        }
+        let solution_rms = {
+            let (mut sq, mut n) = (0.0, 0usize);
+            if let Some(p) = state.poses.get(k) {
+                for c in &v.corners {
+                    if let Ok(e) = Problem::<L, N>::residual(&camera, p, c) {
+                        sq += e[0] * e[0] + e[1] * e[1];
+                        n += 1;
+                    }
+                }
+            }
+            if n == v.corners.len() && n > 0 {
+                (sq / n as f64).sqrt()
+            } else {
+                f64::INFINITY
+            }
+        };
+        if let Some(m) = check_view(
+            &camera,
+            v,
+            work.board,
+            work.square,
+            majority,
+            tau,
+            solution_rms,
+        ) {
+            out.push((k, m.reason));
+        }
+    }
+    out
+}
+
+/// Most corners [`exclude_unprojectable`] gives weight 0 before giving up (the LM then reports
+/// the failure): a handful at a model's valid-region edge, never a whole set.
+const MAX_UNPROJECTABLE: usize = 64;
+
+/// Gives weight 0 (and an outlier flag) to the corners the problem cannot linearize at
+/// `state` — a corner restored by the outlier rounds may lie where the model's Jacobian is
+/// not defined (at its radial fold): it cannot be fitted by this model at this camera, so it
+/// is treated as an outlier rather than failing the re-solve.
+fn exclude_unprojectable<L: CalibrationLens<N>, const N: usize>(
+    work: &mut Observations,
+    layout: &Layout,
+    state: &State,
+    flags: &mut [Vec<bool>],
+) {
+    for _ in 0..MAX_UNPROJECTABLE {
+        let failure = match Problem::<L, N>::new(work, layout.clone()).linearize(state) {
+            Ok(_) => return,
+            Err(f) => f,
+        };
+        let Some(v) = work.views.get_mut(failure.view) else {
+            return;
+        };
+        let Some(pos) = v.corners.iter().position(|c| c.index == failure.corner) else {
+            return;
+        };
+        if let Some(c) = v.corners.get_mut(pos) {
+            c.weight = 0.0;
+        }
+        if let Some(f) = flags.get_mut(failure.view).and_then(|f| f.get_mut(pos)) {
+            *f = true;
+        }
+    }
 }
 
 /// Position of corner `index` in the view's list.
