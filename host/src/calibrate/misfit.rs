@@ -15,7 +15,7 @@
 //!   beyond r = X** when every band from X outwards has an RMS above [`UNDERFIT_RATIO`] times
 //!   the innermost band's (a misfit that grows with radius: the fit follows the centre, where
 //!   most corners are, and not the edge); a **radial bias** is |b| > [`BIAS_Z`]·se and
-//!   > [`BIAS_FRACTION`]·RMS in a band (the model images those corners too far out, b > 0,
+//!   |b| > [`BIAS_FRACTION`]·RMS in a band (the model images those corners too far out, b > 0,
 //!   or too far in, b < 0): least squares spreads a radial-profile misfit over the radii as
 //!   alternating biases, which this sees even when the RMS does not grow.
 //! * **Per view** χ² = Σ‖e‖²/σ_n² with 2n − 6 degrees of freedom (its pose; the shared
@@ -256,7 +256,7 @@ pub fn diagnose(views: &[View], res: &[Vec<[f64; 2]>], cols: usize, pp: [f64; 2]
         .last()
         .filter(|b| significant(b))
         .map(|b| b.radial_mean_px);
-    let radial_profile_misfit = bands.iter().any(|b| significant(b));
+    let radial_profile_misfit = bands.iter().any(significant);
     if radial_profile_misfit {
         let list: Vec<String> = bands
             .iter()

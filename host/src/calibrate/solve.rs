@@ -291,9 +291,9 @@ fn run<L: CalibrationLens<N>, const N: usize>(
             Err(e) => Err(e.to_string()),
         }
     };
-    let (pin, poses, init) = match zhang_start {
+    let (start_intrinsics, poses, init) = match zhang_start {
         Ok((pin, poses)) => (
-            pin,
+            pin.to_vec(),
             poses,
             InitSummary {
                 method: StartMethod::Zhang,
@@ -324,7 +324,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                          not look like views of one plane board through one lens"
                     ),
                 })?;
-            let (pin, poses, rms) = presolve::<L, N>(
+            let (intr, poses, rms) = presolve::<L, N>(
                 &mut work,
                 &layout,
                 g.pinhole,
@@ -334,8 +334,12 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 &mut runs,
                 &mut total_iterations,
             );
+            let mut pin = [0.0; 5];
+            for (p, x) in pin.iter_mut().zip(&intr) {
+                *p = *x;
+            }
             (
-                pin,
+                intr,
                 poses,
                 InitSummary {
                     method: StartMethod::Generic(base),
@@ -361,7 +365,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     if let Some(detail) = spread.parallel_message() {
         return Err(CalibrateError::DegenerateViews { detail });
     }
-    let mut intr = pin.to_vec();
+    let mut intr = start_intrinsics;
     intr.resize(N_PINHOLE + N, 0.0);
     let mut state = State {
         intrinsics: intr,
@@ -778,13 +782,22 @@ fn zhang_poses(
 /// takes on the fisheye sets.
 const PRESOLVE_MAX_ITERATIONS: usize = 50;
 
+/// Coefficients freed one by one by the pre-solve before the full solve (k1, then k1 and k2).
+const PRESOLVE_COEFFICIENTS: usize = 2;
+
 /// The pre-solve of the generic start (init module docs, step 5): Levenberg–Marquardt on the
 /// free core parameters (fx, fy, cx, cy as the fixes allow) and the poses, with every
 /// distortion coefficient fixed at 0 (the base model). Corners the start cannot project (in
 /// front of the camera, inside the valid region) are left out of the pre-solve; any that the
 /// pre-solved camera still cannot project get weight 0 in `work`, with a warning. Returns the
-/// pinhole, the poses and the pre-solve's RMS (`None` if it could not run; the start is then
-/// returned unchanged).
+/// raw intrinsics, the poses and the pre-solve's RMS (`None` if it could not run; the start is
+/// then returned unchanged). The pre-solve runs in stages: the core alone, then the core with
+/// k1, then with k1 and k2 (as far as they are free) — freeing the radial profile term by
+/// term keeps the higher terms from trading off against a focal length that is still the base
+/// model's, and keeps the steps inside the model's valid region (a fisheye's fold moves with
+/// every coefficient). Measured on the synthetic fisheye twin: with the core stage alone, two
+/// leave-one-out subsets stopped at fx −8 % and −10 %, cost 3× the truth's, their steps
+/// rejected at the edge of the valid region.
 #[allow(clippy::too_many_arguments)]
 fn presolve<L: CalibrationLens<N>, const N: usize>(
     work: &mut Observations,
@@ -795,7 +808,7 @@ fn presolve<L: CalibrationLens<N>, const N: usize>(
     warnings: &mut Vec<String>,
     runs: &mut usize,
     total_iterations: &mut usize,
-) -> ([f64; 5], Vec<Pose>, Option<f64>) {
+) -> (Vec<f64>, Vec<Pose>, Option<f64>) {
     let mut core = layout.clone();
     for raw in N_PINHOLE..N_PINHOLE + N {
         core = core.with_fixed(raw);
@@ -820,8 +833,25 @@ fn presolve<L: CalibrationLens<N>, const N: usize>(
         Some(masked)
     };
     let mut rms = None;
-    if let Some(masked) = mask(work, &state) {
-        let problem = Problem::<L, N>::new(&masked, core.clone());
+    // Stage 1: the core with the base model; then the core with the first one, then the first
+    // two coefficients (the leading corrections of every model's radial profile: k1, k2), as
+    // far as the layout frees them.
+    let mut stages = vec![core.clone()];
+    for last in N_PINHOLE..(N_PINHOLE + PRESOLVE_COEFFICIENTS).min(N_PINHOLE + N) {
+        if !layout.is_free(last) {
+            break;
+        }
+        let mut stage = layout.clone();
+        for raw in last + 1..N_PINHOLE + N {
+            stage = stage.with_fixed(raw);
+        }
+        stages.push(stage);
+    }
+    for stage in &stages {
+        let Some(masked) = mask(work, &state) else {
+            break;
+        };
+        let problem = Problem::<L, N>::new(&masked, stage.clone());
         let opts = LmOptions {
             max_iterations: PRESOLVE_MAX_ITERATIONS,
             ..*lm
@@ -854,11 +884,7 @@ fn presolve<L: CalibrationLens<N>, const N: usize>(
             }
         }
     }
-    let mut pin = [0.0; 5];
-    for (p, x) in pin.iter_mut().zip(&state.intrinsics) {
-        *p = *x;
-    }
-    (pin, state.poses, rms)
+    (state.intrinsics, state.poses, rms)
 }
 
 /// The views whose labelling is measurably wrong (labelling module), with the reason. Only
