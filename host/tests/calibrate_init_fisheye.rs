@@ -252,3 +252,39 @@ fn every_subset_reaches_its_global_minimum() {
         );
     }
 }
+
+/// A pinhole-based model on the fisheye: Zhang's closed form is misled by the distortion
+/// (principal point 64 px off centre, measured), the generic pinhole start is used instead,
+/// and the fit lands with the principal point near the lens's (the closed form's start led to
+/// cx ≈ 448 and a cost 2.6× higher, measured before the plausibility rule).
+#[test]
+fn opencv5_on_the_fisheye_uses_the_generic_start_and_finds_the_centre() {
+    use obscura::calibrate::init::{BaseProjection, StartMethod};
+    let obs = observations();
+    let cal = calibrate(obs, &CalibrationOptions::default()).unwrap();
+    eprintln!(
+        "opencv5 on fisheye-800: fx {:.2} cx {:.2} cy {:.2} RMS {:.3}; start {:?}",
+        cal.fx(),
+        cal.cx(),
+        cal.cy(),
+        cal.rms_px,
+        cal.solver.init
+    );
+    assert_eq!(
+        cal.solver.init.method,
+        StartMethod::Generic(BaseProjection::Perspective)
+    );
+    assert!(
+        cal.solver
+            .init
+            .zhang_not_used
+            .as_deref()
+            .is_some_and(|w| w.contains("principal point"))
+    );
+    assert!((cal.cx() - OPENCV_CX).abs() < 20.0 && (cal.cy() - OPENCV_CY).abs() < 20.0);
+    assert!(
+        cal.warnings
+            .iter()
+            .any(|w| w.contains("Zhang's closed form not used"))
+    );
+}

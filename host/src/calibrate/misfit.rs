@@ -298,7 +298,8 @@ pub fn diagnose(views: &[View], res: &[Vec<[f64; 2]>], cols: usize, pp: [f64; 2]
             .collect();
         messages.push(format!(
             "{} of {} views have residuals that noise (σ ≈ {:.3} px) does not explain, {} of \
-             them smooth across the board (model misfit, kept): {}",
+             them smooth across the board (a systematic error — the lens model, or the board's \
+             flatness — not outliers; kept): {}",
             unexplained.len(),
             views_out.len(),
             noise,

@@ -133,15 +133,66 @@ pub fn calibrate_with_progress(
     progress: impl FnMut(Progress<'_>),
 ) -> Result<Calibration, CalibrateError> {
     match options.model {
-        LensModel::OpenCv4 => run::<OpenCv4<f64>, 4>(obs, options, progress),
-        LensModel::OpenCv5 => run::<OpenCv5<f64>, 5>(obs, options, progress),
-        LensModel::OpenCv8 => run::<OpenCv8<f64>, 8>(obs, options, progress),
-        LensModel::OpenCv12 => run::<OpenCv12<f64>, 12>(obs, options, progress),
-        LensModel::KannalaBrandt4 => run::<KannalaBrandt4<f64>, 4>(obs, options, progress),
+        LensModel::OpenCv4 => two_starts::<OpenCv4<f64>, 4>(obs, options, progress),
+        LensModel::OpenCv5 => two_starts::<OpenCv5<f64>, 5>(obs, options, progress),
+        LensModel::OpenCv8 => two_starts::<OpenCv8<f64>, 8>(obs, options, progress),
+        LensModel::OpenCv12 => two_starts::<OpenCv12<f64>, 12>(obs, options, progress),
+        LensModel::KannalaBrandt4 => run::<KannalaBrandt4<f64>, 4>(obs, options, false, progress),
         other => Err(CalibrateError::UnsupportedModel {
             model: other,
             reason: "calibrate fits opencv4, opencv5, opencv8, opencv12 and kb4".into(),
         }),
+    }
+}
+
+/// A closed-form principal point farther than this fraction of the half-diagonal from the
+/// image centre is suspect: sensors are centred on the lens axis to a few per cent, and
+/// distortion misleads the closed form (measured: 13 % on the fisheye-800 photos with opencv5,
+/// whose lens is centred to 0.3 %) — but some cameras are off centre (the bundled default
+/// scene: 11 %, and correct). A suspect closed form is therefore not rejected: the generic
+/// start is solved as well, and the lower RMS wins.
+pub const SUSPECT_PRINCIPAL_OFFSET: f64 = 0.1;
+
+/// The pinhole-based models: the solve from Zhang's closed form; when its principal point is
+/// suspect ([`SUSPECT_PRINCIPAL_OFFSET`]) also the solve from the generic start, keeping the
+/// lower RMS (measured on fisheye-800 with opencv5: RMS 1.11 px from the generic start against
+/// 1.77 px from the closed form; on the default scene 0.0088 px from the closed form against
+/// 3.36 px). The default path (a plausible closed form) solves once.
+fn two_starts<L: CalibrationLens<N>, const N: usize>(
+    obs: &Observations,
+    options: &CalibrationOptions,
+    mut progress: impl FnMut(Progress<'_>),
+) -> Result<Calibration, CalibrateError> {
+    let first = run::<L, N>(obs, options, false, &mut progress)?;
+    let [w, h] = obs.image_size.map(|v| v as f64);
+    let (cx, cy) = ((w - 1.0) * 0.5, (h - 1.0) * 0.5);
+    let z = first.solver.zhang.pinhole;
+    let suspect = first.solver.init.method == StartMethod::Zhang
+        && !options.fixes.has(Fix::PrincipalPoint)
+        && (z[CX] - cx).hypot(z[CY] - cy) > SUSPECT_PRINCIPAL_OFFSET * 0.5 * w.hypot(h);
+    if !suspect {
+        return Ok(first);
+    }
+    let Ok(mut second) = run::<L, N>(obs, options, true, &mut progress) else {
+        return Ok(first);
+    };
+    let note = |kept: &str, a: f64, b: f64| {
+        format!(
+            "Zhang's principal point ({:.0}, {:.0}) is far from the centre: solved from it (RMS \
+             {a:.4} px) and from the generic start (RMS {b:.4} px); kept the {kept}",
+            z[CX], z[CY]
+        )
+    };
+    if second.rms_px < first.rms_px {
+        second
+            .warnings
+            .push(note("generic start", first.rms_px, second.rms_px));
+        Ok(second)
+    } else {
+        let mut first = first;
+        let msg = note("closed form", first.rms_px, second.rms_px);
+        first.warnings.push(msg);
+        Ok(first)
     }
 }
 
@@ -236,6 +287,7 @@ fn set_weights(work: &mut Observations, base: &[Vec<f64>], flags: &[Vec<bool>]) 
 fn run<L: CalibrationLens<N>, const N: usize>(
     obs: &Observations,
     options: &CalibrationOptions,
+    force_generic: bool,
     mut progress: impl FnMut(Progress<'_>),
 ) -> Result<Calibration, CalibrateError> {
     let mut layout = Layout::new(options.model, &options.fixes)?;
@@ -285,6 +337,8 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     let (mut runs, mut total_iterations) = (0usize, 0usize);
     let zhang_start = if options.model == LensModel::KannalaBrandt4 {
         Err("a fisheye's board images are not pinhole homographies".to_owned())
+    } else if force_generic {
+        Err("its principal point is far from the centre; the generic start is tried too".to_owned())
     } else {
         match &zhang {
             Ok(z) => zhang_poses(z, &hs, &work, options, &layout, centre),
