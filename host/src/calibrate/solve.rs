@@ -559,8 +559,9 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                         names.join(", "),
                         layout.raw_name(raw)
                     ));
-                    // Restart from the closed form (distortion 0): the other coefficients
-                    // may have compensated each other along the dropped direction.
+                    // Restart from the start (the closed form with distortion 0, or the
+                    // pre-solved generic start): the other coefficients may have compensated
+                    // each other along the dropped direction.
                     layout = layout.with_fixed(raw);
                     continue;
                 }
