@@ -6,7 +6,9 @@ use obscura_core::camera::distortion::LensModel;
 use super::covariance::Covariance;
 use super::coverage::Coverage;
 use super::degeneracy::NormalSpread;
+use super::init::InitSummary;
 use super::lm::LmReport;
+use super::misfit::Misfit;
 use super::observations::SkippedImage;
 use super::params::{CX, CY, FX, FY, N_PINHOLE, SKEW};
 use super::zhang::ZhangIntrinsics;
@@ -50,8 +52,11 @@ pub struct Outlier {
 /// What the solver did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverSummary {
-    /// Zhang's closed form (the starting intrinsics).
+    /// Zhang's closed form; when it failed (or for kb4, where it is not used, when it failed),
+    /// the starting pinhole of the generic start with `inverse_condition` 0.
     pub zhang: ZhangIntrinsics,
+    /// How the start was found ([`super::init`]).
+    pub init: InitSummary,
     /// The last Levenberg–Marquardt run.
     pub lm: LmReport,
     /// Levenberg–Marquardt runs (1 + outlier rounds + re-solves after fixing parameters).
@@ -101,6 +106,8 @@ pub struct Calibration {
     pub max_corr_fx_tz: f64,
     /// Coverage of the image by the used corners.
     pub coverage: Coverage,
+    /// Where and by how much the model underfits ([`super::misfit`]).
+    pub misfit: Misfit,
     /// What the solver did.
     pub solver: SolverSummary,
 }

@@ -1,6 +1,9 @@
-//! The calibration pipeline: usable views → Zhang's closed form → parallel-views check →
-//! unobservable coefficients fixed → Levenberg–Marquardt → outlier rounds → covariance and
-//! rank check (re-solving with an unobservable coefficient fixed) → warnings and the result.
+//! The calibration pipeline: usable views → start (Zhang's closed form, or the generic start
+//! of [`super::init`] with its pre-solve) → parallel-views check → unobservable coefficients
+//! fixed → Levenberg–Marquardt → outlier rounds (isolated corners, [`super::robust`]; views
+//! dropped only for a measured labelling error, [`super::labelling`]) → covariance and rank
+//! check (re-solving with an unobservable coefficient fixed) → misfit diagnosis
+//! ([`super::misfit`]) → warnings and the result.
 
 use obscura_core::camera::distortion::{
     KannalaBrandt4, LensModel, OpenCv4, OpenCv5, OpenCv8, OpenCv12,
@@ -14,17 +17,21 @@ use super::degeneracy::{
     rank_deficiency, unobservable_coefficients,
 };
 use super::error::CalibrateError;
+use super::init::{BaseProjection, InitSummary, StartMethod, generic_start};
+use super::labelling::{LABEL_CHECK_FRACTION, camera_side, check_view};
 use super::lens::CalibrationLens;
 use super::lm::{LmOptions, LmOutcome, LmProgress, LmReport, levenberg_marquardt};
+use super::misfit::diagnose;
 use super::observations::{Observations, SkippedImage};
 use super::params::{CX, CY, FX, FY, Fix, Fixes, Layout, N_PINHOLE, SKEW};
 use super::pose::Pose;
 use super::problem::{Problem, ProjectionFailure, State};
 use super::result::{Calibration, Outlier, SolverSummary, ViewResult};
-use super::robust::{RobustOptions, classify, robust_sigma, threshold};
+use super::robust::{RobustOptions, classify_isolated, robust_sigma, threshold};
 use super::schur::{Scaling, reduce_undamped};
 use super::zhang::{
-    ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography_fit,
+    ZhangError, ZhangIntrinsics, ZhangOptions, intrinsics, pose_from_homography,
+    view_homography_fit,
 };
 
 /// Fewest corners a view needs to be used: the four of a homography (the pose and the view's
@@ -33,9 +40,13 @@ use super::zhang::{
 pub const MIN_VIEW_CORNERS: usize = 4;
 
 /// A view whose homography leaves an RMS residual above this fraction of the board's extent
-/// in the image is not an image of the board (scrambled corners, another pattern): lens
-/// distortion leaves a few per cent at most (≈ 3 % for a 16 % barrel at the image corners).
-pub const MAX_HOMOGRAPHY_RESIDUAL: f64 = 0.2;
+/// in the image is not an image of the board (scrambled corners, another pattern): a scrambled
+/// order leaves ≥ 100 % (its pixels are spread over the board at random), while lens
+/// distortion leaves a few per cent for ordinary lenses (≈ 3 % for a 16 % barrel at the image
+/// corners) and up to ≈ 30 % for a board at 55° off axis in a fisheye (measured on the
+/// synthetic fisheye of `calibrate_misfit`: 29 %). 0.5 separates the two with margin on both
+/// sides; it must not drop a real fisheye's edge views, which carry its distortion.
+pub const MAX_HOMOGRAPHY_RESIDUAL: f64 = 0.5;
 
 /// Options of [`calibrate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -122,15 +133,66 @@ pub fn calibrate_with_progress(
     progress: impl FnMut(Progress<'_>),
 ) -> Result<Calibration, CalibrateError> {
     match options.model {
-        LensModel::OpenCv4 => run::<OpenCv4<f64>, 4>(obs, options, progress),
-        LensModel::OpenCv5 => run::<OpenCv5<f64>, 5>(obs, options, progress),
-        LensModel::OpenCv8 => run::<OpenCv8<f64>, 8>(obs, options, progress),
-        LensModel::OpenCv12 => run::<OpenCv12<f64>, 12>(obs, options, progress),
-        LensModel::KannalaBrandt4 => run::<KannalaBrandt4<f64>, 4>(obs, options, progress),
+        LensModel::OpenCv4 => two_starts::<OpenCv4<f64>, 4>(obs, options, progress),
+        LensModel::OpenCv5 => two_starts::<OpenCv5<f64>, 5>(obs, options, progress),
+        LensModel::OpenCv8 => two_starts::<OpenCv8<f64>, 8>(obs, options, progress),
+        LensModel::OpenCv12 => two_starts::<OpenCv12<f64>, 12>(obs, options, progress),
+        LensModel::KannalaBrandt4 => run::<KannalaBrandt4<f64>, 4>(obs, options, false, progress),
         other => Err(CalibrateError::UnsupportedModel {
             model: other,
             reason: "calibrate fits opencv4, opencv5, opencv8, opencv12 and kb4".into(),
         }),
+    }
+}
+
+/// A closed-form principal point farther than this fraction of the half-diagonal from the
+/// image centre is suspect: sensors are centred on the lens axis to a few per cent, and
+/// distortion misleads the closed form (measured: 13 % on the fisheye-800 photos with opencv5,
+/// whose lens is centred to 0.3 %) — but some cameras are off centre (the bundled default
+/// scene: 11 %, and correct). A suspect closed form is therefore not rejected: the generic
+/// start is solved as well, and the lower RMS wins.
+pub const SUSPECT_PRINCIPAL_OFFSET: f64 = 0.1;
+
+/// The pinhole-based models: the solve from Zhang's closed form; when its principal point is
+/// suspect ([`SUSPECT_PRINCIPAL_OFFSET`]) also the solve from the generic start, keeping the
+/// lower RMS (measured on fisheye-800 with opencv5: RMS 1.11 px from the generic start against
+/// 1.77 px from the closed form; on the default scene 0.0088 px from the closed form against
+/// 3.36 px). The default path (a plausible closed form) solves once.
+fn two_starts<L: CalibrationLens<N>, const N: usize>(
+    obs: &Observations,
+    options: &CalibrationOptions,
+    mut progress: impl FnMut(Progress<'_>),
+) -> Result<Calibration, CalibrateError> {
+    let first = run::<L, N>(obs, options, false, &mut progress)?;
+    let [w, h] = obs.image_size.map(|v| v as f64);
+    let (cx, cy) = ((w - 1.0) * 0.5, (h - 1.0) * 0.5);
+    let z = first.solver.zhang.pinhole;
+    let suspect = first.solver.init.method == StartMethod::Zhang
+        && !options.fixes.has(Fix::PrincipalPoint)
+        && (z[CX] - cx).hypot(z[CY] - cy) > SUSPECT_PRINCIPAL_OFFSET * 0.5 * w.hypot(h);
+    if !suspect {
+        return Ok(first);
+    }
+    let Ok(mut second) = run::<L, N>(obs, options, true, &mut progress) else {
+        return Ok(first);
+    };
+    let note = |kept: &str, a: f64, b: f64| {
+        format!(
+            "Zhang's principal point ({:.0}, {:.0}) is far from the centre: solved from it (RMS \
+             {a:.4} px) and from the generic start (RMS {b:.4} px); kept the {kept}",
+            z[CX], z[CY]
+        )
+    };
+    if second.rms_px < first.rms_px {
+        second
+            .warnings
+            .push(note("generic start", first.rms_px, second.rms_px));
+        Ok(second)
+    } else {
+        let mut first = first;
+        let msg = note("closed form", first.rms_px, second.rms_px);
+        first.warnings.push(msg);
+        Ok(first)
     }
 }
 
@@ -225,6 +287,7 @@ fn set_weights(work: &mut Observations, base: &[Vec<f64>], flags: &[Vec<bool>]) 
 fn run<L: CalibrationLens<N>, const N: usize>(
     obs: &Observations,
     options: &CalibrationOptions,
+    force_generic: bool,
     mut progress: impl FnMut(Progress<'_>),
 ) -> Result<Calibration, CalibrateError> {
     let mut layout = Layout::new(options.model, &options.fixes)?;
@@ -255,8 +318,9 @@ fn run<L: CalibrationLens<N>, const N: usize>(
     };
     check_unknowns(&work, &layout)?;
 
-    // Zhang's closed form with the constraints that are known.
-    progress(Progress::Stage("closed form (Zhang)"));
+    // The start: Zhang's closed form for the pinhole-based models when it is plausible, the
+    // generic start (init module) otherwise and always for kb4.
+    progress(Progress::Stage("initialisation"));
     let [w, h] = obs.image_size;
     let centre = [(w as f64 - 1.0) * 0.5, (h as f64 - 1.0) * 0.5];
     let zopts = ZhangOptions {
@@ -264,69 +328,98 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         principal_point: options.fixes.has(Fix::PrincipalPoint).then_some(centre),
         aspect: layout.aspect(),
     };
-    let zhang = intrinsics(&hs, obs.image_size, &zopts).map_err(zhang_error)?;
-    let mut pin = zhang.pinhole;
-    if let Some(a) = layout.aspect() {
-        let f = (pin[FX] * pin[FY] / a).sqrt();
-        pin[FX] = f;
-        pin[FY] = a * f;
+    let zhang = intrinsics(&hs, obs.image_size, &zopts);
+    // Too few views and exactly parallel boards are facts about the data, not about the
+    // pinhole assumption: they stay errors for every model.
+    if let Err(e @ (ZhangError::TooFewViews { .. } | ZhangError::DegenerateViews { .. })) = zhang {
+        return Err(zhang_error(e));
     }
-    if options.fixes.has(Fix::PrincipalPoint) {
-        pin[CX] = centre[0];
-        pin[CY] = centre[1];
-    }
-    if !layout.is_free(SKEW) {
-        pin[SKEW] = 0.0;
-    }
-    let k0 = Matrix3::new(
-        pin[FX], pin[SKEW], pin[CX], 0.0, pin[FY], pin[CY], 0.0, 0.0, 1.0,
-    );
-    let mut poses = Vec::with_capacity(hs.len());
-    for (hk, v) in hs.iter().zip(&work.views) {
-        poses.push(
-            pose_from_homography(&k0, hk).map_err(|e| {
-                CalibrateError::Numerical(format!("initial pose of {}: {e}", v.image))
-            })?,
-        );
-    }
-    // Every used corner must be in front of the camera at its initial pose.
-    let mut k = 0;
-    while k < work.views.len() {
-        let behind = match (work.views.get(k), poses.get(k)) {
-            (Some(v), Some(p)) => v
-                .corners
-                .iter()
-                .filter(|c| c.weight > 0.0)
-                .any(|c| !(p.transform(&c.board_point).z > 0.0)),
-            _ => false,
-        };
-        if behind {
-            let v = work.views.remove(k);
-            poses.remove(k);
-            let reason =
-                "its corners do not fit a view of the board (the initial pose puts some behind \
-                 the camera)"
-                    .to_owned();
-            warnings.push(format!("view {} not used: {reason}", v.image));
-            skipped.push(SkippedImage {
-                image: v.image,
-                reason,
-            });
-        } else {
-            k += 1;
+    let (mut runs, mut total_iterations) = (0usize, 0usize);
+    let zhang_start = if options.model == LensModel::KannalaBrandt4 {
+        Err("a fisheye's board images are not pinhole homographies".to_owned())
+    } else if force_generic {
+        Err("its principal point is far from the centre; the generic start is tried too".to_owned())
+    } else {
+        match &zhang {
+            Ok(z) => zhang_poses(z, &hs, &work, options, &layout, centre),
+            Err(e) => Err(e.to_string()),
         }
-    }
-    if work.views.len() < MIN_VIEWS {
-        return Err(CalibrateError::TooFewViews {
-            found: work.views.len(),
-            needed: MIN_VIEWS,
-        });
-    }
+    };
+    let (start_intrinsics, poses, init) = match zhang_start {
+        Ok((pin, poses)) => (
+            pin.to_vec(),
+            poses,
+            InitSummary {
+                method: StartMethod::Zhang,
+                start_pinhole: pin,
+                zhang_not_used: None,
+                search_score_px: None,
+                presolve_rms_px: None,
+                evaluations: 0,
+            },
+        ),
+        Err(why) => {
+            let base = if options.model == LensModel::KannalaBrandt4 {
+                BaseProjection::Equidistant
+            } else {
+                BaseProjection::Perspective
+            };
+            if options.model != LensModel::KannalaBrandt4 {
+                warnings.push(format!(
+                    "Zhang's closed form not used ({why}): generic start ({}, principal point \
+                     at the centre, focal length searched)",
+                    base.name()
+                ));
+            }
+            let g = generic_start(&work.views, obs.image_size, base, layout.aspect(), centre)
+                .map_err(|e| CalibrateError::DegenerateViews {
+                    detail: format!(
+                        "no starting camera: {e} (Zhang's closed form: {why}); the corners do \
+                         not look like views of one plane board through one lens"
+                    ),
+                })?;
+            let (intr, poses, rms) = presolve::<L, N>(
+                &mut work,
+                &layout,
+                g.pinhole,
+                g.poses.clone(),
+                &options.lm,
+                &mut warnings,
+                &mut runs,
+                &mut total_iterations,
+            );
+            let mut pin = [0.0; 5];
+            for (p, x) in pin.iter_mut().zip(&intr) {
+                *p = *x;
+            }
+            (
+                intr,
+                poses,
+                InitSummary {
+                    method: StartMethod::Generic(base),
+                    start_pinhole: pin,
+                    zhang_not_used: Some(why),
+                    search_score_px: Some(g.score_px),
+                    presolve_rms_px: rms,
+                    evaluations: g.evaluations,
+                },
+            )
+        }
+    };
+    let zhang = match zhang {
+        Ok(z) => z,
+        // The starting pinhole in the closed form's place (inverse condition 0: no closed form).
+        Err(_) => ZhangIntrinsics {
+            pinhole: init.start_pinhole,
+            inverse_condition: 0.0,
+            unknowns: 0,
+        },
+    };
     let spread = normal_spread(&poses);
     if let Some(detail) = spread.parallel_message() {
         return Err(CalibrateError::DegenerateViews { detail });
     }
-    let mut intr = pin.to_vec();
+    let mut intr = start_intrinsics;
     intr.resize(N_PINHOLE + N, 0.0);
     let mut state = State {
         intrinsics: intr,
@@ -354,8 +447,6 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         .iter()
         .map(|v| v.corners.iter().map(|c| c.weight).collect())
         .collect();
-    let mut runs = 0;
-    let mut total_iterations = 0;
     let mut outlier_threshold = None;
     let mut flags: Vec<Vec<bool>> = base.iter().map(|b| vec![false; b.len()]).collect();
     let mut lm_run = |work: &Observations,
@@ -390,33 +481,27 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 let sigma = robust_sigma(&res);
                 let tau = threshold(sigma, options.robust.threshold);
                 outlier_threshold = Some(tau);
-                let new_flags = classify(&res, tau);
-                if new_flags == flags {
+                let indices: Vec<Vec<usize>> = work
+                    .views
+                    .iter()
+                    .map(|v| v.corners.iter().map(|c| c.index).collect())
+                    .collect();
+                let new_flags = classify_isolated(&res, &indices, obs.board.cols(), tau);
+                // A view is dropped only for a measured labelling error (labelling module),
+                // never for its count of outliers: misfit is diagnosed, not deleted.
+                let bad =
+                    mislabelled_views::<L, N>(&work, &layout, &outcome.state, &new_flags, tau);
+                if new_flags == flags && bad.is_empty() {
                     break;
                 }
                 flags = new_flags;
                 set_weights(&mut work, &base, &flags);
-                // A view with most of its corners flagged does not fit the others as a whole
-                // (a mis-ordered or different board): it is dropped, not its corners.
-                let bad: Vec<usize> = (0..work.views.len())
-                    .filter(|&k| {
-                        work.views
-                            .get(k)
-                            .is_some_and(|v| 2 * v.n_used() < v.corners.len())
-                    })
-                    .collect();
-                for &k in bad.iter().rev() {
+                for (k, reason) in bad.into_iter().rev() {
                     let v = work.views.remove(k);
                     base.remove(k);
                     flags.remove(k);
                     outcome.state.poses.remove(k);
                     state.poses.remove(k);
-                    let reason = format!(
-                        "inconsistent with the other views: {} of its {} corners are outliers \
-                         (a mis-ordered or different board?)",
-                        v.corners.len() - v.n_used(),
-                        v.corners.len()
-                    );
                     warnings.push(format!("view {} dropped: {reason}", v.image));
                     skipped.push(SkippedImage {
                         image: v.image,
@@ -431,6 +516,7 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                 }
                 check_unknowns(&work, &layout)?;
                 progress(Progress::Stage("re-solve without outliers"));
+                exclude_unprojectable::<L, N>(&mut work, &layout, &outcome.state, &mut flags);
                 outcome = lm_run(&work, &layout, outcome.state.clone(), &mut progress)?;
             }
         }
@@ -473,8 +559,9 @@ fn run<L: CalibrationLens<N>, const N: usize>(
                         names.join(", "),
                         layout.raw_name(raw)
                     ));
-                    // Restart from the closed form (distortion 0): the other coefficients
-                    // may have compensated each other along the dropped direction.
+                    // Restart from the start (the closed form with distortion 0, or the
+                    // pre-solved generic start): the other coefficients may have compensated
+                    // each other along the dropped direction.
                     layout = layout.with_fixed(raw);
                     continue;
                 }
@@ -525,9 +612,25 @@ fn run<L: CalibrationLens<N>, const N: usize>(
 
     let state = outcome.state;
     let problem = Problem::<L, N>::new(&work, layout.clone());
-    let residuals = problem
-        .all_residuals(&state)
+    // Every used corner projects at the solution (the LM's last linearization); a corner left
+    // out (weight 0) may not (beyond the model's valid region): its residual is NaN, reported
+    // as null.
+    problem
+        .cost(&state)
         .map_err(|f| projection_error(&work, f))?;
+    let residuals: Vec<Vec<[f64; 2]>> = problem
+        .all_residuals_lenient(&state)
+        .ok_or_else(|| CalibrateError::Numerical("the solution's camera is invalid".into()))?
+        .into_iter()
+        .map(|v| v.into_iter().map(|e| e.unwrap_or([f64::NAN; 2])).collect())
+        .collect();
+    let misfit = diagnose(
+        &work.views,
+        &residuals,
+        obs.board.cols(),
+        [state.intrinsics[CX], state.intrinsics[CY]],
+    );
+    warnings.extend(misfit.messages.iter().cloned());
 
     // Standard deviations of the raw parameters.
     let n_raw = layout.n_raw();
@@ -664,8 +767,10 @@ fn run<L: CalibrationLens<N>, const N: usize>(
         covariance: cov,
         max_corr_fx_tz: max_corr,
         coverage: cover,
+        misfit,
         solver: SolverSummary {
             zhang,
+            init,
             lm,
             runs,
             total_iterations,
@@ -673,6 +778,266 @@ fn run<L: CalibrationLens<N>, const N: usize>(
             outlier_threshold_px: outlier_threshold,
         },
     })
+}
+
+/// The closed form's start: K from Zhang (with the fixed parameters imposed) and a pose per
+/// view from its homography, or why it is not a usable start: a principal point outside the
+/// image (no real lens has one; the closed form was misled by distortion or noise), a pose
+/// that cannot be formed, or a corner behind the camera at its pose.
+fn zhang_poses(
+    z: &ZhangIntrinsics,
+    hs: &[Matrix3<f64>],
+    work: &Observations,
+    options: &CalibrationOptions,
+    layout: &Layout,
+    centre: [f64; 2],
+) -> Result<([f64; 5], Vec<Pose>), String> {
+    let mut pin = z.pinhole;
+    if let Some(a) = layout.aspect() {
+        let f = (pin[FX] * pin[FY] / a).sqrt();
+        pin[FX] = f;
+        pin[FY] = a * f;
+    }
+    if options.fixes.has(Fix::PrincipalPoint) {
+        pin[CX] = centre[0];
+        pin[CY] = centre[1];
+    }
+    if !layout.is_free(SKEW) {
+        pin[SKEW] = 0.0;
+    }
+    let [w, h] = work.image_size.map(|v| v as f64);
+    if !((-0.5..=w - 0.5).contains(&pin[CX]) && (-0.5..=h - 0.5).contains(&pin[CY])) {
+        return Err(format!(
+            "its principal point ({:.0}, {:.0}) is outside the {}×{} image",
+            pin[CX], pin[CY], work.image_size[0], work.image_size[1]
+        ));
+    }
+    let k0 = Matrix3::new(
+        pin[FX], pin[SKEW], pin[CX], 0.0, pin[FY], pin[CY], 0.0, 0.0, 1.0,
+    );
+    let mut poses = Vec::with_capacity(hs.len());
+    for (hk, v) in hs.iter().zip(&work.views) {
+        let p = pose_from_homography(&k0, hk).map_err(|e| format!("pose of {}: {e}", v.image))?;
+        if v.corners
+            .iter()
+            .any(|c| c.weight > 0.0 && !(p.transform(&c.board_point).z > 0.0))
+        {
+            return Err(format!(
+                "its pose of {} puts corners behind the camera",
+                v.image
+            ));
+        }
+        poses.push(p);
+    }
+    Ok((pin, poses))
+}
+
+/// Iteration cap of the pre-solve: it only has to bring the core parameters near their
+/// minimum for the base model (the full solve follows); 50 LM iterations are ≈ 5× what it
+/// takes on the fisheye sets.
+const PRESOLVE_MAX_ITERATIONS: usize = 50;
+
+/// Coefficients freed one by one by the pre-solve before the full solve (k1, then k1 and k2).
+const PRESOLVE_COEFFICIENTS: usize = 2;
+
+/// The pre-solve of the generic start (init module docs, step 5): Levenberg–Marquardt on the
+/// free core parameters (fx, fy, cx, cy as the fixes allow) and the poses, with every
+/// distortion coefficient fixed at 0 (the base model). Corners the start cannot project (in
+/// front of the camera, inside the valid region) are left out of the pre-solve; any that the
+/// pre-solved camera still cannot project get weight 0 in `work`, with a warning. Returns the
+/// raw intrinsics, the poses and the pre-solve's RMS (`None` if it could not run; the start is
+/// then returned unchanged). The pre-solve runs in stages: the core alone, then the core with
+/// k1, then with k1 and k2 (as far as they are free) — freeing the radial profile term by
+/// term keeps the higher terms from trading off against a focal length that is still the base
+/// model's, and keeps the steps inside the model's valid region (a fisheye's fold moves with
+/// every coefficient). Measured on the synthetic fisheye twin: with the core stage alone, two
+/// leave-one-out subsets stopped at fx −8 % and −10 %, cost 3× the truth's, their steps
+/// rejected at the edge of the valid region.
+#[allow(clippy::too_many_arguments)]
+fn presolve<L: CalibrationLens<N>, const N: usize>(
+    work: &mut Observations,
+    layout: &Layout,
+    pinhole: [f64; 5],
+    poses: Vec<Pose>,
+    lm: &LmOptions,
+    warnings: &mut Vec<String>,
+    runs: &mut usize,
+    total_iterations: &mut usize,
+) -> (Vec<f64>, Vec<Pose>, Option<f64>) {
+    let mut core = layout.clone();
+    for raw in N_PINHOLE..N_PINHOLE + N {
+        core = core.with_fixed(raw);
+    }
+    let mut intr = pinhole.to_vec();
+    intr.resize(N_PINHOLE + N, 0.0);
+    let mut state = State {
+        intrinsics: intr,
+        poses,
+    };
+    let mask = |work: &Observations, state: &State| -> Option<Observations> {
+        let problem = Problem::<L, N>::new(work, core.clone());
+        let res = problem.all_residuals_lenient(state)?;
+        let mut masked = work.clone();
+        for (v, r) in masked.views.iter_mut().zip(&res) {
+            for (c, e) in v.corners.iter_mut().zip(r) {
+                if e.is_none() {
+                    c.weight = 0.0;
+                }
+            }
+        }
+        Some(masked)
+    };
+    let mut rms = None;
+    // Stage 1: the core with the base model; then the core with the first one, then the first
+    // two coefficients (the leading corrections of every model's radial profile: k1, k2), as
+    // far as the layout frees them.
+    let mut stages = vec![core.clone()];
+    for last in N_PINHOLE..(N_PINHOLE + PRESOLVE_COEFFICIENTS).min(N_PINHOLE + N) {
+        if !layout.is_free(last) {
+            break;
+        }
+        let mut stage = layout.clone();
+        for raw in last + 1..N_PINHOLE + N {
+            stage = stage.with_fixed(raw);
+        }
+        stages.push(stage);
+    }
+    for stage in &stages {
+        let Some(masked) = mask(work, &state) else {
+            break;
+        };
+        let problem = Problem::<L, N>::new(&masked, stage.clone());
+        let opts = LmOptions {
+            max_iterations: PRESOLVE_MAX_ITERATIONS,
+            ..*lm
+        };
+        if let Ok(out) = levenberg_marquardt(&problem, state.clone(), &opts, |_| {}) {
+            *runs += 1;
+            *total_iterations += out.report.iterations;
+            let n = masked.n_used().max(1);
+            rms = Some((out.report.final_cost / n as f64).sqrt());
+            state = out.state;
+        }
+    }
+    // Corners the (pre-solved) start still cannot project are left out, with a warning.
+    let problem = Problem::<L, N>::new(work, core.clone());
+    if let Some(res) = problem.all_residuals_lenient(&state) {
+        for (v, r) in work.views.iter_mut().zip(&res) {
+            let mut lost = 0;
+            for (c, e) in v.corners.iter_mut().zip(r) {
+                if c.weight > 0.0 && e.is_none() {
+                    c.weight = 0.0;
+                    lost += 1;
+                }
+            }
+            if lost > 0 {
+                warnings.push(format!(
+                    "view {}: {lost} corner(s) left out: the starting camera cannot project them \
+                     (behind the camera or outside the model's valid region)",
+                    v.image
+                ));
+            }
+        }
+    }
+    (state.intrinsics, state.poses, rms)
+}
+
+/// The views whose labelling is measurably wrong (labelling module), with the reason. Only
+/// suspicious views are re-fitted: more than [`LABEL_CHECK_FRACTION`] of their corners
+/// flagged, or the camera on the other side of the board than in most views.
+fn mislabelled_views<L: CalibrationLens<N>, const N: usize>(
+    work: &Observations,
+    layout: &Layout,
+    state: &State,
+    flags: &[Vec<bool>],
+    tau: f64,
+) -> Vec<(usize, String)> {
+    let problem = Problem::<L, N>::new(work, layout.clone());
+    let Ok(camera) = problem.camera(&state.intrinsics) else {
+        return Vec::new();
+    };
+    let sides: Vec<f64> = state.poses.iter().map(camera_side).collect();
+    let front = sides.iter().filter(|&&s| s > 0.0).count();
+    let back = sides.iter().filter(|&&s| s < 0.0).count();
+    // A majority of at least two thirds decides which side the board is seen from.
+    let majority = if 3 * front >= 2 * sides.len() {
+        Some(1.0)
+    } else if 3 * back >= 2 * sides.len() {
+        Some(-1.0)
+    } else {
+        None
+    };
+    let mut out = Vec::new();
+    for (k, v) in work.views.iter().enumerate() {
+        let flagged = flags.get(k).map_or(0, |f| f.iter().filter(|&&x| x).count());
+        let suspicious = flagged as f64 > LABEL_CHECK_FRACTION * v.corners.len() as f64
+            || majority.is_some_and(|m| sides.get(k).is_some_and(|&s| s != m));
+        if !suspicious {
+            continue;
+        }
+        let solution_rms = {
+            let (mut sq, mut n) = (0.0, 0usize);
+            if let Some(p) = state.poses.get(k) {
+                for c in &v.corners {
+                    if let Ok(e) = Problem::<L, N>::residual(&camera, p, c) {
+                        sq += e[0] * e[0] + e[1] * e[1];
+                        n += 1;
+                    }
+                }
+            }
+            if n == v.corners.len() && n > 0 {
+                (sq / n as f64).sqrt()
+            } else {
+                f64::INFINITY
+            }
+        };
+        if let Some(m) = check_view(
+            &camera,
+            v,
+            work.board,
+            work.square,
+            majority,
+            tau,
+            solution_rms,
+        ) {
+            out.push((k, m.reason));
+        }
+    }
+    out
+}
+
+/// Most corners [`exclude_unprojectable`] gives weight 0 before giving up (the LM then reports
+/// the failure): a handful at a model's valid-region edge, never a whole set.
+const MAX_UNPROJECTABLE: usize = 64;
+
+/// Gives weight 0 (and an outlier flag) to the corners the problem cannot linearize at
+/// `state` — a corner restored by the outlier rounds may lie where the model's Jacobian is
+/// not defined (at its radial fold): it cannot be fitted by this model at this camera, so it
+/// is treated as an outlier rather than failing the re-solve.
+fn exclude_unprojectable<L: CalibrationLens<N>, const N: usize>(
+    work: &mut Observations,
+    layout: &Layout,
+    state: &State,
+    flags: &mut [Vec<bool>],
+) {
+    for _ in 0..MAX_UNPROJECTABLE {
+        let failure = match Problem::<L, N>::new(work, layout.clone()).linearize(state) {
+            Ok(_) => return,
+            Err(f) => f,
+        };
+        let Some(v) = work.views.get_mut(failure.view) else {
+            return;
+        };
+        let Some(pos) = v.corners.iter().position(|c| c.index == failure.corner) else {
+            return;
+        };
+        if let Some(c) = v.corners.get_mut(pos) {
+            c.weight = 0.0;
+        }
+        if let Some(f) = flags.get_mut(failure.view).and_then(|f| f.get_mut(pos)) {
+            *f = true;
+        }
+    }
 }
 
 /// Position of corner `index` in the view's list.
