@@ -247,28 +247,34 @@ impl Observations {
     /// flagged (σ, residual and status are not read); images without one are returned with the
     /// detector's reason.
     ///
+    /// Found boards in images of another size than the most common one are skipped with both
+    /// sizes as the reason (one camera, one size).
+    ///
     /// # Errors
-    /// [`CalibrateError::InvalidObservations`] if no image has a size, or the found images
-    /// disagree in size.
+    /// [`CalibrateError::InvalidObservations`] if no image has a size.
     pub fn from_corners_file(
         file: &CornersFile,
         square: f64,
     ) -> Result<(Self, Vec<SkippedImage>), CalibrateError> {
-        let mut size: Option<[usize; 2]> = None;
+        // One camera, one size: the most common size among the found boards (the first seen
+        // on a tie); a board in an image of another size is skipped with both sizes named, as
+        // `obscura calibrate` does for images.
+        let mut counts: Vec<([usize; 2], usize)> = Vec::new();
         for e in &file.images {
             if let (Ok(_), Some(s)) = (&e.outcome, e.image_size) {
-                match size {
-                    None => size = Some(s),
-                    Some(t) if t != s => {
-                        return Err(CalibrateError::InvalidObservations(format!(
-                            "images differ in size: {}×{} and {}×{} ({}); one camera, one size",
-                            t[0], t[1], s[0], s[1], e.image
-                        )));
-                    }
-                    Some(_) => {}
+                match counts.iter_mut().find(|(t, _)| *t == s) {
+                    Some((_, n)) => *n += 1,
+                    None => counts.push((s, 1)),
                 }
             }
         }
+        let size = counts
+            .iter()
+            .fold(None::<([usize; 2], usize)>, |best, &(t, n)| match best {
+                Some((_, bn)) if bn >= n => best,
+                _ => Some((t, n)),
+            })
+            .map(|(t, _)| t);
         let size = size
             .or_else(|| file.images.iter().find_map(|e| e.image_size))
             .unwrap_or([0, 0]);
@@ -281,6 +287,17 @@ impl Observations {
         let mut skipped = Vec::new();
         for e in &file.images {
             match &e.outcome {
+                Ok(_) if e.image_size.is_some_and(|s| s != size) => {
+                    let s = e.image_size.unwrap_or(size);
+                    skipped.push(SkippedImage {
+                        image: e.image.clone(),
+                        reason: format!(
+                            "image size {}x{} differs from the {}x{} of the other images (one \
+                             camera, one size)",
+                            s[0], s[1], size[0], size[1]
+                        ),
+                    });
+                }
                 Ok(b) => {
                     let labelled: Vec<(BoardIndex, [f64; 2])> =
                         b.iter().map(|(k, c)| (k, c.position)).collect();
@@ -311,4 +328,52 @@ impl Observations {
 
 fn describe_not_found(reason: &NotFound) -> String {
     reason.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::corners_json::ImageEntry;
+    use crate::detect::{BoardCorners, Corner, RefineStatus};
+
+    fn entry(image: &str, size: [usize; 2]) -> ImageEntry {
+        let board = BoardSize::new(3, 2).unwrap();
+        let corners = (0..6)
+            .map(|k| Corner {
+                position: [10.0 + 5.0 * (k % 3) as f64, 10.0 + 5.0 * (k / 3) as f64],
+                sigma: 0.01,
+                residual: 0.0,
+                status: RefineStatus::Converged,
+            })
+            .collect();
+        ImageEntry {
+            image: image.into(),
+            image_size: Some(size),
+            outcome: Ok(BoardCorners::full(board, corners).unwrap()),
+        }
+    }
+
+    /// A board in an image of another size than most is skipped with both sizes named; the
+    /// others make the observations (as `obscura calibrate` does for images).
+    #[test]
+    fn a_board_in_an_image_of_another_size_is_skipped_with_both_sizes() {
+        let file = CornersFile {
+            board: BoardSize::new(3, 2).unwrap(),
+            images: vec![
+                entry("a.png", [64, 48]),
+                entry("odd.png", [65, 49]),
+                entry("b.png", [64, 48]),
+            ],
+        };
+        let (obs, skipped) = Observations::from_corners_file(&file, 1.0).unwrap();
+        assert_eq!(obs.image_size, [64, 48]);
+        assert_eq!(obs.views.len(), 2);
+        assert_eq!(skipped.len(), 1);
+        assert_eq!(skipped[0].image, "odd.png");
+        assert!(
+            skipped[0].reason.contains("65x49") && skipped[0].reason.contains("64x48"),
+            "{}",
+            skipped[0].reason
+        );
+    }
 }
