@@ -175,6 +175,11 @@ pub struct InitSummary {
     pub evaluations: usize,
 }
 
+/// Focal lengths (relative to the chosen one) at which a view without a pose at the chosen
+/// focal length is tried, nearest first: ±10 % to ±60 %, the range over which the focal
+/// search's score is flat for steep views.
+const NEARBY_FOCAL_FACTORS: [f64; 8] = [0.9, 1.1, 0.8, 1.25, 0.7, 1.4, 0.6, 1.6];
+
 /// Why no generic start exists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
@@ -518,9 +523,28 @@ pub fn start_at(
     let mut scores = Vec::with_capacity(views.len());
     for (k, v) in views.iter().enumerate() {
         let (b, u) = view_points(v);
-        let (pose, rms) = cam.view_pose(&b, &u).ok_or(InitError::NoPose(k))?;
+        // A steep or edge view may have no rigid pose at exactly this focal length (a corner
+        // falls behind the camera, or beyond the base's angle): its pose is then taken at a
+        // nearby focal length — only a start, refined with every other view by the
+        // pre-solve. Its score stays out of the median.
+        if let Some((pose, rms)) = cam.view_pose(&b, &u) {
+            poses.push(pose);
+            scores.push(rms);
+            continue;
+        }
+        let pose = NEARBY_FOCAL_FACTORS
+            .iter()
+            .find_map(|&s| {
+                BaseCamera {
+                    base,
+                    f: [s * focal, s * a * focal],
+                    c: pp,
+                }
+                .view_pose(&b, &u)
+            })
+            .map(|(pose, _)| pose)
+            .ok_or(InitError::NoPose(k))?;
         poses.push(pose);
-        scores.push(rms);
     }
     Ok(GenericStart {
         pinhole: [focal, a * focal, pp[0], pp[1], 0.0],

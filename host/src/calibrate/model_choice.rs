@@ -19,8 +19,9 @@
 //! views another model predicts is not scored on the easy rest; the failures are reported
 //! with their reasons.
 //!
-//! **Over-fit guard.** Candidates are ordered by complexity (free intrinsics of the full fit,
-//! ties by held-out RMS). With E* the lowest held-out RMS, the chosen model is the simplest
+//! **Over-fit guard.** Candidates are ordered by nominal complexity, [`CANDIDATES`]' order
+//! (the model's own coefficient count, opencv4 before kb4 at four; a coefficient the data left
+//! unobservable and that was fixed does not make a model simpler). With E* the lowest held-out RMS, the chosen model is the simplest
 //! whose held-out RMS is ≤ (1 + [`OVERFIT_MARGIN`])·E*: a more complex model must lower the
 //! held-out error by more than the margin to be preferred (the "one standard error" rule of
 //! model selection, with the margin standing in for the standard error).
@@ -295,14 +296,10 @@ fn decide(
     let mut order: Vec<usize> = (0..candidates.len())
         .filter(|&i| candidates[i].eligible && candidates[i].held_out_rms_px.is_some())
         .collect();
-    order.sort_by(|&a, &b| {
-        let (ca, cb) = (&candidates[a], &candidates[b]);
-        ca.n_params.cmp(&cb.n_params).then(
-            ca.held_out_rms_px
-                .unwrap_or(f64::INFINITY)
-                .total_cmp(&cb.held_out_rms_px.unwrap_or(f64::INFINITY)),
-        )
-    });
+    // Nominal complexity: the candidates' order (simplest first). The free count of a fit is
+    // not used: a coefficient the data could not observe and that was fixed does not make a
+    // model simpler (kb4 with k4 fixed would otherwise beat opencv4 on a telephoto lens).
+    order.sort_unstable();
     let limit = best * (1.0 + OVERFIT_MARGIN);
     let chosen = order
         .iter()
