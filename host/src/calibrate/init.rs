@@ -212,7 +212,7 @@ pub struct GenericStart {
 /// The ray homography of a view: H with d ∝ H·(x, y, 1) (module docs, step 3), from unit
 /// rays and board points (x, y). The board points are centred and scaled to unit RMS radius
 /// first (Hartley normalisation; the rays are unit already), and each point contributes the
-/// two rows of [d]ₓ·H·b = 0 that contain its largest ray component (the third is their
+/// two rows of \[d\]ₓ·H·b = 0 that contain its largest ray component (the third is their
 /// combination). H is returned for the original board coordinates, up to scale and sign.
 /// `None` for fewer than 4 points or a non-finite fit.
 #[must_use]

@@ -35,7 +35,7 @@ use super::ReportError;
 use super::table::{Cell, Knob, Row};
 use super::timing::median;
 
-/// The scenes of the knob (calib-data/scenes/<name>.toml).
+/// The scenes of the knob (`calib-data/scenes/<name>.toml`).
 pub const HARD_SCENES: [&str; 4] = [
     "fisheye-closeup",
     "steep-tilt",
