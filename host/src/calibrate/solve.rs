@@ -153,8 +153,15 @@ pub fn calibrate_with_progress(
 /// start is solved as well, and the lower RMS wins.
 pub const SUSPECT_PRINCIPAL_OFFSET: f64 = 0.1;
 
+/// A suspect closed form whose solve ends with the principal point within this fraction of
+/// the half-diagonal of the centre has recovered from its start: no second solve (the bundled
+/// photos: closed form 20 % off, solved 3 %; fisheye-800 with opencv5: closed form 13 %,
+/// solved 10 %, and the generic start does better).
+pub const SETTLED_PRINCIPAL_OFFSET: f64 = 0.05;
+
 /// The pinhole-based models: the solve from Zhang's closed form; when its principal point is
-/// suspect ([`SUSPECT_PRINCIPAL_OFFSET`]) also the solve from the generic start, keeping the
+/// suspect ([`SUSPECT_PRINCIPAL_OFFSET`]) and stays off centre after the solve
+/// ([`SETTLED_PRINCIPAL_OFFSET`]), also the solve from the generic start, keeping the
 /// lower RMS (measured on fisheye-800 with opencv5: RMS 1.11 px from the generic start against
 /// 1.77 px from the closed form; on the default scene 0.0088 px from the closed form against
 /// 3.36 px). The default path (a plausible closed form) solves once.
@@ -167,9 +174,15 @@ fn two_starts<L: CalibrationLens<N>, const N: usize>(
     let [w, h] = obs.image_size.map(|v| v as f64);
     let (cx, cy) = ((w - 1.0) * 0.5, (h - 1.0) * 0.5);
     let z = first.solver.zhang.pinhole;
+    let half_diagonal = 0.5 * w.hypot(h);
+    let solved = (
+        first.intrinsics.get(CX).copied().unwrap_or(cx),
+        first.intrinsics.get(CY).copied().unwrap_or(cy),
+    );
     let suspect = first.solver.init.method == StartMethod::Zhang
         && !options.fixes.has(Fix::PrincipalPoint)
-        && (z[CX] - cx).hypot(z[CY] - cy) > SUSPECT_PRINCIPAL_OFFSET * 0.5 * w.hypot(h);
+        && (z[CX] - cx).hypot(z[CY] - cy) > SUSPECT_PRINCIPAL_OFFSET * half_diagonal
+        && (solved.0 - cx).hypot(solved.1 - cy) > SETTLED_PRINCIPAL_OFFSET * half_diagonal;
     if !suspect {
         return Ok(first);
     }
