@@ -150,6 +150,28 @@ pub const ABSENT_RESIDUAL: f64 = 0.0;
 /// detector reports only the corners it accepted.
 pub const ABSENT_STATUS: RefineStatus = RefineStatus::Converged;
 
+/// Fields of every image entry.
+const COMMON_FIELDS: &[&str] = &["image", "found", "image_size"];
+/// Fields of a found board's entry only.
+const BOARD_FIELDS: &[&str] = &[
+    "partial",
+    "corners",
+    "indices",
+    "corner_sigma",
+    "corner_residual",
+    "corner_status",
+];
+/// Fields of an entry without a board only.
+const NOT_FOUND_FIELDS: &[&str] = &[
+    "reason",
+    "detail",
+    "message",
+    "found_corners",
+    "expected",
+    "grid",
+    "failed",
+];
+
 /// A whole `corners.json`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CornersFile {
@@ -466,28 +488,13 @@ impl Reader<'_> {
     }
 
     fn entry(&self, v: &Value, field: &str, board: BoardSize) -> R<ImageEntry> {
-        let m = self.object(
-            v,
-            field,
-            &[
-                "image",
-                "found",
-                "partial",
-                "image_size",
-                "corners",
-                "indices",
-                "corner_sigma",
-                "corner_residual",
-                "corner_status",
-                "reason",
-                "detail",
-                "message",
-                "found_corners",
-                "expected",
-                "grid",
-                "failed",
-            ],
-        )?;
+        let all: Vec<&str> = COMMON_FIELDS
+            .iter()
+            .chain(BOARD_FIELDS)
+            .chain(NOT_FOUND_FIELDS)
+            .copied()
+            .collect();
+        let m = self.object(v, field, &all)?;
         let (iv, f) = self.get(m, field, "image")?;
         let image = self.string(iv, &f)?.to_owned();
         let found = match m.get("found") {
@@ -516,18 +523,9 @@ impl Reader<'_> {
             Some(self.pair(sv, &sf, 1)?)
         };
         if found {
-            let allowed_found = [
-                "image",
-                "found",
-                "partial",
-                "image_size",
-                "corners",
-                "indices",
-                "corner_sigma",
-                "corner_residual",
-                "corner_status",
-            ];
-            if let Some(k) = m.keys().find(|k| !allowed_found.contains(&k.as_str())) {
+            if let Some(k) = m.keys().find(|k| {
+                !COMMON_FIELDS.contains(&k.as_str()) && !BOARD_FIELDS.contains(&k.as_str())
+            }) {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is true");
             }
             let board_corners = self.found_board(m, field, board, image_size.unwrap_or([0, 0]))?;
@@ -537,14 +535,7 @@ impl Reader<'_> {
                 outcome: Ok(board_corners),
             });
         }
-        for k in [
-            "partial",
-            "corners",
-            "indices",
-            "corner_sigma",
-            "corner_residual",
-            "corner_status",
-        ] {
+        for &k in BOARD_FIELDS {
             if m.contains_key(k) {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is false");
             }

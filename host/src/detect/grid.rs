@@ -228,8 +228,13 @@ impl Grid {
     }
 
     /// Predicted positions for the empty cell (i, j), best first, with the local spacing.
-    /// `linear` allows row/column extrapolation when no parallelogram exists.
-    fn predictions(&self, i: i32, j: i32, linear: bool, out: &mut Vec<([f32; 2], f32)>) {
+    /// `linear` allows the local homography and row/column extrapolation when no
+    /// parallelogram exists. Where a parallelogram exists it is the only prediction here; the
+    /// caller falls back to [`Self::local_homography_prediction`] when it finds nothing there
+    /// (under steep perspective the spacing changes from one cell to the next and the
+    /// parallelogram misses), so the fit costs nothing where the parallelogram matches.
+    /// Returns `true` when the prediction is a parallelogram's.
+    fn predictions(&self, i: i32, j: i32, linear: bool, out: &mut Vec<([f32; 2], f32)>) -> bool {
         out.clear();
         // Parallelograms: q = a + b − c with a, b edge neighbours of q and c their corner.
         let mut acc = [0.0f32; 2];
@@ -247,18 +252,14 @@ impl Grid {
                 spacing = spacing.min(norm(sub(a, c))).min(norm(sub(b, c)));
             }
         }
-        let local = self.local_homography_prediction(i, j);
         if n > 0.0 {
             out.push(([acc[0] / n, acc[1] / n], spacing));
-            // Under steep perspective the spacing changes from one cell to the next and the
-            // parallelogram misses; the local homography follows it.
-            out.extend(local.map(|p| (p, spacing)));
-            return;
+            return true;
         }
         if !linear {
-            return;
+            return false;
         }
-        if let Some(p) = local {
+        if let Some(p) = self.local_homography_prediction(i, j) {
             let s = [(0, 1), (0, -1), (1, 0), (-1, 0)]
                 .into_iter()
                 .filter_map(|(di, dj)| self.pos(i + di, j + dj).map(|q| norm(sub(q, p))))
@@ -288,6 +289,7 @@ impl Grid {
                 out.push((add(n1, d), s));
             }
         }
+        false
     }
 }
 
@@ -609,15 +611,24 @@ impl Assembler {
                 if r > cap || c > cap {
                     continue;
                 }
-                self.grid.predictions(i, j, linear, &mut preds);
-                for &(p, spacing) in &preds {
+                let is_parallelogram = self.grid.predictions(i, j, linear, &mut preds);
+                // A parallelogram that finds nothing: the local homography, computed only then.
+                let parallelogram = preds.first().filter(|_| is_parallelogram).map(|&(_, s)| s);
+                let grid = &self.grid;
+                let fallback = std::iter::once_with(|| {
+                    parallelogram
+                        .and_then(|s| grid.local_homography_prediction(i, j).map(|p| (p, s)))
+                })
+                .flatten();
+                let mut hit: Option<usize> = None;
+                for (p, spacing) in preds.iter().copied().chain(fallback) {
                     if !(spacing >= MIN_SPACING) {
                         continue;
                     }
-                    let Some((ej, ei)) = self.grid.axes(i, j, p) else {
+                    let Some((ej, ei)) = grid.axes(i, j, p) else {
                         continue;
                     };
-                    let want = self.grid.expected_sign(i, j);
+                    let want = grid.expected_sign(i, j);
                     let radius = MATCH_FRACTION * spacing;
                     // The strongest valid candidate: a real corner dominates weak saddles nearby.
                     let mut found: Option<(usize, f32)> = None;
@@ -640,22 +651,25 @@ impl Assembler {
                         }
                     });
                     if let Some((k, _)) = found {
-                        if let Some(cand) = cands.get(k) {
-                            self.grid.set(
-                                i,
-                                j,
-                                Cell {
-                                    p: cand.p,
-                                    cand: Some(k),
-                                },
-                            );
-                        }
-                        if let Some(u) = self.used.get_mut(k) {
-                            *u = true;
-                        }
-                        added += 1;
+                        hit = Some(k);
                         break;
                     }
+                }
+                if let Some(k) = hit {
+                    if let Some(cand) = cands.get(k) {
+                        self.grid.set(
+                            i,
+                            j,
+                            Cell {
+                                p: cand.p,
+                                cand: Some(k),
+                            },
+                        );
+                    }
+                    if let Some(u) = self.used.get_mut(k) {
+                        *u = true;
+                    }
+                    added += 1;
                 }
             }
         }

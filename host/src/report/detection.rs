@@ -95,8 +95,9 @@ pub struct OpenCvPoint {
 }
 
 /// The interpreter that has cv2 (Debian's `python3-opencv` installs it for
-/// `/usr/bin/python3`); `OBSCURA_PYTHON` overrides.
-fn python() -> String {
+/// `/usr/bin/python3`; a `python3` first on PATH may lack it); `OBSCURA_PYTHON` overrides.
+#[must_use]
+pub fn python() -> String {
     std::env::var("OBSCURA_PYTHON").unwrap_or_else(|_| "/usr/bin/python3".into())
 }
 

@@ -8,11 +8,10 @@ use std::process::Command;
 
 use serde_json::Value;
 
-/// The interpreter with cv2 (Debian's python3-opencv installs it for /usr/bin/python3; the
-/// pyenv `python3` on PATH may not have it). `OBSCURA_PYTHON` overrides.
+/// The interpreter with cv2: the report's ([`obscura::report::detection::python`]).
 #[must_use]
 pub fn python() -> String {
-    std::env::var("OBSCURA_PYTHON").unwrap_or_else(|_| "/usr/bin/python3".into())
+    obscura::report::detection::python()
 }
 
 /// One detector's result on one image.
