@@ -7,7 +7,7 @@
 
 mod support;
 
-use obscura_core::checks::SplitMix64;
+use obscura_core::random::SplitMix64;
 use obscura_core::linalg::{Point2, Point3, Vector2, Vector3};
 use obscura_core::math::{FpuF32, MicromathF32};
 use obscura_core::{

@@ -67,6 +67,7 @@ pub mod fit;
 pub mod homog;
 pub mod linalg;
 pub mod math;
+pub mod random;
 pub mod rotation;
 pub mod shading;
 pub mod transform2;

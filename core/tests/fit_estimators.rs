@@ -274,7 +274,7 @@ estimator_suite!(homography_f64, f64, HomographyEst);
 
 /// Noisy correspondences for the optimality tests: a fixed similarity-ish map plus noise.
 fn noisy(seed: u64, n: usize) -> (Vec<Point2<f64>>, Vec<Point2<f64>>) {
-    let mut rng = obscura_core::checks::SplitMix64::new(seed);
+    let mut rng = obscura_core::random::SplitMix64::new(seed);
     let src: Vec<_> = (0..n)
         .map(|_| Point2::new(rng.uniform(-3.0, 7.0), rng.uniform(1.0, 4.0)))
         .collect();
@@ -549,7 +549,7 @@ fn huge_coordinates_f32() {
 fn noisy_board<S: Real>() -> (f64, f64) {
     use obscura_core::checks::homog_fit::data;
     let h = Matrix3::from_row_slice(&data::BOARD_H_TRUE);
-    let mut rng = obscura_core::checks::SplitMix64::new(0x0b0a_2d00);
+    let mut rng = obscura_core::random::SplitMix64::new(0x0b0a_2d00);
     let mut gauss = || {
         // Box–Muller from two uniforms in (0, 1].
         let (u1, u2) = (1.0 - rng.next_f64(), rng.next_f64());

@@ -1,7 +1,7 @@
 //! The Jacobi SVD against independent facts (HARD-CASES HOMOG-1 "SVD backend check"), including
 //! rank-deficient input, which must converge.
 
-use obscura_core::checks::SplitMix64;
+use obscura_core::random::SplitMix64;
 use obscura_core::linalg::qr::GivensQr;
 use obscura_core::linalg::svd::svd_jacobi;
 use obscura_core::linalg::{SMatrix, norm};
