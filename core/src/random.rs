@@ -24,7 +24,7 @@ impl SplitMix64 {
 
     /// The SplitMix64 finaliser (a variant of MurmurHash3's fmix64): a bijection of u64 whose
     /// output bits each depend on every input bit. Also the hash that derives independent
-    /// streams from a key (see [`SplitMix64::from_key`]).
+    /// streams from a key (hash the key, then [`SplitMix64::from_state`]).
     #[inline]
     #[must_use]
     pub const fn mix(mut z: u64) -> u64 {
@@ -68,11 +68,14 @@ impl SplitMix64 {
         ((self.next_u64() >> 11) + 1) as f64 * UNIT_53
     }
 
-    /// Uniform in (0, 1), symmetric about ½: (k + ½)·2⁻⁵³ (exact: k + ½ needs 54 bits, which f64
-    /// holds for k < 2⁵³).
+    /// Uniform in (0, 1), symmetric about ½ up to rounding: (k + ½)·2⁻⁵³ rounded to nearest, for
+    /// the top 53 bits k. Exact for k < 2⁵² (k + ½ then fits in 53 bits); above, the half
+    /// rounds to even, and the one value that would round to 1 (k = 2⁵³ − 1) is replaced by the
+    /// largest float below 1, so the result is never 0 or 1.
     #[inline]
     pub fn next_f64_open(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        let x = ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+        if x < 1.0 { x } else { next_below(1.0) }
     }
 
     /// Uniform in [lo, hi) for finite lo < hi (lo for lo = hi; not a number in the range, NaN or

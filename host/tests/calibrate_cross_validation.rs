@@ -345,7 +345,16 @@ fn cli_model_auto_json() {
         .iter()
         .map(|c| c["model"].as_str().unwrap())
         .collect();
-    assert_eq!(models, ["opencv4", "kb4", "opencv5", "opencv8", "opencv12"]);
+    assert_eq!(
+        models,
+        [
+            "opencv4",
+            "kannala_brandt4",
+            "opencv5",
+            "opencv8",
+            "opencv12"
+        ]
+    );
     let chosen: Vec<&serde_json::Value> =
         candidates.iter().filter(|c| c["chosen"] == true).collect();
     assert_eq!(chosen.len(), 1);

@@ -46,10 +46,7 @@ fn check_rule(s: &ModelSelection) {
     assert_eq!(chosen.len(), 1);
     let c = chosen[0];
     assert_eq!(c.model, s.chosen);
-    assert_eq!(
-        obscura::calibrate::lens::cli_name(s.calibration.model),
-        s.chosen
-    );
+    assert_eq!(s.calibration.model.name(), s.chosen);
     let e = c.held_out_rms_px.expect("chosen is scored");
     assert!(e <= best * (1.0 + OVERFIT_MARGIN));
     for o in s.candidates.iter().filter(|o| o.n_params < c.n_params) {
@@ -120,8 +117,12 @@ fn kb4_fisheye_data_picks_kb4() {
     })
     .unwrap();
     let s = select(&scene.observations);
-    assert_eq!(s.chosen, "kb4");
-    let kb = s.candidates.iter().find(|c| c.model == "kb4").unwrap();
+    assert_eq!(s.chosen, "kannala_brandt4");
+    let kb = s
+        .candidates
+        .iter()
+        .find(|c| c.model == "kannala_brandt4")
+        .unwrap();
     // Held out, the true model leaves the noise: √2·0.2·√((2·54 − 6)/(2·54)) ≈ 0.275 px.
     let e = kb.held_out_rms_px.unwrap();
     assert!((0.25..0.32).contains(&e), "{e}");
@@ -209,7 +210,7 @@ fn bundled_wide_fisheye_scene_picks_kb4() {
     let doc = auto_on_scene("wide-fisheye", "0.03");
     let chosen = doc["model_selection"]["chosen"].as_str().unwrap();
     eprintln!("wide-fisheye: chose {chosen}: {}", candidate_table(&doc));
-    assert_eq!(chosen, "kb4");
+    assert_eq!(chosen, "kannala_brandt4");
     assert_eq!(doc["model"].as_str().unwrap(), "kannala_brandt4");
     // The scene's truth: fx = 470.
     assert!((doc["fx"].as_f64().unwrap() - 470.0).abs() < 0.5);

@@ -75,10 +75,10 @@ fn fisheye_800_picks_kb4() {
     let dir = support::datasets::require(support::datasets::ROS_FISHEYE_800);
     let doc = calibrate_auto(&support::datasets::images(&dir), "8x6");
     print_tables("fisheye-800", &doc);
-    assert_eq!(doc["model_selection"]["chosen"], "kb4");
+    assert_eq!(doc["model_selection"]["chosen"], "kannala_brandt4");
     assert_eq!(doc["model"], "kannala_brandt4");
     let (kb, cv4) = (
-        held_out(&doc, "kb4").unwrap(),
+        held_out(&doc, "kannala_brandt4").unwrap(),
         held_out(&doc, "opencv4").unwrap(),
     );
     assert!(kb < 0.5 * cv4, "kb4 {kb} px, opencv4 {cv4} px");
@@ -86,7 +86,7 @@ fn fisheye_800_picks_kb4() {
         .as_array()
         .unwrap()
         .iter()
-        .find(|c| c["model"] == "kb4")
+        .find(|c| c["model"] == "kannala_brandt4")
         .unwrap();
     assert_eq!(kb_row["failed_folds"], 0);
     let cv = &doc["cross_validation"];

@@ -289,6 +289,30 @@ pub(crate) fn negligible<S: Real>(r: &[S], bound: &[S]) -> bool {
         .all(|(&x, &b)| x.abs() <= k * b + S::MIN_POSITIVE)
 }
 
+/// Safety factor, in units of ε, of [`at_infinity_after_rounding`]: the last homogeneous
+/// coordinate w = h·x̃ of a mapped point is zero to working precision when
+/// |w| ≤ `AT_INFINITY_FACTOR`·ε·‖h‖₁‖x̃‖∞ (h the last row of the matrix).
+///
+/// Why 64: a matrix fitted to data is a null vector known to a few ε of its norm, not each entry
+/// to ε of itself, so on the exact vanishing line w is noise of order ε‖h‖₁‖x̃‖∞. Measured on
+/// 2000 random homographies with h₃₃ = 0 fitted by the DLT to 6–35 exact correspondences, 7
+/// points each on the exact vanishing line (`cargo run --release -p obscura-core --example
+/// at_infinity_noise`): |w|/(ε‖h₃‖₁‖x̃‖∞) has median 1.2, p99 10, max 32 in f64 and 64 in f32.
+/// 64 covers the f64 maximum twice. At that level a quotient x/w has no correct digit left, so
+/// the cost is nothing that carries information: a point mapped farther than ≈ 1/(64ε) times
+/// the scale of its input (7e13 in f64, 1.3e5 in f32) is reported at infinity.
+pub(crate) const AT_INFINITY_FACTOR: f64 = 64.0;
+
+/// Whether the last coordinate `w` of a mapped point is rounding noise at the `scale`
+/// ‖h‖₁‖x̃‖∞ of its operands (see [`AT_INFINITY_FACTOR`]): |w| ≤ 64ε·scale, or w = 0. A
+/// non-finite scale (an overflowing norm) is capped at `MAX`; NaN is never at infinity here
+/// (the callers check finiteness first).
+#[inline]
+#[must_use]
+pub(crate) fn at_infinity_after_rounding<S: Real>(w: S, scale: S) -> bool {
+    w == S::ZERO || w.abs() <= S::from_f64(AT_INFINITY_FACTOR) * S::EPSILON * scale.min(S::MAX)
+}
+
 /// The componentwise bounds of u × v for [`negligible`]: `bₖ = |uᵢvⱼ| + |uⱼvᵢ|`.
 #[inline]
 #[must_use]

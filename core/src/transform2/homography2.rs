@@ -295,14 +295,19 @@ impl<S: Real> Transform2<S> for Homography2<S> {
     /// twice the precision), so w̃ is accurate even when it nearly cancels.
     ///
     /// # Errors
-    /// [`Error::AtInfinity`] if w̃ = 0: the point lies on the line that H sends to infinity
-    /// (never ±∞ or NaN, HARD-CASES HOMOG-3); [`Error::NotFinite`] if a quotient overflows or
-    /// the point is not finite.
+    /// [`Error::AtInfinity`] if w̃ = 0 or |w̃| ≤ 64ε·‖h₃‖₁‖x̃‖∞ (w̃ is then rounding noise of its
+    /// operands, e.g. a fitted H whose exact h₃₃ is 0 has h₃₃ ≈ 1e-16): the point lies on the line
+    /// that H sends to infinity, to working precision (never ±∞, NaN or a coordinate of ~1/ε,
+    /// HARD-CASES HOMOG-3); [`Error::NotFinite`] if a quotient overflows or the point is not
+    /// finite.
     fn try_apply_point(&self, p: &Point2<S>) -> Result<Point2<S>> {
         let x = [p.x, p.y, S::ONE];
         let m = &self.matrix;
         let row = |i: usize| [m[(i, 0)], m[(i, 1)], m[(i, 2)]];
-        dehomogenize(dot3(row(0), x), dot3(row(1), x), dot3(row(2), x))
+        let row_norm = (0..3).fold(S::ZERO, |sum, j| sum + m[(2, j)].abs());
+        let point_norm = x.iter().fold(S::ZERO, |max, v| max.max(v.abs()));
+        let w = dot3(row(2), x);
+        dehomogenize(dot3(row(0), x), dot3(row(1), x), w, row_norm * point_norm)
     }
 
     /// cof(H)·l ∝ H⁻ᵀl, without a division.

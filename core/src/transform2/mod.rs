@@ -125,17 +125,28 @@ pub(crate) fn cofactor3<S: Real>(m: &Matrix3<S>) -> Matrix3<S> {
     crate::linalg::adjugate3(m).transpose()
 }
 
-/// (x/w, y/w) of a homogeneous point, or why it has none.
+/// (x/w, y/w) of the image x̃' = H·x̃ of a homogeneous point, w = h₃·x̃, or why it has none.
+///
+/// `w_scale` = ‖h₃‖₁·‖x̃‖∞ is the scale at which w is known. The operands carry rounding errors
+/// of their own, of the order of ε times the largest entry (a fitted matrix is a null vector
+/// known to ≈ ε‖H‖, not each entry to ε of itself; a point is a rounded input), so w is only
+/// known to about ε·`w_scale` however accurately the dot product is formed. A |w| at most
+/// 64ε·`w_scale` (`homog::kernels::AT_INFINITY_FACTOR`, where the factor is measured) is
+/// rounding noise, and the point is reported at infinity rather than as coordinates of ~1/ε that
+/// carry no information: e.g. a homography fitted to data whose exact h₃₃ is 0 has h₃₃ ≈ 1e-16
+/// and gives w ≈ 1e-16 on its vanishing line (HARD-CASES HOMOG-3). The cost: a point within
+/// 64ε·‖x̃‖∞ of the vanishing line (for the unit-norm matrix) is reported at infinity even when
+/// the operands are exact.
 ///
 /// # Errors
 /// [`Error::NotFinite`] for a non-finite coordinate or an overflowing quotient,
-/// [`Error::AtInfinity`] for w = 0.
+/// [`Error::AtInfinity`] for w = 0 or w at the rounding level of its operands.
 #[inline]
-pub(crate) fn dehomogenize<S: Real>(x: S, y: S, w: S) -> Result<Point2<S>> {
-    if !x.is_finite() || !y.is_finite() || !w.is_finite() {
+pub(crate) fn dehomogenize<S: Real>(x: S, y: S, w: S, w_scale: S) -> Result<Point2<S>> {
+    if !x.is_finite() || !y.is_finite() || !w.is_finite() || w_scale.is_nan() {
         return Err(Error::NotFinite);
     }
-    if w == S::ZERO {
+    if crate::homog::kernels::at_infinity_after_rounding(w, w_scale) {
         return Err(Error::AtInfinity);
     }
     let p = Point2::new(x / w, y / w);

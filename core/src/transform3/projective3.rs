@@ -10,12 +10,6 @@ use crate::math::{Real, c};
 use crate::transform_class::TransformClass;
 use crate::transform3::Transform3;
 
-/// A point is "at infinity" under H when |w̃'| ≤ `AT_INFINITY_FACTOR`·ε·Σⱼ|h₃ⱼx̃ⱼ|: the
-/// computed w̃' is then pure rounding noise of its own terms (the bound is the standard
-/// error bound of a 4-term dot product, ≈ 4ε, with a factor 2 of margin), so its sign and
-/// reciprocal carry no information.
-const AT_INFINITY_FACTOR: f64 = 8.0;
-
 /// A projective transform of 3-space: an invertible 4×4 matrix defined up to scale (15 DOF),
 /// stored normalised.
 ///
@@ -138,8 +132,9 @@ impl<S: Real> Projective3<S> {
     }
 
     /// Maps a Euclidean point: x̃' = H·(p, 1), then the division by w̃'. The point is reported
-    /// at infinity when |w̃'| ≤ 8ε·Σⱼ|h₃ⱼx̃ⱼ| (w̃' is then rounding noise; see
-    /// `AT_INFINITY_FACTOR`).
+    /// at infinity when |w̃'| ≤ 64ε·‖h₄‖₁‖x̃‖∞, h₄ the last row (w̃' is then rounding noise of the
+    /// operands, as for [`Homography2`](crate::Homography2); the factor is measured on fitted
+    /// matrices, see `homog::kernels::AT_INFINITY_FACTOR`).
     ///
     /// # Errors
     /// [`Error::AtInfinity`] when the point maps onto the plane at infinity (w̃' = 0 to
@@ -166,11 +161,14 @@ impl<S: Real> Projective3<S> {
         let x = Vector4::new(p.x, p.y, p.z, S::ONE);
         let h = &self.matrix;
         let y = h * x;
-        let mut magnitude = S::ZERO;
+        let (mut row_norm, mut point_norm) = (S::ZERO, S::ZERO);
         for j in 0..4 {
-            magnitude += (h[(3, j)] * x[j]).abs();
+            row_norm += h[(3, j)].abs();
+            point_norm = point_norm.max(x[j].abs());
         }
-        if !(y.w.abs() > c::<S>(AT_INFINITY_FACTOR) * S::EPSILON * magnitude) {
+        if !y.w.is_finite()
+            || crate::homog::kernels::at_infinity_after_rounding(y.w, row_norm * point_norm)
+        {
             return Err(Error::AtInfinity);
         }
         let q = Point3::new(y.x / y.w, y.y / y.w, y.z / y.w);

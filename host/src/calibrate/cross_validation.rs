@@ -45,7 +45,6 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::held_out::{HeldOutError, HeldOutView, held_out_view};
-use super::lens::cli_name;
 use super::observations::Observations;
 use super::result::Calibration;
 use super::solve::{CalibrationOptions, calibrate};
@@ -612,10 +611,7 @@ pub fn cross_validate(
     let n = obs.views.len();
     let run = |scheme: &'static str, subsets: Vec<Subset>| {
         let total = subsets.len();
-        progress(&format!(
-            "{scheme}: {total} fits of {}",
-            cli_name(full.model)
-        ));
+        progress(&format!("{scheme}: {total} fits of {}", full.model.name()));
         let start = Instant::now();
         let mut fits = fit_subsets(obs, options, &subsets, &|k| {
             progress(&format!("{scheme}: fit {k}/{total} done"));
@@ -646,7 +642,7 @@ pub fn cross_validate(
     });
     let verdict = verdict(leave_one_out.as_ref(), random_halves.as_ref());
     CrossValidation {
-        model: cli_name(full.model),
+        model: full.model.name(),
         views: n,
         seed: cv.seed,
         threads: rayon::current_num_threads(),

@@ -36,7 +36,6 @@ use super::cross_validation::{
     mark_poor_minima,
 };
 use super::error::CalibrateError;
-use super::lens::cli_name;
 use super::observations::Observations;
 use super::result::Calibration;
 use super::solve::{CalibrationOptions, calibrate};
@@ -167,7 +166,7 @@ pub fn select_model(
         let failed = folds.iter().filter(|f| f.outcome.is_err()).count();
         progress(&format!(
             "model auto: {} — {}, {} {fold_rule} fits ({failed} failed) in {:.0} ms",
-            cli_name(model),
+            model.name(),
             match &full {
                 Ok(c) => format!("training RMS {:.4} px", c.rms_px),
                 Err(e) => format!("fit on all views failed: {e}"),
@@ -269,7 +268,7 @@ fn decide(
                 f.folds.iter().map(|x| x.ms).sum::<f64>() / f.folds.len() as f64
             };
             Candidate {
-                model: cli_name(f.model),
+                model: f.model.name(),
                 n_params: f.full.as_ref().map_or(0, |c| c.free.len()),
                 training_rms_px: f.full.as_ref().ok().map(|c| c.rms_px),
                 held_out_rms_px: if ok && compared_views > 0 {
@@ -331,7 +330,7 @@ fn decide(
                     views: n,
                     compared_views,
                     max_evaluated,
-                    chosen: cli_name(f.model),
+                    chosen: f.model.name(),
                     reason: "no candidate could be scored on held-out views (too few views, or \
                              every subset fit failed): the default opencv5 is kept"
                         .into(),
@@ -379,7 +378,7 @@ fn decide(
         compared_views,
         max_evaluated,
         candidates,
-        chosen: cli_name(f.model),
+        chosen: f.model.name(),
         reason,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
         calibration,

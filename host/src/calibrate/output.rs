@@ -54,7 +54,6 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::init::{BaseProjection, StartMethod};
-use super::lens::coefficient_names;
 use super::observations::Observations;
 use super::params::N_PINHOLE;
 use super::result::Calibration;
@@ -232,7 +231,7 @@ fn document(c: &Calibration) -> Doc<'_> {
         cy: c.cy(),
         skew: c.skew(),
         distortion: c.distortion(),
-        distortion_names: coefficient_names(c.model),
+        distortion_names: c.model.coefficient_names(),
         stddev: Pinhole5 {
             fx: std(0),
             fy: std(1),

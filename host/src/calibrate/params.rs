@@ -22,7 +22,6 @@ use std::str::FromStr;
 use obscura_core::camera::distortion::LensModel;
 
 use super::error::CalibrateError;
-use super::lens::{coefficient_names, is_opencv};
 
 /// Index of fx in the raw intrinsic vector.
 pub const FX: usize = 0;
@@ -171,7 +170,7 @@ impl Layout {
     /// assert!(Layout::new(LensModel::OpenCv5, &bad).is_err());
     /// ```
     pub fn new(model: LensModel, fixes: &Fixes) -> Result<Self, CalibrateError> {
-        let names = coefficient_names(model);
+        let names = model.coefficient_names();
         let mut fixed = vec![false; N_PINHOLE + names.len()];
         let mut aspect = None;
         let set = |fixed: &mut Vec<bool>, i: usize| {
@@ -200,7 +199,7 @@ impl Layout {
                 }
                 Fix::Skew => set(&mut fixed, SKEW),
                 Fix::ZeroTangential => {
-                    if !is_opencv(model) {
+                    if !model.is_opencv() {
                         return Err(CalibrateError::InvalidOption(format!(
                             "zero-tangential does not apply to {model} (it has no p1, p2)"
                         )));
@@ -272,7 +271,8 @@ impl Layout {
         if let Some(n) = PINHOLE_NAMES.get(raw) {
             n
         } else {
-            coefficient_names(self.model)
+            self.model
+                .coefficient_names()
                 .get(raw - N_PINHOLE)
                 .copied()
                 .unwrap_or("?")

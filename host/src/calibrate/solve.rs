@@ -140,7 +140,7 @@ pub fn calibrate_with_progress(
         LensModel::KannalaBrandt4 => run::<KannalaBrandt4<f64>, 4>(obs, options, false, progress),
         other => Err(CalibrateError::UnsupportedModel {
             model: other,
-            reason: "calibrate fits opencv4, opencv5, opencv8, opencv12 and kb4".into(),
+            reason: format!("calibrate fits {}", super::lens::supported_names()),
         }),
     }
 }

@@ -14,7 +14,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::calibrate::camera_json::{self, CameraFile};
-use crate::calibrate::lens::cli_name;
 use crate::calibrate::lens::parse_model;
 use crate::corners_json::{self, CornersFile};
 use crate::demo::compare::GRID_STEP_PX;
@@ -215,7 +214,7 @@ pub fn to_text(r: &DemoResult) -> String {
     let _ = writeln!(
         s,
         "  calibrate  {} from {} corners in {:.2} ms: RMS {:.4} px, {} outliers, {} LM iterations",
-        cli_name(c.model),
+        c.model.name(),
         c.n_corners,
         t.calibrate.as_secs_f64() * 1e3,
         c.rms_px,

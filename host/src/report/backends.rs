@@ -262,7 +262,7 @@ pub fn measure_all(
     );
     per_model!(
         out,
-        "kb4",
+        "kannala_brandt4",
         |f: fn(f64) -> _| valid(KannalaBrandt4::try_new(KB.map(f))),
         &points,
         repeats,

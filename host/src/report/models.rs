@@ -337,10 +337,10 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
         ));
     }
     for model in MODELS {
-        let name = crate::calibrate::lens::cli_name(model).to_string();
+        let name = model.name().to_string();
         let mut point = ModelPoint {
             scene: cap.name.clone(),
-            true_model: crate::calibrate::lens::cli_name(truth_cam.model()).to_string(),
+            true_model: truth_cam.model().name().to_string(),
             model: name.clone(),
             train_views: train_obs.as_ref().map_or(0, |o| o.views.len()),
             held_views: held.len(),

@@ -162,11 +162,23 @@ pub fn measure_all(cols: usize, rows: usize, repeats: usize) -> Vec<UndistortPoi
     let reference = Camera::new(pinhole::<f64>(), kb4::<f64>());
     let pixels = distorted_pixels(&reference, &points);
     sweep(
-        "kb4", &reference, &reference, &pixels, &settings, repeats, &mut out,
+        "kannala_brandt4",
+        &reference,
+        &reference,
+        &pixels,
+        &settings,
+        repeats,
+        &mut out,
     );
     let cam = Camera::new(pinhole::<f32>(), kb4::<f32>());
     sweep(
-        "kb4", &cam, &reference, &pixels, &settings, repeats, &mut out,
+        "kannala_brandt4",
+        &cam,
+        &reference,
+        &pixels,
+        &settings,
+        repeats,
+        &mut out,
     );
     out
 }

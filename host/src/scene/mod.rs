@@ -19,7 +19,7 @@
 //! | `fx`, `fy` | numbers | required | focal lengths in pixels, > 0 |
 //! | `cx`, `cy` | numbers | required | principal point in pixels (centre of pixel (0, 0) is 0) |
 //! | `skew` | number | 0 | K₀₁, pixels |
-//! | `model` | string | required | lens model: `pinhole`, `opencv4`, `opencv5`, `opencv8`, `opencv12`, `kannala_brandt4` (or mrcal's `LENSMODEL_*` names) |
+//! | `model` | string | required | lens model: `pinhole`, `opencv4`, `opencv5`, `opencv8`, `opencv12`, `kannala_brandt4` (alias `kb4`; or mrcal's `LENSMODEL_*` names) |
 //! | `distortion` | numbers | `[]` | the model's coefficients in OpenCV order (`k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4]]]`, fisheye `k1 k2 k3 k4`) |
 //! | `colour` | `"mono"` / `"rgb"` | `"mono"` | monochrome or RGB sensor |
 //! | `bit_depth` | 8 / 16 | 8 | PNG sample depth |

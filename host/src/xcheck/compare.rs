@@ -16,7 +16,6 @@ use obscura_core::linalg::Point2;
 
 use super::error::XcheckError;
 use crate::calibrate::camera_json::CameraFile;
-use crate::calibrate::lens::coefficient_names;
 use crate::calibrate::params::PINHOLE_NAMES;
 
 /// Columns of the comparison grid (every 20 px at 640 wide).
@@ -81,7 +80,7 @@ pub fn parameter_rows(
             reference: theirs.pinhole[i],
         });
     }
-    for (k, name) in coefficient_names(ours.model).iter().enumerate() {
+    for (k, name) in ours.model.coefficient_names().iter().enumerate() {
         rows.push(ParameterRow {
             name,
             obscura: ours.distortion.get(k).copied().unwrap_or(f64::NAN),

@@ -20,7 +20,6 @@ use super::mrcal::{MrcalMode, run_mrcal};
 use super::report::{Comparison, XcheckReport};
 use super::scene::GreyImage;
 use crate::calibrate::camera_json::CameraFile;
-use crate::calibrate::lens::cli_name;
 use crate::calibrate::{Calibration, CalibrationOptions, Observations, calibrate};
 use crate::corners_json::CornersFile;
 
@@ -148,7 +147,7 @@ pub fn cross_check(
     let best = calibrate(&obs, &options.calibration)?;
     let mut report = XcheckReport {
         input: input.label.clone(),
-        model: cli_name(model).to_owned(),
+        model: model.name().to_owned(),
         image_size: obs.image_size,
         views: best.views.len(),
         corners: best.n_corners,
@@ -173,7 +172,7 @@ pub fn cross_check(
         if super::mrcal::mrcal_lensmodel(model).is_err() {
             report.notes.push(format!(
                 "mrcal: not compared — mrcal has no {} model",
-                cli_name(model)
+                model.name()
             ));
         } else {
             say("xcheck: Obscura, plain least squares (f64 corners)");

@@ -7,11 +7,14 @@ use core::fmt;
 use crate::error::{Error, Result};
 
 /// Declares [`LensModel`] and every per-model accessor from one table row per model:
-/// `Variant = (name, mrcal name, distortion coefficients, can project behind the camera)`.
+/// `Variant = (name, mrcal name, [aliases], [coefficient names], can project behind the camera)`;
+/// the number of distortion coefficients is the length of the name list.
 macro_rules! lens_models {
     ($(
         $(#[$doc:meta])*
-        $variant:ident = ($name:literal, $mrcal:expr, $n:literal, $behind:literal);
+        $variant:ident = (
+            $name:literal, $mrcal:expr, [$($alias:literal),*], [$($coef:literal),*], $behind:literal
+        );
     )*) => {
         /// A lens (distortion) model, as listed in the one table of this module.
         ///
@@ -52,11 +55,27 @@ macro_rules! lens_models {
                 match self { $(Self::$variant => $mrcal,)* }
             }
 
+            /// Other names accepted for the model on input (command lines, scene and camera
+            /// files), e.g. `kb4`; outputs always write [`LensModel::name`].
+            #[inline]
+            #[must_use]
+            pub const fn aliases(self) -> &'static [&'static str] {
+                match self { $(Self::$variant => &[$($alias),*],)* }
+            }
+
+            /// The names of the distortion coefficients, in the model's (OpenCV) order, e.g.
+            /// `["k1", "k2", "p1", "p2", "k3"]` for `opencv5`.
+            #[inline]
+            #[must_use]
+            pub const fn coefficient_names(self) -> &'static [&'static str] {
+                match self { $(Self::$variant => &[$($coef),*],)* }
+            }
+
             /// Number of distortion coefficients.
             #[inline]
             #[must_use]
             pub const fn n_distortion(self) -> usize {
-                match self { $(Self::$variant => $n,)* }
+                self.coefficient_names().len()
             }
 
             /// Whether the model can represent rays at or beyond 90° off-axis (mrcal's
@@ -72,18 +91,25 @@ macro_rules! lens_models {
 
 lens_models! {
     /// No distortion: the ideal pinhole.
-    Pinhole = ("pinhole", Some("LENSMODEL_PINHOLE"), 0, false);
+    Pinhole = ("pinhole", Some("LENSMODEL_PINHOLE"), [], [], false);
     /// OpenCV radial-tangential, `k1 k2 p1 p2`.
-    OpenCv4 = ("opencv4", Some("LENSMODEL_OPENCV4"), 4, false);
+    OpenCv4 = ("opencv4", Some("LENSMODEL_OPENCV4"), [], ["k1", "k2", "p1", "p2"], false);
     /// OpenCV radial-tangential, `k1 k2 p1 p2 k3`.
-    OpenCv5 = ("opencv5", Some("LENSMODEL_OPENCV5"), 5, false);
+    OpenCv5 = ("opencv5", Some("LENSMODEL_OPENCV5"), [], ["k1", "k2", "p1", "p2", "k3"], false);
     /// OpenCV rational, `k1 k2 p1 p2 k3 k4 k5 k6` (`CALIB_RATIONAL_MODEL`).
-    OpenCv8 = ("opencv8", Some("LENSMODEL_OPENCV8"), 8, false);
+    OpenCv8 = (
+        "opencv8", Some("LENSMODEL_OPENCV8"), [],
+        ["k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"], false
+    );
     /// OpenCV rational with thin prism, `k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4`
     /// (`CALIB_THIN_PRISM_MODEL`).
-    OpenCv12 = ("opencv12", Some("LENSMODEL_OPENCV12"), 12, false);
-    /// Kannala-Brandt fisheye `k1 k2 k3 k4`, OpenCV's `cv::fisheye` model (mrcal has none).
-    KannalaBrandt4 = ("kannala_brandt4", None, 4, true);
+    OpenCv12 = (
+        "opencv12", Some("LENSMODEL_OPENCV12"), [],
+        ["k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6", "s1", "s2", "s3", "s4"], false
+    );
+    /// Kannala-Brandt fisheye `k1 k2 k3 k4`, OpenCV's `cv::fisheye` model (mrcal has none);
+    /// `kb4` is accepted for it.
+    KannalaBrandt4 = ("kannala_brandt4", None, ["kb4"], ["k1", "k2", "k3", "k4"], true);
 }
 
 /// The largest number of distortion coefficients of any model in the table.
@@ -115,8 +141,8 @@ impl LensModel {
         N_CORE_INTRINSICS + self.n_distortion()
     }
 
-    /// The model with the short name ([`LensModel::name`]) or mrcal name
-    /// ([`LensModel::mrcal_name`]) `name`, matched exactly.
+    /// The model with the name ([`LensModel::name`]), an alias ([`LensModel::aliases`]) or
+    /// the mrcal name ([`LensModel::mrcal_name`]) `name`, matched exactly.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if no model has that name.
@@ -124,13 +150,26 @@ impl LensModel {
     /// ```
     /// use obscura_core::camera::distortion::LensModel;
     /// assert_eq!(LensModel::from_name("kannala_brandt4"), Ok(LensModel::KannalaBrandt4));
+    /// assert_eq!(LensModel::from_name("kb4"), Ok(LensModel::KannalaBrandt4));
     /// assert!(LensModel::from_name("opencv6").is_err());
     /// ```
     pub fn from_name(name: &str) -> Result<Self> {
         Self::ALL
             .into_iter()
-            .find(|m| m.name() == name || m.mrcal_name() == Some(name))
+            .find(|m| {
+                m.name() == name || m.mrcal_name() == Some(name) || m.aliases().contains(&name)
+            })
             .ok_or(Error::InvalidParameter)
+    }
+
+    /// Whether the model is an OpenCV radial-tangential model (it has p1, p2).
+    #[inline]
+    #[must_use]
+    pub const fn is_opencv(self) -> bool {
+        matches!(
+            self,
+            Self::OpenCv4 | Self::OpenCv5 | Self::OpenCv8 | Self::OpenCv12
+        )
     }
 
     /// The OpenCV radial-tangential model with `n` coefficients (4, 5, 8 or 12).
