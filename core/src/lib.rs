@@ -41,11 +41,14 @@
 //! | `libm`      | yes     | implements [`Real`] for `f32` and `f64` (the accurate backend) |
 //! | `micromath` | no      | adds the `math::MicromathF32` scalar                          |
 //! | `defmt`     | no      | derives `defmt::Format` on the public types                    |
-//! | `checks`    | no      | the shared example sets run by host tests and by the firmware  |
 //!
 //! Features are additive and change no numbers: choosing a backend means naming a type.
 //! Without any feature the generic code still builds (a caller may implement [`Real`] for
 //! its own scalar).
+//!
+//! The shared example sets and hard cases that host tests and the firmware run (data tables and
+//! their `Checker` harness) are not part of this crate: they are the `obscura-checks` crate
+//! (`core/checks/`).
 
 #![no_std]
 // No `unsafe` anywhere in the crate except `math::arm_fpu`: a few lines of inline assembly for
@@ -60,8 +63,6 @@
 
 pub mod aliases;
 pub mod camera;
-#[cfg(feature = "checks")]
-pub mod checks;
 pub mod error;
 pub mod fit;
 pub mod homog;

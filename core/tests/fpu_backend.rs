@@ -4,11 +4,10 @@
 //! The sweeps here are dense deterministic samples sized for a debug build (a few seconds);
 //! the exhaustive run over every f32 in [0, 2¹⁵] is `cargo run --release -p obscura-core
 //! --example fpu_exhaustive` (about a minute), whose result the module docs of the backend
-//! report. References: libm's f64 `sin`/`cos` (within 1 f64 ulp = 2⁻²⁹ f32 ulp) and, for the
-//! generic suite, the mpmath table of the `FPU` checks.
+//! report. References: libm's f64 `sin`/`cos` (within 1 f64 ulp = 2⁻²⁹ f32 ulp); the mpmath table
+//! of the `FPU` checks is run on every backend by `core/checks/tests/fpu_sin_cos_table.rs`.
 
 use obscura_core::Real;
-use obscura_core::checks::fpu::data::SIN_COS_CASES;
 use obscura_core::math::FpuF32;
 use proptest::prelude::*;
 
@@ -161,7 +160,7 @@ fn reduction_range_dense_sample_within_bound() {
 
 #[test]
 fn beyond_the_limit_libm_fallback_within_one_ulp() {
-    let mut rng = obscura_core::checks::SplitMix64::new(7);
+    let mut rng = obscura_core::random::SplitMix64::new(7);
     for _ in 0..20_000 {
         // Uniform bit patterns of finite f32 above 2^15.
         let lo = FpuF32::REDUCTION_LIMIT.to_bits() + 1;
@@ -197,42 +196,6 @@ fn special_values() {
     assert!(FpuF32(-1.0).sqrt().0.is_nan());
     assert_eq!(FpuF32(-0.0).sqrt().0.to_bits(), (-0.0f32).to_bits());
     assert_eq!(FpuF32(f32::INFINITY).sqrt().0, f32::INFINITY);
-}
-
-/// One accuracy suite for every scalar backend that claims a bound: the mpmath table of the
-/// `FPU` checks (exact sine and cosine of f32 inputs, rounded to f64).
-fn sin_cos_table_within<S: Real>(limit_ulp: f64, only_within_reduction_limit: bool) {
-    for &(x_bits, sin_bits, cos_bits) in &SIN_COS_CASES {
-        let x32 = f32::from_bits(x_bits);
-        if only_within_reduction_limit && x32.abs() > FpuF32::REDUCTION_LIMIT {
-            continue;
-        }
-        let x = S::from_f64(f64::from(x32));
-        let (s, c) = x.sin_cos();
-        for (got, reference) in [(s, f64::from_bits(sin_bits)), (c, f64::from_bits(cos_bits))] {
-            let ulp = reference.abs().max(f64::from(f32::MIN_POSITIVE));
-            let ulp = if S::MANTISSA_DIGITS == 24 {
-                ulp32(ulp)
-            } else {
-                let e = ((ulp.to_bits() >> 52) & 0x7ff) as i32 - 1023;
-                2f64.powi(e - 52)
-            };
-            let err = (got.to_f64() - reference).abs() / ulp;
-            assert!(
-                err <= limit_ulp,
-                "{}: x = {x32:e}: {err:.3} ulp > {limit_ulp}",
-                S::NAME
-            );
-        }
-    }
-}
-
-#[test]
-fn sin_cos_table_every_backend() {
-    sin_cos_table_within::<FpuF32>(FpuF32::SIN_COS_MAX_ULP, true);
-    // libm: < 1 ulp; in f64 the reference itself is rounded (≤ ½ ulp), hence 1.5.
-    sin_cos_table_within::<f32>(1.0, false);
-    sin_cos_table_within::<f64>(1.5, false);
 }
 
 fn any_f32() -> impl Strategy<Value = f32> {
@@ -338,7 +301,7 @@ fn name_and_constants() {
 /// the proven bound, and the speedup costs less than half an ulp on average.
 #[test]
 fn hypot_dense_sweep_error() {
-    let mut rng = obscura_core::checks::SplitMix64::new(99);
+    let mut rng = obscura_core::random::SplitMix64::new(99);
     let (mut worst, mut sum, mut n) = (0.0_f64, 0.0_f64, 0u64);
     for e in -149..128 {
         for _ in 0..400 {
@@ -368,4 +331,22 @@ fn hypot_dense_sweep_error() {
     );
     assert!(worst <= FpuF32::HYPOT_MAX_ULP, "{worst}");
     assert!(n > 90_000);
+}
+
+/// Independent facts about the constants (not from the script): the first parts are the f32
+/// roundings core uses, and the three parts carry π/2 far beyond f64 precision.
+#[test]
+fn constants_agree_with_core() {
+    use core::f32::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4};
+    assert_eq!(FpuF32::FRAC_PI_2_PARTS[0].to_bits(), FRAC_PI_2.to_bits());
+    assert_eq!(FpuF32::TWO_OVER_PI.to_bits(), FRAC_2_PI.to_bits());
+    assert_eq!(FpuF32::KERNEL_LIMIT.to_bits(), FRAC_PI_4.to_bits());
+    assert!(f64::from(FpuF32::KERNEL_LIMIT) > std::f64::consts::FRAC_PI_4);
+    // C1 + C2 + C3 is π/2 to f64 precision (c1 + c2 is exact in f64; adding c3 rounds once,
+    // and FRAC_PI_2 is within half an ulp of π/2), while C1 + C2 alone is not.
+    let [c1, c2, c3] = FpuF32::FRAC_PI_2_PARTS.map(f64::from);
+    assert!((c1 + c2 + c3 - std::f64::consts::FRAC_PI_2).abs() <= f64::EPSILON);
+    assert!((c1 + c2 - std::f64::consts::FRAC_PI_2).abs() > 4.0 * f64::EPSILON);
+    // The parts decrease by at least 2^24 each (each is the rounding of the remainder).
+    assert!(c2.abs() <= c1 * 2f64.powi(-24) && c3.abs() <= c2.abs() * 2f64.powi(-24));
 }

@@ -221,7 +221,7 @@ fn edge_cases_f64() {
 /// cos/sin within 1 ε absolute, the angle round trip within 4 ε·π.
 #[test]
 fn sweep_1e5_f32_against_f64() {
-    let mut rng = obscura_core::checks::SplitMix64::new(0x005e_ed2d);
+    let mut rng = obscura_core::random::SplitMix64::new(0x005e_ed2d);
     let (mut worst_cs, mut worst_angle) = (0.0_f64, 0.0_f64);
     for _ in 0..100_000 {
         let theta = rng.uniform(-PI, PI) as f32;

@@ -5,8 +5,8 @@
 
 mod support_rot3;
 
-use obscura_core::checks::SplitMix64;
 use obscura_core::linalg::{Matrix3, Vector3};
+use obscura_core::random::SplitMix64;
 use obscura_core::{Real, Rotation3, UnitQuaternion};
 use support_rot3::{eps, m64, max_diff, svd_polar, tol, v64};
 

@@ -6,13 +6,13 @@
 //!   k_a·L_a + Σ(k_d + k_s)·L_i came out as ∞ (found while writing `phong_all_prop` of
 //!   `total_shading`, which asserts both).
 //! - `SplitMix64::uniform` left [lo, hi): bounds near ±`MAX` made hi − lo overflow (±∞ or NaN
-//!   out), and a sum rounding up returned hi itself (found by `total_checks`).
+//!   out), and a sum rounding up returned hi itself (found by `total_checks`, now `total_random`).
 //! - `Homography2::try_inverse` of a regular homography whose entries span more than the f32
 //!   exponent range returned a singular matrix (found by `total_transform`,
 //!   `transform2_all_prop`, on a new random seed).
 
-use obscura_core::checks::SplitMix64;
 use obscura_core::linalg::{Point3, Vector3};
+use obscura_core::random::SplitMix64;
 use obscura_core::shading::{Light, PhongMaterial, PhongModel, Rgb};
 
 fn huge_material_model<S: obscura_core::Real>() -> PhongModel<S, Rgb<S>, 1> {

@@ -12,7 +12,7 @@
 //!
 //! | binary    | what it does                                                                  |
 //! |-----------|-------------------------------------------------------------------------------|
-//! | `checks`  | every shared check group of `obscura_core::checks`, f32 and f64               |
+//! | `checks`  | every shared check group of `obscura_checks`, f32 and f64               |
 //! | `cost`    | instructions per call of the hot operations of [`ops`], per backend           |
 //! | `stack`   | worst-case stack of the same operations and of the checks (stack painting)    |
 //! | `minimal` | project + undistort (OpenCV 5-coefficient lens, f32/libm), exit status only   |

@@ -2,8 +2,8 @@
 //! docs) to a [`core::fmt::Write`] and returns whether it passed.
 
 use core::fmt::Write;
+use obscura_checks::{Outcome, Report, Summary, run_all};
 use obscura_core::Real;
-use obscura_core::checks::{Outcome, Report, Summary, run_all};
 
 /// A [`Report`] that writes `CHECK` and `DIGEST` lines. Write errors are ignored: the console
 /// is the only place they could be reported.
@@ -39,7 +39,7 @@ fn run_for<S: Real, W: Write>(out: &mut W) -> Summary {
     run_all::<S>(&mut report)
 }
 
-/// Runs every shared check group of `obscura_core::checks` for `f32` and `f64` and writes the
+/// Runs every shared check group of `obscura_checks` for `f32` and `f64` and writes the
 /// `SUMMARY` line. Returns `true` when nothing failed.
 pub fn run_checks<W: Write>(out: &mut W) -> bool {
     let mut total = run_for::<f32, W>(out);

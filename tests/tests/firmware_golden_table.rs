@@ -1,9 +1,9 @@
-//! The golden vectors embedded in the firmware (`obscura_core::checks::golden::data`, generated
+//! The golden vectors embedded in the firmware (`obscura_checks::golden::data`, generated
 //! by `calib-data/firmware/make_golden_table.py`) are exactly OpenCV's numbers in
 //! `calib-data/opencv/distortion_golden.json`: every entry, bit for bit, at its source index,
 //! and every undistortion taken from a pixel where OpenCV converged.
 
-use obscura_core::checks::golden::{GoldenCase, Model, data};
+use obscura_checks::golden::{GoldenCase, Model, data};
 use obscura_tests::firmware::workspace_root;
 use obscura_tests::json::Json;
 

@@ -12,7 +12,7 @@
 //! portable `libm::sqrtf` / `libm::fmaf` everywhere else; **the portable functions are the
 //! reference**: both sides are correctly rounded IEEE-754 operations, so they agree bit for bit
 //! on every input except the payload of a NaN result, and the shared checks
-//! (`checks::fpu`) verify exactly that on the chip.
+//! (`obscura_checks::fpu`) verify exactly that on the chip.
 //!
 //! # Soundness
 //!

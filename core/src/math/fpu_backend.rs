@@ -38,7 +38,7 @@ use coefficients::{
 ///
 /// The hardware instructions live in `math::arm_fpu` (the crate's only `unsafe`); on every other
 /// target the portable functions give the same bits, so a host test of this type also tests
-/// the firmware's numbers, and the shared checks (`checks::fpu`) prove the instructions
+/// the firmware's numbers, and the shared checks (`obscura_checks::fpu`) prove the instructions
 /// bit-identical to the portable path on the chip. The kernels use only f32 additions,
 /// multiplications and the fused multiply-add, so their results are the same on every target
 /// too.

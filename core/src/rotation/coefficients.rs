@@ -22,9 +22,9 @@ use crate::math::{Real, c};
 ///
 /// Above it the callers switch to a unit axis n = r/θ with coefficients that do not cancel:
 /// 1 − sinc θ ≥ 0.54 and 1 − (θ/2)cot(θ/2) ≥ 0.35 there. Below it the series converge fast:
-/// the first omitted terms are below 2⁻⁵⁵ of the sum (the shared checks `checks::rot` compare
-/// every coefficient with 50-digit mpmath values, ≤ 4 ulp on [0, π] including 0 and subnormal
-/// θ). Keeping r unnormalised for θ ≤ 2 means subnormal rotation vectors lose nothing and
+/// the first omitted terms are below 2⁻⁵⁵ of the sum (the shared checks `obscura_checks::rot`
+/// compare every coefficient with 50-digit mpmath values, ≤ 4 ulp on [0, π] including 0 and
+/// subnormal θ). Keeping r unnormalised for θ ≤ 2 means subnormal rotation vectors lose nothing and
 /// θ² cannot overflow.
 pub const SERIES_MAX_ANGLE: f64 = 2.0;
 

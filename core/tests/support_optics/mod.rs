@@ -1,6 +1,6 @@
 //! Shared helpers of the optics host tests (pinhole, FOV, thin lens, Phong): the reference
-//! JSON written by `calib-data/references/optics/optics_refs.py`, bit-exact table
-//! comparison, double-double arithmetic for high-precision identities, and central
+//! JSON written by `calib-data/references/optics/optics_refs.py` (its sweeps are the references
+//! of the property tests), double-double arithmetic for high-precision identities, and central
 //! differences for Jacobian checks.
 //!
 //! Each test binary uses only part of this module.
@@ -64,113 +64,6 @@ pub fn reference(v: &Value) -> Option<[f64; 2]> {
     } else {
         Some(nums::<2>(v))
     }
-}
-
-/// Bit patterns of every float in a table value, in order (`None` for null).
-pub trait Flat {
-    /// Appends the bit patterns.
-    fn flat(&self, out: &mut Vec<Option<u64>>);
-}
-
-impl Flat for f64 {
-    fn flat(&self, out: &mut Vec<Option<u64>>) {
-        out.push(Some(self.to_bits()));
-    }
-}
-
-impl<T: Flat, const N: usize> Flat for [T; N] {
-    fn flat(&self, out: &mut Vec<Option<u64>>) {
-        for x in self {
-            x.flat(out);
-        }
-    }
-}
-
-impl<T: Flat> Flat for Option<T> {
-    fn flat(&self, out: &mut Vec<Option<u64>>) {
-        match self {
-            Some(x) => x.flat(out),
-            None => out.push(None),
-        }
-    }
-}
-
-/// The bit patterns of a JSON value (strings parsed, arrays flattened, null kept).
-pub fn flat_json(v: &Value, out: &mut Vec<Option<u64>>) {
-    match v {
-        Value::String(_) => out.push(Some(num(v).to_bits())),
-        Value::Array(a) => a.iter().for_each(|x| flat_json(x, out)),
-        Value::Null => out.push(None),
-        other => panic!("unexpected JSON value {other}"),
-    }
-}
-
-/// Checks that every `<field>_exact` 50-digit reference of the table rounds to the `hi` of
-/// `<field>` (so the stored f64 is the correctly rounded exact value).
-pub fn check_exact_rounding(group: &str, name: &str) {
-    for (i, row) in rows(group, name).iter().enumerate() {
-        let obj = row.as_object().unwrap_or_else(|| panic!("{name} row {i}"));
-        for (key, exact) in obj {
-            let Some(field) = key.strip_suffix("_exact") else {
-                continue;
-            };
-            let stored = &row[field];
-            let pairs: Vec<(&Value, &Value)> = match exact {
-                Value::Null => {
-                    assert!(stored.is_null(), "{name} row {i} {field}");
-                    continue;
-                }
-                Value::String(_) => vec![(exact, &stored[0])],
-                Value::Array(a) => a
-                    .iter()
-                    .zip(stored.as_array().into_iter().flatten())
-                    .map(|(e, s)| (e, &s[0]))
-                    .collect(),
-                other => panic!("{name} row {i} {key}: {other}"),
-            };
-            for (e, hi) in pairs {
-                let e = e.as_str().unwrap_or_else(|| panic!("{name} row {i} {key}"));
-                let rounded: f64 = e.parse().unwrap_or_else(|err| panic!("{e}: {err}"));
-                assert_eq!(
-                    rounded.to_bits(),
-                    num(hi).to_bits(),
-                    "{name} row {i} {field}: {e} does not round to {}",
-                    num(hi)
-                );
-            }
-        }
-    }
-}
-
-/// Asserts that the Rust table `$table` equals the JSON table `$name` of `$group` bit for bit,
-/// field by field (in the listed order, which must be the JSON's field order).
-#[macro_export]
-macro_rules! check_table {
-    ($group:literal, $name:literal, $table:expr, [$($field:ident),* $(,)?]) => {{
-        use $crate::support_optics::Flat as _;
-        let t = $crate::support_optics::table($group, $name);
-        let fields: Vec<&str> = t["fields"]
-            .as_array()
-            .expect("fields")
-            .iter()
-            .map(|f| f.as_str().expect("field name"))
-            .collect();
-        assert_eq!(fields, [$(stringify!($field)),*], "{}: field list", $name);
-        assert_eq!(t["in_rust_table"], serde_json::Value::Bool(true), "{}", $name);
-        let rows = $crate::support_optics::rows($group, $name);
-        let table = &$table;
-        assert_eq!(rows.len(), table.len(), "{}: row count", $name);
-        for (i, (row, case)) in rows.iter().zip(table.iter()).enumerate() {
-            $(
-                let mut rust = Vec::new();
-                case.$field.flat(&mut rust);
-                let mut json = Vec::new();
-                $crate::support_optics::flat_json(&row[stringify!($field)], &mut json);
-                assert_eq!(rust, json, "{} row {} field {}", $name, i, stringify!($field));
-            )*
-        }
-        $crate::support_optics::check_exact_rounding($group, $name);
-    }};
 }
 
 // ---------------------------------------------------------------------------------------------

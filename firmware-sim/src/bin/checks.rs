@@ -1,4 +1,4 @@
-//! Runs the shared checks of `obscura-core` (f32 and f64) and exits with their verdict.
+//! Runs the shared checks (`obscura-checks`) (f32 and f64) and exits with their verdict.
 #![cfg_attr(target_os = "none", no_std, no_main)]
 
 #[cfg(target_os = "none")]
