@@ -42,21 +42,21 @@ fn homo_f32_inputs_are_f32_values() {
 
 #[test]
 fn rot_f32_inputs_are_f32_values() {
-    assert!(rot::EXP_F32.iter().all(|c| all_f32(&c.r)));
-    assert!(rot::LOG_F32.iter().all(|c| all_f32(&c.matrix)));
-    assert!(rot::HALFTURN_F32.iter().all(|c| all_f32(&c.matrix)));
-    assert!(rot::QUAT_F32.iter().all(|c| all_f32(&c.matrix)));
-    assert!(rot::QANGLE_F32.iter().all(|c| all_f32(&c.q)));
+    assert!(rot::EXP_F32.iter().all(|c| all_f32(c.r)));
+    assert!(rot::LOG_F32.iter().all(|c| all_f32(c.matrix)));
+    assert!(rot::HALFTURN_F32.iter().all(|c| all_f32(c.matrix)));
+    assert!(rot::QUAT_F32.iter().all(|c| all_f32(c.matrix)));
+    assert!(rot::QANGLE_F32.iter().all(|c| all_f32(c.q)));
     assert!(
         rot::SLERP_F32
             .iter()
-            .all(|c| all_f32(&c.q0) && all_f32(&c.q1) && is_f32(c.t))
+            .all(|c| all_f32(c.q0) && all_f32(c.q1) && is_f32(c.t))
     );
-    assert!(rot::POLAR_F32.iter().all(|c| all_f32(&c.matrix)));
+    assert!(rot::POLAR_F32.iter().all(|c| all_f32(c.matrix)));
     assert!(
         rot::JACOBIAN_F32
             .iter()
-            .all(|c| all_f32(&c.r) && all_f32(&c.p))
+            .all(|c| all_f32(c.r) && all_f32(c.p))
     );
     assert!(rot::COEF_F32.iter().all(|c| is_f32(c.theta)));
 }
