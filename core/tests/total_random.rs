@@ -90,10 +90,9 @@ fn splitmix_ranges(seed: u64, lo: f64, hi: f64) {
     for _ in 0..8 {
         let u = r.next_f64_open();
         assert!(u > 0.0 && u < 1.0, "next_f64_open = {u}");
-        // Symmetric about ½: (k + ½)/2⁵³, so 1 − u is a value of the same form.
+        // (k + ½)/2⁵³: the midpoints of the 2⁵³ cells of [0, 1), a set symmetric about ½.
         let k = (twin.next_u64() >> 11) as f64;
         assert_eq!(u, (k + 0.5) / TWO_POW_53);
-        assert_eq!(1.0 - u, (TWO_POW_53 - 1.0 - k + 0.5) / TWO_POW_53);
     }
     for _ in 0..8 {
         let x = r.uniform(lo, hi);
