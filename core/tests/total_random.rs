@@ -12,8 +12,10 @@
 //!   exact values k·2⁻⁵³, (k + 1)·2⁻⁵³ and (k + ½)·2⁻⁵³ rounded, of the top 53 bits k of
 //!   `next_u64`, also at the extremes k = 0 and k = 2⁵³ − 1, where the open interval's
 //!   (k + ½)·2⁻⁵³ rounds to 1 and must be replaced by the largest float below 1.
-//! - `SplitMix64` (`uniform_ranges`): `SplitMix64::uniform` stays in [lo, hi) for finite bounds,
-//!   also for bounds of opposite signs near ±MAX whose width overflows.
+//! - `SplitMix64` (`uniform_ranges`, `splitmix_uniform_extremes`): `SplitMix64::uniform` stays
+//!   in [lo, hi) for finite bounds, also for bounds of opposite signs near ±MAX whose width
+//!   overflows and for a sum that rounds up to hi.
+//! - `SplitMix64` (`splitmix_reference`): the published outputs from seed 0.
 
 use obscura_core::random::SplitMix64;
 
@@ -135,5 +137,39 @@ fn uniform_ranges() {
                 assert_eq!(x, lo);
             }
         }
+    }
+}
+
+/// The published first outputs of SplitMix64 from seed 0 (Vigna's reference `splitmix64.c`);
+/// the first is the finaliser of the first state, `GOLDEN`.
+#[test]
+fn splitmix_reference() {
+    let mut r = SplitMix64::new(0);
+    assert_eq!(r.next_u64(), 0xe220_a839_7b1d_cdaf);
+    assert_eq!(r.next_u64(), 0x6e78_9e6a_a1b9_65f4);
+    assert_eq!(r.next_u64(), 0x06c4_5d18_8009_454f);
+    assert_eq!(SplitMix64::mix(SplitMix64::GOLDEN), 0xe220_a839_7b1d_cdaf);
+}
+
+#[test]
+fn splitmix_uniform_extremes() {
+    let mut r = SplitMix64::new(7);
+    for (lo, hi) in [
+        (-f64::MAX, f64::MAX),
+        (1.0, 2.0),
+        (-1.0, 1.0),
+        (0.0, f64::from_bits(1)),
+    ] {
+        for _ in 0..1000 {
+            let x = r.uniform(lo, hi);
+            assert!(x >= lo && x < hi, "uniform({lo:e}, {hi:e}) = {x:e}");
+        }
+    }
+    // A sum that rounds up to hi: 1 + ε·u rounds to 1 + ε for u > ½, which the correction
+    // replaces by 1, the only float in [1, 1 + ε).
+    let mut g = SplitMix64::new(0);
+    for _ in 0..64 {
+        let x = g.uniform(1.0, 1.0 + f64::EPSILON);
+        assert!(x == 1.0, "uniform(1, 1 + ε) = {x:e}");
     }
 }
