@@ -43,6 +43,7 @@ pub mod demo;
 pub mod detect;
 pub mod exit_code;
 pub mod imageio;
+pub mod random;
 pub mod render;
 pub mod report;
 pub mod scene;

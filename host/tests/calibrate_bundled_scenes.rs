@@ -12,9 +12,9 @@
 mod render_support;
 
 use obscura::calibrate::model_choice::select_model;
-use obscura::calibrate::synthetic::Rng;
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::detect::{BoardIndex, BoardSize, Detector};
+use obscura::random::SplitMix64;
 use obscura::render::Renderer;
 use obscura::scene::load_scene;
 use obscura::truth_json::{TruthCamera, build};
@@ -124,7 +124,7 @@ fn subsets_converge_within_3_sigma(name: &str, seed: u64) {
             )
         })
         .collect();
-    let mut rng = Rng::new(seed);
+    let mut rng = SplitMix64::new(seed);
     for size in SUBSET_SIZES {
         for s in 0..SUBSETS {
             let mut idx: Vec<usize> = (0..n).collect();

@@ -6,12 +6,13 @@ use obscura::calibrate::lm::{LAMBDA_MAX, LAMBDA_MIN, LmOptions, LmStatus, levenb
 use obscura::calibrate::params::{Fix, Fixes, Layout};
 use obscura::calibrate::pose::Pose;
 use obscura::calibrate::problem::{Problem, State};
-use obscura::calibrate::synthetic::{Rng, Scene, SceneOptions, default_intrinsics};
+use obscura::calibrate::synthetic::{Scene, SceneOptions, default_intrinsics};
 use obscura::calibrate::zhang::{
     RANK_TOLERANCE, ZhangError, ZhangOptions, intrinsics, pose_from_homography, view_homography,
 };
 use obscura::calibrate::{CalibrateError, CalibrationOptions, Observations, calibrate};
 use obscura::detect::BoardSize;
+use obscura::random::{SplitMix64, standard_normal};
 use obscura_core::camera::distortion::LensModel;
 use obscura_core::linalg::{Matrix3, Vector3};
 use obscura_core::{OpenCv4, OpenCv5, Rotation3};
@@ -66,24 +67,24 @@ fn scene_with(
 #[test]
 fn homog4_pose_from_homography() {
     let k = k_matrix(&default_intrinsics(LensModel::OpenCv5));
-    let mut rng = Rng::new(11);
+    let mut rng = SplitMix64::new(11);
     let mut worst: [f64; 3] = [0.0; 3];
     for _ in 0..200 {
         let r = Rotation3::exp(&Vector3::new(
-            rng.range(-1.2, 1.2),
-            rng.range(-1.2, 1.2),
-            rng.range(-3.1, 3.1),
+            rng.uniform(-1.2, 1.2),
+            rng.uniform(-1.2, 1.2),
+            rng.uniform(-3.1, 3.1),
         ));
         let t = Vector3::new(
-            rng.range(-0.5, 0.5),
-            rng.range(-0.5, 0.5),
-            rng.range(0.3, 3.0),
+            rng.uniform(-0.5, 0.5),
+            rng.uniform(-0.5, 0.5),
+            rng.uniform(0.3, 3.0),
         );
         let truth = Pose {
             rotation: r,
             translation: t,
         };
-        let h = homography_of(&k, &truth) * rng.range(1e-6, 1e3);
+        let h = homography_of(&k, &truth) * rng.uniform(1e-6, 1e3);
         let a = pose_from_homography(&k, &h).unwrap();
         let b = pose_from_homography(&k, &(-h)).unwrap();
         assert_eq!(a, b, "pose(H) == pose(−H), bit for bit");
@@ -191,14 +192,14 @@ fn zhang1_parallel_views_are_an_error() {
 fn zhang2_near_degenerate_tilts_never_nan() {
     let pin = default_intrinsics(LensModel::OpenCv5);
     let k = k_matrix(&pin);
-    let mut rng = Rng::new(2);
+    let mut rng = SplitMix64::new(2);
     let (mut errors, mut results) = (0, 0);
     for trial in 0..1000 {
         let tilt_deg: f64 = if trial % 2 == 0 { 2.0 } else { 5.0 };
         let noise = if trial % 4 < 2 { 1e-3 } else { 3e-3 };
         let hs: Vec<Matrix3<f64>> = (0..3)
             .map(|i| {
-                let phi = rng.range(0.0, std::f64::consts::TAU);
+                let phi = rng.uniform(0.0, std::f64::consts::TAU);
                 let r = Rotation3::exp(
                     &(Vector3::new(phi.cos(), phi.sin(), 0.0) * tilt_deg.to_radians()),
                 );
@@ -208,7 +209,7 @@ fn zhang2_near_degenerate_tilts_never_nan() {
                 };
                 let h = homography_of(&k, &p);
                 let h = h / h.norm();
-                h.map(|x| x * (1.0 + noise * rng.normal()))
+                h.map(|x| x * (1.0 + noise * standard_normal(&mut rng)))
             })
             .collect();
         match intrinsics(&hs, [1280, 960], &ZhangOptions::default()) {

@@ -12,10 +12,10 @@ mod support;
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use obscura::calibrate::synthetic::Rng;
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::detect::{BoardSize, Detector};
 use obscura::imageio::load_grey;
+use obscura::random::SplitMix64;
 use obscura_core::camera::distortion::LensModel;
 
 /// OpenCV's `fisheye::calibrate` on its own corners (datasets README).
@@ -137,7 +137,7 @@ fn run_subsets(label: &str, subsets: &[Vec<usize>], fx_tolerance: f64) -> Vec<[f
 }
 
 fn random_subsets(n_views: usize, size: usize, seed: u64) -> Vec<Vec<usize>> {
-    let mut rng = Rng::new(seed);
+    let mut rng = SplitMix64::new(seed);
     (0..SUBSETS)
         .map(|_| {
             let mut idx: Vec<usize> = (0..n_views).collect();

@@ -8,9 +8,10 @@ use std::time::Instant;
 
 use obscura::calibrate::init::{BaseProjection, generic_start};
 use obscura::calibrate::labelling::camera_side;
-use obscura::calibrate::synthetic::{Rng, Scene, SceneOptions};
+use obscura::calibrate::synthetic::{Scene, SceneOptions};
 use obscura::calibrate::zhang::{ZhangOptions, intrinsics, view_homography};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
+use obscura::random::{SplitMix64, standard_normal};
 use obscura_core::camera::distortion::LensModel;
 
 /// The truth: OpenCV's fisheye-800 camera (datasets README).
@@ -112,7 +113,7 @@ fn every_subset_of_the_fisheye_twin_converges_to_the_truth() {
     let mut subsets: Vec<Vec<usize>> = (0..n)
         .map(|out| (0..n).filter(|&k| k != out).collect())
         .collect();
-    let mut rng = Rng::new(88);
+    let mut rng = SplitMix64::new(88);
     for size in [6, 8] {
         for _ in 0..15 {
             let mut idx: Vec<usize> = (0..n).collect();

@@ -7,7 +7,8 @@ mod support;
 use obscura::cli::detect::detect_file;
 use obscura::detect::{BoardSize, Detector, NotFound, RefineSettings, RefineStatus, refine_corner};
 use obscura::imageio::{ImageF32, PngDepth, load_grey, save_png};
-use support::synth::{Scene, SplitMix};
+use obscura::random::SplitMix64;
+use support::synth::Scene;
 
 fn b96() -> BoardSize {
     BoardSize::new(9, 6).unwrap()
@@ -40,8 +41,8 @@ fn huge_blank_image_is_no_board() {
 
 #[test]
 fn noise_image_has_no_board() {
-    let mut rng = SplitMix(7);
-    let img = ImageF32::from_fn(640, 480, |_, _| rng.uniform() as f32);
+    let mut rng = SplitMix64::new(7);
+    let img = ImageF32::from_fn(640, 480, |_, _| rng.next_f64_open() as f32);
     let r = Detector::default().detect(&img, b96());
     assert!(r.is_err(), "{r:?}");
 }

@@ -25,7 +25,8 @@ use std::process::{Command, Output};
 
 use obscura::detect::{BoardSize, Detector, NotFound};
 use obscura::imageio::{ImageF32, PngDepth, load_grey, save_png};
-use support::synth::{Scene, SplitMix, camera_homography};
+use obscura::random::SplitMix64;
+use support::synth::{Scene, camera_homography};
 
 fn obscura() -> Command {
     Command::new(env!("CARGO_BIN_EXE_obscura"))
@@ -47,13 +48,13 @@ fn board_image(width: usize, height: usize, cols: usize, rows: usize) -> ImageF3
 
 /// A smooth image with blobs: texture, but no checkerboard.
 fn no_board_image() -> ImageF32 {
-    let mut rng = SplitMix(7);
+    let mut rng = SplitMix64::new(7);
     let blobs: Vec<[f64; 3]> = (0..12)
         .map(|_| {
             [
-                rng.uniform() * 640.0,
-                rng.uniform() * 480.0,
-                20.0 + 60.0 * rng.uniform(),
+                rng.next_f64_open() * 640.0,
+                rng.next_f64_open() * 480.0,
+                20.0 + 60.0 * rng.next_f64_open(),
             ]
         })
         .collect();

@@ -15,6 +15,7 @@
 
 mod render_support;
 
+use obscura::random::SplitMix64;
 use obscura::render::coverage::{Cells, Class, coverage};
 use obscura::render::raymap::RayMap;
 use obscura::render::surface::{PlaneMap, SurfaceMap};
@@ -73,19 +74,6 @@ fn coverage_is_exact_on_analytic_cases() {
     assert_eq!(c.class(-0.02, 0.0), Class::Background);
 }
 
-/// A small deterministic generator.
-struct Lcg(u64);
-
-impl Lcg {
-    fn unit(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn area(q: &[[f64; 2]; 4]) -> f64 {
     let mut a = 0.0;
     for i in 0..4 {
@@ -98,12 +86,15 @@ fn area(q: &[[f64; 2]; 4]) -> f64 {
 #[test]
 fn coverage_is_additive_and_periodic() {
     let c = cells();
-    let mut rng = Lcg(7);
+    let mut rng = SplitMix64::new(7);
     for _ in 0..5000 {
         // A random convex quad (a jittered parallelogram) about a point of the checker.
-        let (x, y) = (-0.012 + 0.11 * rng.unit(), -0.012 + 0.08 * rng.unit());
-        let s = 0.0005 + 0.004 * rng.unit();
-        let (a, b) = (rng.unit() * std::f64::consts::TAU, 0.3 + rng.unit());
+        let (x, y) = (
+            -0.012 + 0.11 * rng.next_f64(),
+            -0.012 + 0.08 * rng.next_f64(),
+        );
+        let s = 0.0005 + 0.004 * rng.next_f64();
+        let (a, b) = (rng.next_f64() * std::f64::consts::TAU, 0.3 + rng.next_f64());
         let u = [s * a.cos(), s * a.sin()];
         let v = [-s * b * (a + 1.2).sin(), s * b * (a + 1.2).cos()];
         let q = [

@@ -3,6 +3,7 @@
 
 mod render_support;
 
+use obscura::random::SplitMix64;
 use std::path::Path;
 
 use obscura::scene::{SceneErrorKind, parse_scene};
@@ -405,29 +406,18 @@ fn unreadable_files_are_io_errors() {
     );
 }
 
-/// A tiny deterministic generator for the fuzz-like tests.
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        self.0 >> 33
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
+/// A uniform index in 0..n (0 for n = 0) from the workspace's seeded generator.
+fn below(rng: &mut SplitMix64, n: usize) -> usize {
+    (rng.next_u64() % n.max(1) as u64) as usize
 }
 
 #[test]
 fn garbage_never_panics() {
-    let mut rng = Lcg(42);
+    let mut rng = SplitMix64::new(42);
     // Random bytes.
     for _ in 0..300 {
-        let len = rng.below(400);
-        let bytes: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
+        let len = below(&mut rng, 400);
+        let bytes: Vec<u8> = (0..len).map(|_| (rng.next_u64() >> 56) as u8).collect();
         let text = String::from_utf8_lossy(&bytes);
         assert!(parse_scene(&text, Path::new("fuzz.toml")).is_err());
     }
@@ -450,19 +440,19 @@ fn garbage_never_panics() {
     }
     let mut accepted = 0;
     for _ in 0..400 {
-        let src = &sources[rng.below(sources.len())];
+        let src = &sources[below(&mut rng, sources.len())];
         let mut text = src.clone();
-        match rng.below(3) {
+        match below(&mut rng, 3) {
             0 => {
-                let a = rng.below(text.len());
-                let b = (a + rng.below(40)).min(text.len());
+                let a = below(&mut rng, text.len());
+                let b = (a + below(&mut rng, 40)).min(text.len());
                 if text.is_char_boundary(a) && text.is_char_boundary(b) {
                     text.replace_range(a..b, "");
                 }
             }
             1 => {
                 let lines: Vec<&str> = text.lines().collect();
-                let l = lines[rng.below(lines.len())].to_owned();
+                let l = lines[below(&mut rng, lines.len())].to_owned();
                 text.push('\n');
                 text.push_str(&l);
             }
@@ -476,13 +466,13 @@ fn garbage_never_panics() {
                     })
                     .map(|(i, _)| i)
                     .collect();
-                if let Some(&a) = starts.get(rng.below(starts.len())) {
+                if let Some(&a) = starts.get(below(&mut rng, starts.len())) {
                     let len = text[a..]
                         .find(|c: char| {
                             !(c.is_ascii_alphanumeric() || c == '.' || c == '-' || c == '+')
                         })
                         .unwrap_or(0);
-                    text.replace_range(a..a + len, extremes[rng.below(extremes.len())]);
+                    text.replace_range(a..a + len, extremes[below(&mut rng, extremes.len())]);
                 }
             }
         }

@@ -8,7 +8,7 @@
 //!   [`LEAVE_ONE_OUT_MAX_VIEWS`] (the cost grows as n², and beyond that the halves already
 //!   measure the spread);
 //! * **random halves** — K fits, each on ⌊n/2⌋ views drawn by a seeded SplitMix64 shuffle
-//!   ([`super::synthetic::Rng`]), the other ⌈n/2⌉ held out (or on m views each with
+//!   ([`crate::random::SplitMix64`]), the other ⌈n/2⌉ held out (or on m views each with
 //!   [`CrossValidationOptions::subset_views`], e.g. to check 8-view calibrations).
 //!
 //! **Held-out error.** Each view a fit did not use is evaluated with the camera fixed and
@@ -49,7 +49,7 @@ use super::lens::cli_name;
 use super::observations::Observations;
 use super::result::Calibration;
 use super::solve::{CalibrationOptions, calibrate};
-use super::synthetic::Rng;
+use crate::random::SplitMix64;
 
 /// Leave-one-out runs when the set has at most this many views: 40 fits of 39 views cost
 /// ≈ 40× one calibration (≈ 0.2–1 s for 9×6 boards); beyond it the cost grows as n².
@@ -117,7 +117,7 @@ pub fn leave_one_out(n: usize) -> Vec<Subset> {
 }
 
 /// A seeded Fisher–Yates permutation of 0..n.
-fn permutation(n: usize, rng: &mut Rng) -> Vec<usize> {
+fn permutation(n: usize, rng: &mut SplitMix64) -> Vec<usize> {
     let mut p: Vec<usize> = (0..n).collect();
     for i in (1..n).rev() {
         // j uniform in 0..=i (the modulo bias is below 2⁻⁵⁰ for any realistic n).
@@ -145,7 +145,7 @@ pub fn random_halves(n: usize, k: usize, seed: u64) -> Vec<Subset> {
 /// the rest held out, drawn by a seeded shuffle.
 #[must_use]
 pub fn random_subsets(n: usize, k: usize, m: usize, seed: u64) -> Vec<Subset> {
-    let mut rng = Rng::new(seed);
+    let mut rng = SplitMix64::new(seed);
     (0..k)
         .map(|_| {
             let p = permutation(n, &mut rng);
@@ -163,7 +163,7 @@ pub fn random_subsets(n: usize, k: usize, m: usize, seed: u64) -> Vec<Subset> {
 #[must_use]
 pub fn k_folds(n: usize, k: usize, seed: u64) -> Vec<Subset> {
     let k = k.clamp(2, n.max(2));
-    let p = permutation(n, &mut Rng::new(seed));
+    let p = permutation(n, &mut SplitMix64::new(seed));
     (0..k)
         .map(|f| {
             let mut held_out: Vec<usize> = p.iter().skip(f).step_by(k).copied().collect();

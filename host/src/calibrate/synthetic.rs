@@ -17,44 +17,7 @@ use super::observations::{Observations, board_point};
 use super::pose::Pose;
 use super::problem::Problem;
 use crate::detect::BoardSize;
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a small, fast, well-mixed 64-bit generator.
-#[derive(Clone, Debug)]
-pub struct Rng(u64);
-
-impl Rng {
-    /// A generator from a seed.
-    #[must_use]
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1) (53 random bits).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in [a, b).
-    pub fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.uniform()
-    }
-
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u1 = 1.0 - self.uniform(); // (0, 1]
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-}
+use crate::random::{SplitMix64, standard_normal};
 
 /// What to generate.
 #[derive(Clone, Debug, PartialEq)]
@@ -201,7 +164,7 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
     let camera = problem
         .camera(&intrinsics)
         .map_err(|e| CalibrateError::InvalidOption(format!("camera: {e}")))?;
-    let mut rng = Rng::new(o.seed);
+    let mut rng = SplitMix64::new(o.seed);
     let [w, h] = o.image_size.map(|v| v as f64);
     let n_corners = board.corner_count();
     let centre_b = board_point(
@@ -263,13 +226,13 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
         let mut stretch = 1.0;
         for _ in 0..MAX_ATTEMPTS {
             let aim = Point2::new(
-                w * (lo + span * fx) + rng.range(-0.03, 0.03) * w * span - 0.5,
-                h * (lo + span * fy) + rng.range(-0.03, 0.03) * h * span - 0.5,
+                w * (lo + span * fx) + rng.uniform(-0.03, 0.03) * w * span - 0.5,
+                h * (lo + span * fy) + rng.uniform(-0.03, 0.03) * h * span - 0.5,
             );
-            let dist = rng.range(o.distance[0], o.distance[1]) * stretch;
-            let phi = rng.range(0.0, std::f64::consts::TAU);
-            let tilt = rng.range(o.tilt_deg[0], o.tilt_deg[1]).to_radians();
-            let spin = rng.range(-o.spin_deg, o.spin_deg).to_radians();
+            let dist = rng.uniform(o.distance[0], o.distance[1]) * stretch;
+            let phi = rng.uniform(0.0, std::f64::consts::TAU);
+            let tilt = rng.uniform(o.tilt_deg[0], o.tilt_deg[1]).to_radians();
+            let spin = rng.uniform(-o.spin_deg, o.spin_deg).to_radians();
             let r_tilt = Rotation3::exp(&(Vector3::new(phi.cos(), phi.sin(), 0.0) * tilt));
             let r_spin = Rotation3::exp(&Vector3::new(0.0, 0.0, spin));
             let rotation = r_tilt.compose(&r_spin);
@@ -301,8 +264,8 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
             .iter()
             .map(|p| {
                 [
-                    p[0] + o.noise_px * rng.normal(),
-                    p[1] + o.noise_px * rng.normal(),
+                    p[0] + o.noise_px * standard_normal(&mut rng),
+                    p[1] + o.noise_px * standard_normal(&mut rng),
                 ]
             })
             .collect();

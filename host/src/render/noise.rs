@@ -8,7 +8,7 @@
 //! as the normal N(λ, λ) (rounding is left to the quantiser), whose skewness 1/√λ ≤ 0.18 is
 //! invisible next to the read noise and quantisation.
 
-use std::f64::consts::TAU;
+use crate::random::{SplitMix64, box_muller};
 
 /// Means at or above this use the normal approximation of the Poisson distribution.
 pub const POISSON_EXACT_BELOW: f64 = 30.0;
@@ -16,40 +16,35 @@ pub const POISSON_EXACT_BELOW: f64 = 30.0;
 /// Cap on the exact Poisson inversion loop: P(X > 200 | λ < 30) < 1e-60.
 const POISSON_MAX_COUNT: u32 = 200;
 
-const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
-
-#[inline]
-fn mix(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
+/// Key multipliers of the view, channel and pixel index (odd constants with well-spread bits,
+/// from the SplitMix/xxHash families): each key is folded into the state before one
+/// [`SplitMix64::mix`].
+const VIEW_KEY: u64 = 0xd1b5_4a32_d192_ed03;
+const CHANNEL_KEY: u64 = 0xabc9_8388_fb8f_ac03;
+const INDEX_KEY: u64 = 0x8cb9_2ba7_2f3d_8dd7;
 
 /// The random stream of one pixel.
 #[derive(Clone, Copy, Debug)]
-pub struct PixelRng(u64);
+pub struct PixelRng(SplitMix64);
 
 impl PixelRng {
     /// The stream of pixel `index` (row-major) of channel `channel` in view `view`.
     #[inline]
     #[must_use]
     pub fn new(seed: u64, view: u64, channel: u64, index: u64) -> Self {
-        let a = mix(seed.wrapping_add(GOLDEN));
-        let b = mix(a ^ view.wrapping_mul(0xd1b5_4a32_d192_ed03));
-        let c = mix(b ^ channel.wrapping_mul(0xabc9_8388_fb8f_ac03));
-        Self(mix(c ^ index.wrapping_mul(0x8cb9_2ba7_2f3d_8dd7)))
-    }
-
-    #[inline]
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(GOLDEN);
-        mix(self.0)
+        let mix = SplitMix64::mix;
+        let a = mix(seed.wrapping_add(SplitMix64::GOLDEN));
+        let b = mix(a ^ view.wrapping_mul(VIEW_KEY));
+        let c = mix(b ^ channel.wrapping_mul(CHANNEL_KEY));
+        Self(SplitMix64::from_state(mix(
+            c ^ index.wrapping_mul(INDEX_KEY)
+        )))
     }
 
     /// Uniform in (0, 1] (never 0, so its logarithm is finite).
     #[inline]
     pub fn unit(&mut self) -> f64 {
-        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.0.next_f64_nonzero()
     }
 
     /// A standard normal deviate (Box–Muller).
@@ -61,10 +56,8 @@ impl PixelRng {
     /// Two independent standard normal deviates (both outputs of one Box–Muller transform).
     #[inline]
     pub fn gaussian_pair(&mut self) -> (f64, f64) {
-        let (u1, u2) = (self.unit(), self.unit());
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (TAU * u2).sin_cos();
-        (r * c, r * s)
+        let u1 = self.unit();
+        box_muller(u1, self.unit())
     }
 
     /// Shot noise of mean `mean` electrons plus read noise of rms `read` electrons: a Poisson

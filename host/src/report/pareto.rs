@@ -65,13 +65,8 @@ mod tests {
 
     #[test]
     fn matches_brute_force_on_a_pseudo_random_cloud() {
-        let mut state = 12345_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((state >> 33) % 50) as f64
-        };
+        let mut rng = crate::random::SplitMix64::new(12345);
+        let mut next = || (rng.next_u64() % 50) as f64;
         for _ in 0..50 {
             let pts: Vec<(f64, f64)> = (0..30).map(|_| (next(), next())).collect();
             let front = pareto_front(&pts);

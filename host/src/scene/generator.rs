@@ -21,6 +21,8 @@ use std::f64::consts::PI;
 use obscura_core::linalg::{Point2, Vector3};
 use obscura_core::{Rigid3, Rotation3};
 
+use crate::random::SplitMix64;
+
 use super::board::Board;
 use super::camera::SceneCamera;
 use super::views::inside_image;
@@ -61,32 +63,19 @@ pub struct Unplaceable {
     pub message: String,
 }
 
-/// A sequential SplitMix64 stream (Steele, Lea and Flood's finaliser), seeded per view and
-/// attempt.
-struct Stream(u64);
+/// Key multiplier of the attempt number (the fractional bits of √3, as SHA-256's second
+/// initial word); the view number is multiplied by [`SplitMix64::GOLDEN`].
+const ATTEMPT_KEY: u64 = 0xbb67_ae85_84ca_a73b;
 
-impl Stream {
-    fn new(seed: u64, view: u64, attempt: u64) -> Self {
-        let mut s = Self(seed ^ 0x6a09_e667_f3bc_c909);
-        let a = s.next_u64() ^ view.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-        s.0 = a;
-        let b = s.next_u64() ^ attempt.wrapping_mul(0xbb67_ae85_84ca_a73b);
-        s.0 = b;
-        s
-    }
+/// Key offset of the seed (the fractional bits of √2, SHA-256's first initial word).
+const SEED_KEY: u64 = 0x6a09_e667_f3bc_c909;
 
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1) with 53 random bits.
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
+/// The generator of one (view, attempt) draw: a SplitMix64 stream whose state is derived from
+/// (seed, view, attempt) by two steps of the stream itself, each folding in one key.
+fn draw_stream(seed: u64, view: u64, attempt: u64) -> SplitMix64 {
+    let mut s = SplitMix64::from_state(seed ^ SEED_KEY);
+    let mut s = SplitMix64::from_state(s.next_u64() ^ view.wrapping_mul(SplitMix64::GOLDEN));
+    SplitMix64::from_state(s.next_u64() ^ attempt.wrapping_mul(ATTEMPT_KEY))
 }
 
 /// The radical inverse of `k` in `base` (van der Corput).
@@ -117,8 +106,8 @@ fn target(k: usize, seed: u64) -> (f64, f64) {
     if let Some(&t) = FIRST.get(k) {
         return t;
     }
-    let mut s = Stream::new(seed, u64::MAX, 0);
-    let (ox, oy) = (s.unit(), s.unit());
+    let mut s = draw_stream(seed, u64::MAX, 0);
+    let (ox, oy) = (s.next_f64(), s.next_f64());
     let i = k as u64;
     (
         (radical_inverse(i, 2) + ox).fract(),
@@ -199,12 +188,12 @@ pub fn generate(
         let at = |lambda: f64| centre + (aim - centre) * lambda;
         let mut placed = None;
         for attempt in 0..MAX_ATTEMPTS {
-            let mut s = Stream::new(spec.seed, k as u64, attempt);
+            let mut s = draw_stream(spec.seed, k as u64, attempt);
             let draw = Draw {
-                distance: dmin + (dmax - dmin) * s.unit(),
-                tilt: tmin + (tmax - tmin) * s.unit(),
-                azimuth: 2.0 * PI * s.unit(),
-                roll: roll_max * (2.0 * s.unit() - 1.0),
+                distance: dmin + (dmax - dmin) * s.next_f64(),
+                tilt: tmin + (tmax - tmin) * s.next_f64(),
+                azimuth: 2.0 * PI * s.next_f64(),
+                roll: roll_max * (2.0 * s.next_f64() - 1.0),
             };
             let try_at = |lambda: f64| {
                 pose_at(camera, board, at(lambda), &draw)

@@ -18,6 +18,7 @@
 #![allow(dead_code, unreachable_pub)]
 
 use obscura::imageio::ImageF32;
+use obscura::random::{SplitMix64, box_muller};
 
 /// The lens between the undistorted (pinhole) image and the rendered one, about `centre`.
 #[derive(Clone, Copy, Debug)]
@@ -330,12 +331,12 @@ impl Scene {
                     // pseudo-random place in its cell, so that edges aligned with the pixel
                     // grid are not quantised to 1/n px (a regular grid would bias them by up
                     // to 1/(2n) px, the same way in every row).
-                    let mut rng = SplitMix(((y * w + x) as u64) ^ 0x5DEE_CE66_D1CE_4E5B);
+                    let mut rng = SplitMix64::new(((y * w + x) as u64) ^ 0x5DEE_CE66_D1CE_4E5B);
                     let mut acc = 0.0;
                     for sy in 0..n {
                         for sx in 0..n {
-                            let px = x as f64 - 0.5 + (sx as f64 + rng.uniform()) / n as f64;
-                            let py = y as f64 - 0.5 + (sy as f64 + rng.uniform()) / n as f64;
+                            let px = x as f64 - 0.5 + (sx as f64 + rng.next_f64_open()) / n as f64;
+                            let py = y as f64 - 0.5 + (sy as f64 + rng.next_f64_open()) / n as f64;
                             acc += self.radiance(&hinv, [px, py]);
                         }
                     }
@@ -348,7 +349,7 @@ impl Scene {
         }
         let full = if self.bits == 16 { 65535.0 } else { 255.0 };
         let dn_scale = full / 255.0;
-        let mut rng = SplitMix(self.seed);
+        let mut rng = SplitMix64::new(self.seed);
         let data: Vec<f32> = img
             .iter()
             .enumerate()
@@ -360,7 +361,7 @@ impl Scene {
                     dn += hl.amplitude * (-d2 / (2.0 * hl.radius * hl.radius)).exp();
                 }
                 if self.noise > 0.0 {
-                    dn += self.noise * rng.gauss();
+                    dn += self.noise * gauss(&mut rng);
                 }
                 let code = (dn * dn_scale).round().clamp(0.0, full);
                 (code / full) as f32
@@ -404,27 +405,11 @@ pub fn gaussian_blur(src: &[f64], w: usize, h: usize, sigma: f64) -> Vec<f64> {
     out
 }
 
-/// SplitMix64 with Box–Muller normals: deterministic, dependency-free.
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in (0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-
-    pub fn gauss(&mut self) -> f64 {
-        let (a, b) = (self.uniform(), self.uniform());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-    }
+/// A standard normal deviate for the fixtures: [`box_muller`] of two
+/// [`SplitMix64::next_f64_open`] uniforms (the fixtures' stream since they were written).
+pub fn gauss(rng: &mut SplitMix64) -> f64 {
+    let u1 = rng.next_f64_open();
+    box_muller(u1, rng.next_f64_open()).0
 }
 
 /// The project's "clean default scene" stand-in: 1280×960, a 9×6 board (≈ 75 px squares) at
