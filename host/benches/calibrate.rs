@@ -23,15 +23,11 @@ use obscura::calibrate::synthetic::{Scene, SceneOptions};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::corners_json::{CornersFile, ImageEntry, read_corners, to_json};
 use obscura::detect::{BoardCorners, Corner, NotFound, RefineStatus};
+use obscura::stats::median;
 use obscura_core::camera::distortion::LensModel;
 
 /// The 10 ms target for 20 views.
 const TARGET_MS: f64 = 10.0;
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-}
 
 /// This thread's CPU time in ns (Linux: the first field of /proc/thread-self/schedstat), so
 /// that a loaded machine does not inflate the numbers; `None` elsewhere. It advances in

@@ -22,6 +22,7 @@ use std::time::Instant;
 
 use obscura::detect::{BoardSize, Detector};
 use obscura::imageio::{ImageF32, PngDepth, load_grey, save_png};
+use obscura::stats::median;
 use synth::{Scene, camera_homography, default_scene, error_stats, match_errors};
 
 struct Case {
@@ -32,15 +33,6 @@ struct Case {
     ours: Option<Vec<[f64; 2]>>,
     ours_ms: f64,
     ours_min_ms: f64,
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v[v.len() / 2]
-    }
 }
 
 fn main() {

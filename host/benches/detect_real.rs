@@ -28,6 +28,7 @@ use std::time::Instant;
 
 use obscura::detect::{BoardSize, Detector};
 use obscura::imageio::load_grey;
+use obscura::stats::{mean, median};
 
 /// Issue 12: detection on the bundled 640×480 photos stays at least this many times faster
 /// than OpenCV's classic detector in the same run.
@@ -39,19 +40,6 @@ fn env_usize(name: &str, default: usize) -> usize {
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)
         .max(1)
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v[v.len() / 2]
-    }
-}
-
-fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
 /// One set's figures.

@@ -17,11 +17,7 @@ use std::time::Instant;
 
 use obscura::render::Renderer;
 use obscura::scene::parse_scene;
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-}
+use obscura::stats::median;
 
 struct Plan {
     name: &'static str,

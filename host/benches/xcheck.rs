@@ -23,6 +23,7 @@ use obscura::calibrate::synthetic::{Scene, SceneOptions, default_intrinsics};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::corners_json::read_corners;
 use obscura::detect::{BoardSize, Detector};
+use obscura::stats::{ErrorStats, median};
 use obscura::xcheck::mrcal::{MrcalMode, run_mrcal};
 use obscura::xcheck::opencv as cv;
 use obscura::xcheck::run::{plain_options, round_to_f32};
@@ -40,11 +41,6 @@ const UNDISTORT_TOL_PX: f64 = 1e-6;
 /// OpenCV's undistortion iteration cap (enough to reach the tolerance everywhere here).
 const UNDISTORT_MAX_ITERATIONS: i32 = 1000;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-}
-
 /// Median wall time of `f` in ms.
 fn time_ms(reps: usize, mut f: impl FnMut()) -> f64 {
     let mut t = Vec::with_capacity(reps);
@@ -53,7 +49,7 @@ fn time_ms(reps: usize, mut f: impl FnMut()) -> f64 {
         f();
         t.push(t0.elapsed().as_secs_f64() * 1e3);
     }
-    median(t)
+    median(&mut t)
 }
 
 struct Row {
@@ -130,11 +126,12 @@ fn main() {
             .project_into(&cv_pts, r, t, &mut theirs)
             .expect("projectPoints");
     });
-    let gap = ours
-        .iter()
-        .zip(theirs.iter())
-        .map(|(a, b)| (a[0] - b.x).hypot(a[1] - b.y))
-        .fold(0.0_f64, f64::max);
+    let gap = ErrorStats::of(
+        ours.iter()
+            .zip(theirs.iter())
+            .map(|(a, b)| (a[0] - b.x).hypot(a[1] - b.y)),
+    )
+    .max;
     rows.push(Row {
         case: format!("projection, {N_PROJECT} points (opencv5)"),
         obscura_ms,
@@ -180,16 +177,19 @@ fn main() {
             .expect("undistortPoints");
     });
     let fx = file.pinhole[0];
-    let err_ours = und
-        .iter()
-        .zip(&truth)
-        .map(|(a, b)| fx * (a[0] - b[0]).hypot(a[1] - b[1]))
-        .fold(0.0_f64, f64::max);
-    let err_cv = cv_und
-        .iter()
-        .zip(&truth)
-        .map(|(a, b)| fx * (a.x - b[0]).hypot(a.y - b[1]))
-        .fold(0.0_f64, f64::max);
+    let err_ours = ErrorStats::of(
+        und.iter()
+            .zip(&truth)
+            .map(|(a, b)| fx * (a[0] - b[0]).hypot(a[1] - b[1])),
+    )
+    .max;
+    let err_cv = ErrorStats::of(
+        cv_und
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| fx * (a.x - b[0]).hypot(a.y - b[1])),
+    )
+    .max;
     rows.push(Row {
         case: format!("undistortion, {N_UNDISTORT} pixels, tolerance {UNDISTORT_TOL_PX:e} px"),
         obscura_ms,

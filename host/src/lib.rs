@@ -37,6 +37,7 @@
 pub mod atomic_write;
 pub mod calibrate;
 pub mod cli;
+pub mod compare;
 pub mod corners_json;
 pub mod corners_vnl;
 pub mod demo;
@@ -47,5 +48,6 @@ pub mod random;
 pub mod render;
 pub mod report;
 pub mod scene;
+pub mod stats;
 pub mod truth_json;
 pub mod xcheck;

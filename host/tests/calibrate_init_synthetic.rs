@@ -11,7 +11,7 @@ use obscura::calibrate::labelling::camera_side;
 use obscura::calibrate::synthetic::{Scene, SceneOptions};
 use obscura::calibrate::zhang::{ZhangOptions, intrinsics, view_homography};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
-use obscura::random::{SplitMix64, standard_normal};
+use obscura::random::SplitMix64;
 use obscura_core::camera::distortion::LensModel;
 
 /// The truth: OpenCV's fisheye-800 camera (datasets README).

@@ -45,10 +45,10 @@ fn demo_recovers_the_default_camera_within_its_own_uncertainty() {
     // The truth column is the scene file's camera.
     let truth = scene.camera.camera;
     let fx = r.parameters.iter().find(|p| p.name == "fx").expect("fx");
-    assert_eq!(fx.truth, truth.pinhole.fx());
+    assert_eq!(fx.reference, truth.pinhole.fx());
     for p in &r.parameters {
-        if let Some(z) = p.error_in_sigma() {
-            eprintln!("{}: error {:+.3e} = {z:+.2} σ", p.name, p.error());
+        if let Some(z) = p.difference_in_sigma() {
+            eprintln!("{}: error {:+.3e} = {z:+.2} σ", p.name, p.difference());
             if ["fx", "fy", "cx", "cy"].contains(&p.name) {
                 assert!(z.abs() <= 3.0, "{} is {z:.2} σ off", p.name);
             }
@@ -56,8 +56,14 @@ fn demo_recovers_the_default_camera_within_its_own_uncertainty() {
     }
     // Over the whole image (corners included, where no board was seen) the recovered camera
     // puts every true ray within a fraction of a pixel.
-    assert_eq!(r.projection.skipped, 0);
-    assert!(r.projection.max_px < 0.5, "{:?}", r.projection);
+    assert_eq!(r.projection.skipped(), 0);
+    assert!(r.projection.errors.max < 0.5, "{:?}", r.projection);
+    // Removing the frame rotation can only lower the least-squares figure.
+    assert!(
+        r.projection_aligned.errors.rms <= r.projection.errors.rms + 1e-12,
+        "{:?}",
+        r.projection_aligned
+    );
     assert!(r.calibration.rms_px < 0.05, "{}", r.calibration.rms_px);
 }
 

@@ -56,10 +56,18 @@ fn like_for_like(obs: &Observations, model: &str, dir: &std::path::Path) -> (f64
     eprintln!(
         "{model}: Obscura RMS {:.12} px, mrcal {:.12} px; projection difference max {:.3e} px \
          (RMS {:.3e}) over {} grid pixels; mrcal {:.2} s",
-        ours.rms_px, run.rms_px, d.max_px, d.rms_px, d.compared, run.seconds
+        ours.rms_px,
+        run.rms_px,
+        d.errors.max,
+        d.errors.rms,
+        d.compared(),
+        run.seconds
     );
-    assert!(d.compared > 700 && d.skipped == 0, "{model}: grid {d:?}");
-    (d.max_px, rms_rel)
+    assert!(
+        d.compared() > 700 && d.skipped() == 0,
+        "{model}: grid {d:?}"
+    );
+    (d.errors.max, rms_rel)
 }
 
 #[test]

@@ -143,10 +143,17 @@ fn optimum_gap(obs: &Observations, model: &str) -> (f64, f64, f64) {
     eprintln!(
         "{model}: Obscura RMS {:.12} px, OpenCV {:.12} px; projection difference max {:.3e} px \
          (RMS {:.3e}) over {} grid pixels",
-        ours.rms_px, theirs.rms_px, d.max_px, d.rms_px, d.compared
+        ours.rms_px,
+        theirs.rms_px,
+        d.errors.max,
+        d.errors.rms,
+        d.compared()
     );
-    assert!(d.compared > 700 && d.skipped == 0, "{model}: grid {d:?}");
-    (d.max_px, ours.rms_px, theirs.rms_px)
+    assert!(
+        d.compared() > 700 && d.skipped() == 0,
+        "{model}: grid {d:?}"
+    );
+    (d.errors.max, ours.rms_px, theirs.rms_px)
 }
 
 #[test]

@@ -17,7 +17,6 @@ use crate::calibrate::camera_json::{self, CameraFile};
 use crate::calibrate::lens::cli_name;
 use crate::calibrate::lens::parse_model;
 use crate::corners_json::{self, CornersFile};
-use crate::demo::compare::GRID_STEP_PX;
 use crate::demo::{self, DEFAULT_SCENE_PATH, DemoError, DemoOptions, DemoProgress, DemoResult};
 use crate::detect::BoardSize;
 use crate::scene::{SceneError, load_scene};
@@ -228,31 +227,47 @@ pub fn to_text(r: &DemoResult) -> String {
         "param", "truth", "recovered", "error", "σ", "error/σ"
     );
     for p in &r.parameters {
-        let (sd, z) = match p.error_in_sigma() {
-            Some(z) => (format!("{:.2e}", p.stddev), format!("{z:+.2}")),
-            None => ("fixed".to_string(), String::new()),
+        let (sd, z) = match (p.sigma, p.difference_in_sigma()) {
+            (Some(sigma), Some(z)) => (format!("{sigma:.2e}"), format!("{z:+.2}")),
+            _ => ("fixed".to_string(), String::new()),
         };
         let _ = writeln!(
             s,
             "  {:<6} {:>15.8} {:>15.8} {:>+12.3e} {:>10} {:>8}",
             p.name,
-            p.truth,
-            p.recovered,
-            p.error(),
+            p.reference,
+            p.value,
+            p.difference(),
             sd,
             z
+        );
+    }
+    if r.parameters.is_empty() {
+        let _ = writeln!(
+            s,
+            "  (a {} fit of a lens of another family: parameters not compared, pixels below)",
+            cli_name(c.model)
         );
     }
     let worst = r
         .parameters
         .iter()
-        .filter_map(|p| p.error_in_sigma().map(f64::abs))
+        .filter_map(|p| p.difference_in_sigma().map(f64::abs))
         .fold(0.0, f64::max);
-    let d = &r.projection;
+    let (d, a) = (&r.projection, &r.projection_aligned);
     let _ = writeln!(
         s,
-        "\n  recovered vs true camera over the whole image ({} pixels, every {GRID_STEP_PX} px): RMS {:.4} px, max {:.4} px at ({:.0}, {:.0})",
-        d.samples, d.rms_px, d.max_px, d.worst_pixel[0], d.worst_pixel[1]
+        "\n  recovered vs true camera over the whole image ({}×{} grid, {} pixels, corner to corner): \
+         as is RMS {:.4} px, max {:.4} px at ({:.0}, {:.0}); after the best rotation RMS {:.4} px, max {:.4} px",
+        d.grid.cols,
+        d.grid.rows,
+        d.compared(),
+        d.errors.rms,
+        d.errors.max,
+        d.worst_pixel[0],
+        d.worst_pixel[1],
+        a.errors.rms,
+        a.errors.max
     );
     let _ = writeln!(
         s,

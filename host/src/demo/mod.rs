@@ -12,8 +12,6 @@
 //! with the wall clock (one measurement: a demonstration, not a benchmark — the benchmarks are
 //! `cargo bench -p obscura`).
 
-pub mod compare;
-
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -21,12 +19,15 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use crate::calibrate::{CalibrateError, Calibration, CalibrationOptions, Observations, calibrate};
+use crate::compare::{
+    Alignment, ParameterComparison, ProjectionDifference, calibrated_camera, compare_parameters,
+    projection_difference,
+};
 use crate::corners_json::{CornersFile, ImageEntry};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
 use crate::render::{RenderError, Renderer};
-use crate::scene::{Scene, SceneCamera, SceneError, parse_scene};
+use crate::scene::{Scene, SceneError, parse_scene};
 use crate::truth_json::{TruthFile, build};
-use compare::{ParameterError, ProjectionDifference, parameter_errors, projection_difference};
 
 /// Where the bundled default scene lives in the repository (its name in messages).
 pub const DEFAULT_SCENE_PATH: &str = "calib-data/scenes/default.toml";
@@ -129,10 +130,13 @@ pub struct DemoResult {
     pub detection: DetectionAccuracy,
     /// The calibration.
     pub calibration: Calibration,
-    /// Each parameter against the truth.
-    pub parameters: Vec<ParameterError>,
-    /// The recovered camera against the true one over the whole image.
+    /// Each parameter against the truth ([`compare_parameters`]; empty for a calibrated model
+    /// of another family than the scene's).
+    pub parameters: Vec<ParameterComparison>,
+    /// The recovered camera against the true one over the whole image, as is.
     pub projection: ProjectionDifference,
+    /// The same after the best rotation of the camera frame ([`Alignment::BestRotation`]).
+    pub projection_aligned: ProjectionDifference,
     /// Stage times.
     pub timings: DemoTimings,
 }
@@ -243,14 +247,24 @@ pub fn run(
     let calibrate_time = t2.elapsed();
 
     let true_camera = scene.camera.camera;
-    let recovered = recovered_camera(&calibration)?;
+    let recovered = calibrated_camera(&calibration).map_err(DemoError::Camera)?;
+    // Empty when the calibrated model is of another family than the scene's (kb4 against
+    // OpenCV): the pixels are still compared.
+    let parameters =
+        compare_parameters(&recovered, Some(&calibration.stddev), &true_camera).unwrap_or_default();
     Ok(DemoResult {
         scene: scene.source.display().to_string(),
         plan: renderer.plan().label(),
         image_size,
         views,
-        parameters: parameter_errors(&calibration, &true_camera),
-        projection: projection_difference(&true_camera, &recovered, image_size),
+        parameters,
+        projection: projection_difference(&true_camera, &recovered, image_size, Alignment::AsIs),
+        projection_aligned: projection_difference(
+            &true_camera,
+            &recovered,
+            image_size,
+            Alignment::BestRotation,
+        ),
         detections,
         truth,
         detection,
@@ -262,17 +276,6 @@ pub fn run(
             calibrate: calibrate_time,
         },
     })
-}
-
-/// The calibrated camera as a [`SceneCamera`].
-///
-/// # Errors
-/// [`DemoError::Camera`] if the parameters do not make a valid camera.
-pub fn recovered_camera(cal: &Calibration) -> Result<SceneCamera, DemoError> {
-    let file = crate::calibrate::camera_json::CameraFile::from_calibration(cal);
-    let pinhole = file.pinhole().map_err(DemoError::Camera)?;
-    let distortion = file.distortion().map_err(DemoError::Camera)?;
-    Ok(SceneCamera::new(pinhole, distortion))
 }
 
 /// The found corners against the truth's visible corners, view by view (same order).

@@ -24,9 +24,9 @@ use obscura_core::{
 use serde::Serialize;
 
 use super::firmware::FirmwareCosts;
-use super::stats::ErrorStats;
 use super::table::{Cell, Knob, Row};
 use super::timing::ns_per_item;
+use crate::stats::ErrorStats;
 
 /// Image width (px) of the benchmark camera.
 pub const WIDTH: f64 = 1280.0;

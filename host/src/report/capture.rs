@@ -12,7 +12,7 @@ use crate::scene::{Scene, load_scene};
 use crate::truth_json::build;
 
 use super::ReportError;
-use super::timing::median;
+use crate::stats::median;
 
 /// One scene's rendered views with their truth and detected corners.
 #[derive(Debug)]

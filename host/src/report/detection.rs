@@ -33,7 +33,7 @@ use crate::truth_json::{TruthView, build};
 
 use super::ReportError;
 use super::table::{Cell, Knob, Row};
-use super::timing::median;
+use crate::stats::median;
 
 /// The scenes of the knob (`calib-data/scenes/<name>.toml`).
 pub const HARD_SCENES: [&str; 4] = [

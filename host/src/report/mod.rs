@@ -15,7 +15,7 @@
 //! * [`render_rate`] — renderer Mpixel/s per effect plan.
 //!
 //! Shared parts: [`pareto`] (the front), [`table`] (rows, sweet spot), [`timing`] (median of
-//! repeated runs), [`stats`], [`mod@capture`] (render + detect a scene once), [`firmware`]
+//! repeated runs), [`crate::stats`], [`mod@capture`] (render + detect a scene once), [`firmware`]
 //! (`costs.json`), [`plots`] (SVG), [`markdown`] (report.md).
 //!
 //! Output in the chosen directory: `report.md`, `report.json`, `pareto-<knob>.svg`,
@@ -32,7 +32,6 @@ pub mod pareto;
 pub mod plots;
 pub mod refine;
 pub mod render_rate;
-pub mod stats;
 pub mod table;
 pub mod timing;
 pub mod undistort;

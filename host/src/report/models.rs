@@ -10,31 +10,33 @@
 //!   calibrated camera (homography of the undistorted corners, then Gauss–Newton on the 6 pose
 //!   parameters) and its reprojection RMS taken — a model that fits the training views' noise
 //!   does worse here than on its training views;
-//! * **error vs truth**: on a grid over the whole image (not only where corners were), the true
-//!   camera's ray of each pixel projected through the calibrated camera: the distance to the
-//!   pixel (RMS and max; pixels the calibrated model cannot project are counted apart), after
-//!   the rotation of the camera frame that fits best (the calibration's gauge freedom, see
-//!   `truth_error`) and without it;
+//! * **error vs truth**: [`crate::compare::projection_difference`] of the calibrated camera
+//!   against the true one on the comparison grid over the whole image (not only where corners
+//!   were): the distance from each pixel to the fit's projection of its true ray (RMS and max;
+//!   pixels the calibrated model cannot project are counted apart), after the rotation of the
+//!   camera frame that fits best ([`crate::compare::Alignment::BestRotation`], the
+//!   calibration's gauge freedom) and without it;
 //! * **solve time**: median wall time of repeated calibrations.
 
 use std::time::Instant;
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use obscura_core::camera::distortion::LensModel;
 use obscura_core::linalg::{Point2, Point3};
-use obscura_core::{AnyDistortion, Pinhole};
 use serde::Serialize;
 
 use crate::calibrate::observations::board_point;
 use crate::calibrate::pose::Pose;
 use crate::calibrate::zhang::{pose_from_homography, view_homography};
 use crate::calibrate::{Calibration, CalibrationOptions, Observations, calibrate};
+use crate::compare::pose_fit::{fit_pose, pose_residuals};
+use crate::compare::{Alignment, GRID_COLS, calibrated_camera, projection_difference};
 use crate::scene::SceneCamera;
 
 use super::capture::Capture;
-use super::stats::ErrorStats;
 use super::table::{Cell, Knob, Row};
 use super::timing::median_seconds;
+use crate::stats::ErrorStats;
 
 /// The models compared, in order of increasing number of coefficients (kb4 last).
 pub const MODELS: [LensModel; 5] = [
@@ -46,12 +48,6 @@ pub const MODELS: [LensModel; 5] = [
 ];
 /// Every `HOLD_BACK_EVERY`-th detected view is held back.
 pub const HOLD_BACK_EVERY: usize = 4;
-/// Grid over the image for the error against the true camera (columns; rows keep the aspect).
-pub const TRUTH_GRID_COLS: usize = 64;
-/// Gauss–Newton iterations of the held-back pose fit (converges in 3–5 from the homography).
-const POSE_ITERATIONS: usize = 20;
-/// Central-difference step of the pose Jacobian (rad, and m × the board's distance scale).
-const POSE_STEP: f64 = 1e-7;
 /// Square size used for the calibration's board points (m; only scales translations).
 const SQUARE_FALLBACK: f64 = 1.0;
 
@@ -72,7 +68,7 @@ pub struct ModelPoint {
     pub train_rms_px: f64,
     /// Reprojection RMS on the held-back views with their poses fitted (px).
     pub held_rms_px: f64,
-    /// Error against the true camera over the image grid after the best rotation (px).
+    /// Error against the true camera over the comparison grid after the best rotation (px).
     pub truth_error: ErrorStats,
     /// The same without the rotation (px).
     pub truth_error_raw: ErrorStats,
@@ -112,14 +108,6 @@ pub struct DistortionMap {
     pub displacement_px: Vec<f64>,
 }
 
-/// The calibrated camera as a [`SceneCamera`].
-#[must_use]
-pub fn calibrated_camera(cal: &Calibration) -> Option<SceneCamera> {
-    let p = Pinhole::try_new(cal.fx(), cal.fy(), cal.cx(), cal.cy(), cal.skew()).ok()?;
-    let d = AnyDistortion::try_new(cal.model, cal.distortion()).ok()?;
-    Some(SceneCamera::new(p, d))
-}
-
 /// Grid pixel centres over an image (`cols` × rows with the image's aspect).
 fn grid(size: [usize; 2], cols: usize) -> (usize, Vec<Point2<f64>>) {
     let rows = (cols * size[1] / size[0].max(1)).max(2);
@@ -133,127 +121,6 @@ fn grid(size: [usize; 2], cols: usize) -> (usize, Vec<Point2<f64>>) {
         }
     }
     (rows, v)
-}
-
-/// Error of `fitted` against `truth` over the image grid: (after the best rotation, raw,
-/// unprojectable fraction).
-///
-/// Raw: each grid pixel's true ray projected through the fit, the distance to the pixel. A
-/// calibration determines the camera frame only up to a small rotation that the poses absorb
-/// (a principal-point shift against a tilt of every view — nearly free for a narrow lens), so,
-/// as mrcal's `projection_diff` does, the main figure is taken after the rotation R that
-/// minimises Σ‖project_fit(R·ray_true(p)) − p‖² over the grid (Gauss–Newton on exp(δ)·R).
-fn truth_error(
-    truth: &SceneCamera,
-    fitted: &SceneCamera,
-    size: [usize; 2],
-) -> (ErrorStats, ErrorStats, f64) {
-    let (_, pixels) = grid(size, TRUTH_GRID_COLS);
-    let (mut rays, mut targets, mut raw, mut failed) = (Vec::new(), Vec::new(), Vec::new(), 0usize);
-    for p in &pixels {
-        let Ok(ray) = truth.ray(p) else { continue };
-        match fitted.project(&Point3::from(ray)) {
-            Ok(q) if q.x.is_finite() && q.y.is_finite() => {
-                raw.push((q.x - p.x).hypot(q.y - p.y));
-                rays.push(Point3::from(ray));
-                targets.push([p.x, p.y]);
-            }
-            _ => failed += 1,
-        }
-    }
-    let total = raw.len() + failed;
-    let unprojectable = failed as f64 / total.max(1) as f64;
-    let identity = Pose::from_rvec_tvec(&Vector3::zeros(), &Vector3::zeros());
-    let residuals = |pose: &Pose| pose_residuals(fitted, pose, &rays, &targets);
-    let aligned = fit_pose(&residuals, identity, 3)
-        .and_then(|pose| residuals(&pose))
-        .map(|r| ErrorStats::of((0..rays.len()).map(|i| r[2 * i].hypot(r[2 * i + 1]))))
-        .unwrap_or(ErrorStats {
-            max: f64::NAN,
-            rms: f64::NAN,
-            count: 0,
-        });
-    (aligned, ErrorStats::of(raw), unprojectable)
-}
-
-/// Damped Gauss–Newton on a pose with numeric (central-difference) derivatives: the first
-/// `dof` of (rotation δ, translation δ) are free (3: rotation only; 6: the whole pose).
-/// Returns `None` if the start cannot be evaluated.
-fn fit_pose(
-    residuals: &dyn Fn(&Pose) -> Option<DVector<f64>>,
-    start: Pose,
-    dof: usize,
-) -> Option<Pose> {
-    let mut pose = start;
-    let mut r = residuals(&pose)?;
-    let mut lambda = 1e-6;
-    let split = |d: &[f64]| {
-        (
-            Vector3::new(d[0], d[1], d[2]),
-            Vector3::new(d[3], d[4], d[5]),
-        )
-    };
-    for _ in 0..POSE_ITERATIONS {
-        let scale = pose.translation.norm().max(1e-3);
-        let mut jac = DMatrix::zeros(r.len(), dof);
-        for k in 0..dof {
-            let h = if k < 3 { POSE_STEP } else { POSE_STEP * scale };
-            let mut d = [0.0; 6];
-            d[k] = h;
-            let (a, b) = split(&d);
-            let rp = residuals(&pose.updated(&a, &b))?;
-            let rm = residuals(&pose.updated(&-a, &-b))?;
-            jac.set_column(k, &((rp - rm) / (2.0 * h)));
-        }
-        let jtj = jac.transpose() * &jac;
-        let g = jac.transpose() * &r;
-        let mut improved = false;
-        for _ in 0..10 {
-            let mut a = jtj.clone();
-            for k in 0..dof {
-                a[(k, k)] *= 1.0 + lambda;
-            }
-            let Some(step) = a.cholesky().map(|c| c.solve(&(-&g))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let mut d = [0.0; 6];
-            d[..dof].copy_from_slice(step.as_slice());
-            let (da, db) = split(&d);
-            let trial = pose.updated(&da, &db);
-            if let Some(rt) = residuals(&trial)
-                && rt.norm_squared() <= r.norm_squared()
-            {
-                let small = r.norm_squared() - rt.norm_squared() <= 1e-14 * r.norm_squared();
-                pose = trial;
-                r = rt;
-                lambda = (lambda * 0.1).max(1e-12);
-                improved = !small;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
-    }
-    Some(pose)
-}
-
-/// Reprojection residuals (px) of board points under `pose` and `cam`; `None` if any fails.
-fn pose_residuals(
-    cam: &SceneCamera,
-    pose: &Pose,
-    points: &[Point3<f64>],
-    pixels: &[[f64; 2]],
-) -> Option<DVector<f64>> {
-    let mut r = DVector::zeros(2 * points.len());
-    for (i, (p, q)) in points.iter().zip(pixels).enumerate() {
-        let x = cam.project(&pose.transform(p)).ok()?;
-        r[2 * i] = x.x - q[0];
-        r[2 * i + 1] = x.y - q[1];
-    }
-    r.iter().all(|v| v.is_finite()).then_some(r)
 }
 
 /// Fits the board pose of one view with the camera fixed and returns its reprojection RMS.
@@ -346,16 +213,8 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
             held_views: held.len(),
             train_rms_px: f64::NAN,
             held_rms_px: f64::NAN,
-            truth_error: ErrorStats {
-                max: f64::NAN,
-                rms: f64::NAN,
-                count: 0,
-            },
-            truth_error_raw: ErrorStats {
-                max: f64::NAN,
-                rms: f64::NAN,
-                count: 0,
-            },
+            truth_error: ErrorStats::NOT_MEASURED,
+            truth_error_raw: ErrorStats::NOT_MEASURED,
             unprojectable_fraction: f64::NAN,
             solve_ms: f64::NAN,
             iterations: 0,
@@ -391,11 +250,12 @@ pub fn measure_scene(cap: &Capture, repeats: usize, with_figures: bool) -> Scene
         point.train_rms_px = cal.rms_px;
         point.iterations = cal.solver.total_iterations;
         point.intrinsics = cal.intrinsics.clone();
-        if let Some(fitted) = calibrated_camera(&cal) {
-            let (e, raw, u) = truth_error(&truth_cam, &fitted, size);
-            point.truth_error = e;
-            point.truth_error_raw = raw;
-            point.unprojectable_fraction = u;
+        if let Ok(fitted) = calibrated_camera(&cal) {
+            let raw = projection_difference(&truth_cam, &fitted, size, Alignment::AsIs);
+            let aligned = projection_difference(&truth_cam, &fitted, size, Alignment::BestRotation);
+            point.truth_error = aligned.errors;
+            point.truth_error_raw = raw.errors;
+            point.unprojectable_fraction = raw.unprojectable_fraction();
             let (mut sum2, mut n) = (0.0, 0usize);
             for &i in &held {
                 if let Some(px) = &cap.detected[i]
@@ -509,8 +369,8 @@ pub fn knob(points: &[ModelPoint], quick_note: &str) -> Knob {
         format!(
             "Each scene `calib-data/scenes/<scene>.toml` rendered, detected with the default \
              detector, calibrated per model (calibrate's defaults) on 3 of every 4 detected views; \
-             error vs truth = the true camera's ray of each pixel of a {TRUTH_GRID_COLS}-column grid \
-             over the whole image projected through the fit, after the best-fitting rotation of \
+             error vs truth = the true camera's ray of each pixel of the {GRID_COLS}-column comparison \
+             grid (pixel centres, image corner to corner: obscura::compare) projected through the fit, after the best-fitting rotation of \
              the camera frame (which the poses absorb; as mrcal's projection_diff) and without it; held-back RMS = reprojection RMS of \
              the held-back views with only their pose fitted; unprojectable = grid pixels the fit \
              cannot project (module docs of `host/src/report/models.rs`).{quick_note}"

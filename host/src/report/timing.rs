@@ -4,6 +4,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use crate::stats::median;
+
 /// Median wall time in seconds of `repeats` runs of `job` (at least one run), after one
 /// untimed warm-up run when `repeats > 1`.
 pub fn median_seconds<T>(repeats: usize, mut job: impl FnMut() -> T) -> f64 {
@@ -21,26 +23,7 @@ pub fn median_seconds<T>(repeats: usize, mut job: impl FnMut() -> T) -> f64 {
     median(&mut samples)
 }
 
-/// The median of `values` (the upper one of the two middle values for an even count); NaN for
-/// an empty slice.
-pub fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
-}
-
 /// Nanoseconds per item of a job that handles `items` items, timed as [`median_seconds`].
 pub fn ns_per_item<T>(repeats: usize, items: usize, job: impl FnMut() -> T) -> f64 {
     median_seconds(repeats, job) * 1e9 / items.max(1) as f64
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn median_of_odd_and_even_sets() {
-        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 3.0);
-        assert!(median(&mut []).is_nan());
-    }
 }

@@ -18,9 +18,9 @@ use serde::Serialize;
 use super::backends::{
     COEFFS, K, KB, PIXEL_GOOD_ENOUGH, distorted_pixels, pinhole, scene_points, undistort_error,
 };
-use super::stats::ErrorStats;
 use super::table::{Cell, Knob, Row};
 use super::timing::ns_per_item;
+use crate::stats::ErrorStats;
 
 /// Iteration caps swept (tolerance 0: "as accurate as the precision allows").
 pub const CAPS: [u32; 10] = [1, 2, 3, 4, 5, 6, 8, 12, 16, 32];

@@ -1,127 +1,63 @@
-//! Comparing two cameras: parameter by parameter (with Obscura's standard deviations), and by
-//! what matters in the end, where they put the pixels.
-//!
-//! # Projection difference over the image
-//! A grid of [`GRID_COLS`] × [`GRID_ROWS`] pixels spans the whole image, edge to edge
-//! (x from −0.5 to w − 0.5, y from −0.5 to h − 0.5: the outer edges of the border pixels).
-//! Each grid pixel u is unprojected with the reference camera to its ray,
-//! x = D_ref⁻¹(K_ref⁻¹ u), and projected with Obscura's, u' = K·D(x); the difference is
-//! ‖u' − u‖ in pixels. Grid pixels the reference cannot unproject (no preimage inside its
-//! valid region, a fisheye ray at 90° or more) are counted, not compared.
+//! Comparing Obscura's camera with a reference's (OpenCV, mrcal, the truth of a scene) through
+//! [`crate::compare`]: the parameters side by side ([`parameter_rows`]) and the projection
+//! difference over the image ([`projection_difference`], [`Alignment::AsIs`]: two solvers on
+//! the same observations must agree in their own frames). Plus the cross-check's own
+//! single-point projection ([`project_core`]) and corner-order alignment ([`align_corners`]).
 
-use crate::demo::compare::grid_difference;
-use obscura_core::Pinhole;
-use obscura_core::camera::distortion::{AnyDistortion, UndistortOptions};
 use obscura_core::linalg::Point2;
 
 use super::error::XcheckError;
 use crate::calibrate::camera_json::CameraFile;
-use crate::calibrate::lens::coefficient_names;
-use crate::calibrate::params::PINHOLE_NAMES;
+use crate::compare::{self, Alignment, ParameterComparison, ProjectionDifference};
+use crate::scene::SceneCamera;
 
-/// Columns of the comparison grid (every 20 px at 640 wide).
-pub const GRID_COLS: usize = 33;
-/// Rows of the comparison grid (every 20 px at 480 high).
-pub const GRID_ROWS: usize = 25;
-
-/// One parameter of both cameras.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParameterRow {
-    /// Its name (fx, fy, cx, cy, skew, then the model's coefficients).
-    pub name: &'static str,
-    /// Obscura's value.
-    pub obscura: f64,
-    /// Obscura's standard deviation (0 for a fixed parameter).
-    pub sigma: f64,
-    /// The reference's value.
-    pub reference: f64,
+/// A camera file as the core's camera; `which` names it in errors.
+fn scene_camera(which: &str, c: &CameraFile) -> Result<SceneCamera, XcheckError> {
+    let err = |e: obscura_core::Error| XcheckError::Camera {
+        which: which.to_owned(),
+        reason: e.to_string(),
+    };
+    Ok(SceneCamera::new(
+        c.pinhole().map_err(err)?,
+        c.distortion().map_err(err)?,
+    ))
 }
 
-impl ParameterRow {
-    /// Obscura − reference.
-    #[must_use]
-    pub fn difference(&self) -> f64 {
-        self.obscura - self.reference
-    }
-
-    /// (Obscura − reference) / σ_Obscura; `None` for a fixed parameter (σ = 0).
-    #[must_use]
-    pub fn difference_in_sigma(&self) -> Option<f64> {
-        (self.sigma > 0.0).then(|| self.difference() / self.sigma)
-    }
-}
-
-/// The parameters of `ours` (with its standard deviations) beside those of `theirs`, in
-/// Obscura's order: fx fy cx cy, skew when either has one, then the coefficients.
+/// The parameters of `ours` (with its standard deviations) beside those of `theirs`
+/// ([`compare::compare_parameters`]: fx fy cx cy, skew when either has one, then the
+/// coefficients).
 ///
 /// # Errors
-/// [`XcheckError::Unsupported`] when the two cameras are of different models.
+/// [`XcheckError::Unsupported`] when the two cameras are of different models;
+/// [`XcheckError::Camera`] for a camera the core rejects.
 pub fn parameter_rows(
     ours: &CameraFile,
     theirs: &CameraFile,
-) -> Result<Vec<ParameterRow>, XcheckError> {
+) -> Result<Vec<ParameterComparison>, XcheckError> {
     if ours.model != theirs.model {
         return Err(XcheckError::Unsupported(format!(
             "cannot compare a {} camera with a {} camera parameter by parameter",
             ours.model, theirs.model
         )));
     }
-    let zero = ([0.0; 5], vec![0.0; ours.distortion.len()]);
-    let (sp, sd) = ours.stddev.as_ref().unwrap_or(&zero);
-    let mut rows = Vec::new();
-    for (i, name) in PINHOLE_NAMES.iter().enumerate() {
-        let skew = i == 4;
-        if skew && ours.pinhole[4] == 0.0 && theirs.pinhole[4] == 0.0 && sp[4] == 0.0 {
-            continue;
-        }
-        rows.push(ParameterRow {
-            name,
-            obscura: ours.pinhole[i],
-            sigma: sp[i],
-            reference: theirs.pinhole[i],
-        });
-    }
-    for (k, name) in coefficient_names(ours.model).iter().enumerate() {
-        rows.push(ParameterRow {
-            name,
-            obscura: ours.distortion.get(k).copied().unwrap_or(f64::NAN),
-            sigma: sd.get(k).copied().unwrap_or(0.0),
-            reference: theirs.distortion.get(k).copied().unwrap_or(f64::NAN),
-        });
-    }
-    Ok(rows)
+    let sigma: Option<Vec<f64>> = ours
+        .stddev
+        .as_ref()
+        .map(|(p, d)| p.iter().chain(d).copied().collect());
+    compare::compare_parameters(
+        &scene_camera("obscura", ours)?,
+        sigma.as_deref(),
+        &scene_camera("reference", theirs)?,
+    )
+    .map_err(|e| XcheckError::Unsupported(e.to_string()))
 }
 
-/// How far apart two cameras put the pixels of the image (module docs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ProjectionDifference {
-    /// The largest difference (px).
-    pub max_px: f64,
-    /// √(mean squared difference) over the compared grid pixels (px).
-    pub rms_px: f64,
-    /// Grid pixels compared.
-    pub compared: usize,
-    /// Grid pixels the reference could not unproject.
-    pub skipped: usize,
-}
-
-fn core_camera(
-    which: &str,
-    c: &CameraFile,
-) -> Result<(Pinhole<f64>, AnyDistortion<f64>), XcheckError> {
-    let err = |e: obscura_core::Error| XcheckError::Camera {
-        which: which.to_owned(),
-        reason: e.to_string(),
-    };
-    Ok((c.pinhole().map_err(err)?, c.distortion().map_err(err)?))
-}
-
-/// The projection difference of `ours` against `theirs` over the [`GRID_COLS`] ×
-/// [`GRID_ROWS`] grid (module docs). `which` names the reference in errors.
+/// The projection difference of `ours` against `theirs` ([`compare::projection_difference`]
+/// with the reference's rays, [`Alignment::AsIs`]). `which` names the reference in errors.
 ///
 /// # Errors
 /// [`XcheckError::Camera`] for a camera the core rejects; [`XcheckError::Unsupported`] for
-/// different image sizes or models.
+/// different image sizes.
 ///
 /// ```
 /// use obscura::calibrate::camera_json::CameraFile;
@@ -138,7 +74,7 @@ fn core_camera(
 /// let mut b = a.clone();
 /// b.pinhole[2] += 0.25; // the principal point 0.25 px to the right moves every pixel by 0.25
 /// let d = projection_difference(&a, &b, "b").unwrap();
-/// assert!((d.max_px - 0.25).abs() < 1e-9 && d.skipped == 0);
+/// assert!((d.errors.max - 0.25).abs() < 1e-9 && d.skipped() == 0);
 /// ```
 pub fn projection_difference(
     ours: &CameraFile,
@@ -151,33 +87,12 @@ pub fn projection_difference(
             theirs.image_size, ours.image_size
         )));
     }
-    let (k_ours, d_ours) = core_camera("obscura", ours)?;
-    let (k_ref, d_ref) = core_camera(which, theirs)?;
-    let [w, h] = ours.image_size.map(|v| v as f64);
-    let options = UndistortOptions::default();
-    let pixels = (0..GRID_ROWS).flat_map(|i| {
-        (0..GRID_COLS).map(move |j| {
-            Point2::new(
-                -0.5 + w * j as f64 / (GRID_COLS - 1) as f64,
-                -0.5 + h * i as f64 / (GRID_ROWS - 1) as f64,
-            )
-        })
-    });
-    let d = grid_difference(pixels, |u| {
-        let xd = k_ref.normalized_from_pixel(u).ok()?;
-        let x = d_ref.undistort(&xd, &options).ok()?;
-        let back = d_ours
-            .distort(&x.point)
-            .and_then(|xd| k_ours.pixel_from_normalized(&xd))
-            .ok()?;
-        Some((back - *u).norm())
-    });
-    Ok(ProjectionDifference {
-        max_px: d.max_px,
-        rms_px: d.rms_px,
-        compared: d.samples,
-        skipped: d.skipped,
-    })
+    Ok(compare::projection_difference(
+        &scene_camera(which, theirs)?,
+        &scene_camera("obscura", ours)?,
+        ours.image_size,
+        Alignment::AsIs,
+    ))
 }
 
 /// The pixel of board point `p` seen from the pose (rvec, tvec) (OpenCV's camera_from_board)
@@ -195,7 +110,8 @@ pub fn project_core(
 ) -> Result<[f64; 2], XcheckError> {
     use obscura_core::Rigid3;
     use obscura_core::linalg::{Point3, Vector3};
-    let (k, d) = core_camera("camera", camera)?;
+    let cam = scene_camera("camera", camera)?;
+    let (k, d) = (cam.pinhole, cam.distortion);
     let pose = Rigid3::from_rvec_tvec(
         &Vector3::new(rvec[0], rvec[1], rvec[2]),
         &Vector3::new(tvec[0], tvec[1], tvec[2]),

@@ -3,14 +3,14 @@
 //! Each [`Comparison`] is one Obscura solve beside one reference: per parameter Obscura's
 //! value and σ, the reference's value, the difference and the difference in units of σ, the
 //! two RMS reprojection errors, and the largest projection difference over the image
-//! ([`super::compare`]). [`Check`]s are single figures (projection of the same points through
+//! ([`crate::compare`]). [`Check`]s are single figures (projection of the same points through
 //! the core and `cv::projectPoints`, undistortion, corner detection).
 
 use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::compare::{GRID_COLS, GRID_ROWS, ParameterRow, ProjectionDifference};
+use crate::compare::{ParameterComparison, ProjectionDifference};
 
 /// One Obscura solve beside one reference.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,7 +22,7 @@ pub struct Comparison {
     /// The reference's name (a column heading).
     pub reference: String,
     /// The parameters.
-    pub rows: Vec<ParameterRow>,
+    pub rows: Vec<ParameterComparison>,
     /// Obscura's RMS reprojection error (px, OpenCV's convention).
     pub obscura_rms_px: f64,
     /// The reference's, when it has one.
@@ -93,8 +93,8 @@ pub fn to_text(r: &XcheckReport) -> String {
                 s,
                 "{:<6} {:>20.12e} {:>10.2e} {:>20.12e} {:>+11.2e} {:>10}",
                 row.name,
-                row.obscura,
-                row.sigma,
+                row.value,
+                row.sigma.unwrap_or(0.0),
                 row.reference,
                 row.difference(),
                 opt(row.difference_in_sigma())
@@ -110,16 +110,26 @@ pub fn to_text(r: &XcheckReport) -> String {
         let p = &c.projection;
         let _ = writeln!(
             s,
-            "projection difference over the image ({GRID_COLS}×{GRID_ROWS} grid, {} pixels{}): \
+            "projection difference over the image ({}×{} grid, {} pixels{}{}): \
              max {:.3e} px, RMS {:.3e} px",
-            p.compared,
-            if p.skipped > 0 {
-                format!(", {} outside the reference's valid region", p.skipped)
+            p.grid.cols,
+            p.grid.rows,
+            p.compared(),
+            if p.no_reference_ray > 0 {
+                format!(
+                    ", {} outside the reference's valid region",
+                    p.no_reference_ray
+                )
             } else {
                 String::new()
             },
-            p.max_px,
-            p.rms_px
+            if p.unprojectable > 0 {
+                format!(", {} outside Obscura's", p.unprojectable)
+            } else {
+                String::new()
+            },
+            p.errors.max,
+            p.errors.rms
         );
         for n in &c.notes {
             let _ = writeln!(s, "  note: {n}");
@@ -159,8 +169,8 @@ pub fn to_json(r: &XcheckReport) -> String {
                 "reference": c.reference,
                 "parameters": c.rows.iter().map(|p| json!({
                     "name": p.name,
-                    "obscura": num(p.obscura),
-                    "sigma": num(p.sigma),
+                    "obscura": num(p.value),
+                    "sigma": num(p.sigma.unwrap_or(0.0)),
                     "reference": num(p.reference),
                     "difference": num(p.difference()),
                     "difference_sigma": p.difference_in_sigma().map_or(Value::Null, num),
@@ -168,11 +178,11 @@ pub fn to_json(r: &XcheckReport) -> String {
                 "obscura_rms_px": num(c.obscura_rms_px),
                 "reference_rms_px": c.reference_rms_px.map_or(Value::Null, num),
                 "projection": {
-                    "max_px": num(c.projection.max_px),
-                    "rms_px": num(c.projection.rms_px),
-                    "compared": c.projection.compared,
-                    "skipped": c.projection.skipped,
-                    "grid": [GRID_COLS, GRID_ROWS],
+                    "max_px": num(c.projection.errors.max),
+                    "rms_px": num(c.projection.errors.rms),
+                    "compared": c.projection.compared(),
+                    "skipped": c.projection.skipped(),
+                    "grid": [c.projection.grid.cols, c.projection.grid.rows],
                 },
                 "notes": c.notes,
             })

@@ -19,6 +19,7 @@
 
 use obscura::imageio::ImageF32;
 use obscura::random::{SplitMix64, box_muller};
+use obscura::stats::ErrorStats;
 
 /// The lens between the undistorted (pinhole) image and the rendered one, about `centre`.
 #[derive(Clone, Copy, Debug)]
@@ -463,13 +464,11 @@ pub fn match_errors(truth: &[[f64; 2]], found: &[[f64; 2]]) -> Option<Vec<[f64; 
 /// (RMS, mean, max) of error lengths and the mean error vector.
 pub fn error_stats(errs: &[[f64; 2]]) -> (f64, f64, f64, [f64; 2]) {
     let n = errs.len().max(1) as f64;
-    let lens: Vec<f64> = errs.iter().map(|e| e[0].hypot(e[1])).collect();
-    let rms = (lens.iter().map(|l| l * l).sum::<f64>() / n).sqrt();
-    let mean = lens.iter().sum::<f64>() / n;
-    let max = lens.iter().copied().fold(0.0, f64::max);
+    let stats = ErrorStats::of_vectors(errs);
+    let mean = errs.iter().map(|e| e[0].hypot(e[1])).sum::<f64>() / n;
     let bias = [
         errs.iter().map(|e| e[0]).sum::<f64>() / n,
         errs.iter().map(|e| e[1]).sum::<f64>() / n,
     ];
-    (rms, mean, max, bias)
+    (stats.rms, mean, stats.max, bias)
 }
