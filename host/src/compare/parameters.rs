@@ -52,6 +52,13 @@ fn polynomial(model: LensModel) -> bool {
     model != LensModel::KannalaBrandt4
 }
 
+/// fx fy cx cy skew, then the coefficients in the model's order.
+fn raw_parameters(camera: &SceneCamera) -> Vec<f64> {
+    let mut v = camera.pinhole.params().to_vec();
+    v.extend(camera.coefficients());
+    v
+}
+
 /// The parameters of `compared` beside those of `reference`: fx fy cx cy, skew unless it is 0
 /// in both and has no σ, then `compared`'s coefficients. `sigma` is `compared`'s standard
 /// deviations in the same raw order (fx fy cx cy skew, coefficients), 0 for a fixed
@@ -73,18 +80,7 @@ pub fn compare_parameters(
             reference: ref_model,
         });
     }
-    let values: Vec<f64> = compared
-        .pinhole
-        .params()
-        .into_iter()
-        .chain(compared.coefficients())
-        .collect();
-    let reference_values: Vec<f64> = reference
-        .pinhole
-        .params()
-        .into_iter()
-        .chain(reference.coefficients())
-        .collect();
+    let (values, reference_values) = (raw_parameters(compared), raw_parameters(reference));
     let sigma_of = |i: usize| sigma.map(|s| s.get(i).copied().unwrap_or(0.0));
     let names = PINHOLE_NAMES.iter().chain(coefficient_names(model));
     Ok(names
