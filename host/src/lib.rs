@@ -37,14 +37,17 @@
 pub mod atomic_write;
 pub mod calibrate;
 pub mod cli;
+pub mod compare;
 pub mod corners_json;
 pub mod corners_vnl;
 pub mod demo;
 pub mod detect;
 pub mod exit_code;
 pub mod imageio;
+pub mod random;
 pub mod render;
 pub mod report;
 pub mod scene;
+pub mod stats;
 pub mod truth_json;
 pub mod xcheck;
