@@ -2,11 +2,48 @@
 # Runs every test of the Obscura workspace. On a fresh Debian machine it first installs what the
 # tests need (apt packages, rustup targets and components), so CI and a new developer run the
 # same thing:  tests/run-all.sh
+#
+# Each configuration is compiled once: clippy checks the plain build and the build with every
+# test gate (GATES below), then ONE `cargo test --workspace` in the dev profile (which
+# optimises at opt-level 2) runs every suite, the QEMU, python3-opencv, mrcal, real-photo and
+# in-process OpenCV ones included; the fuzz targets replay their committed corpora. Every step
+# prints its start time, and the run ends with the duration of each step.
+#
+# MEASURED-TIMES
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 start=$SECONDS
-step() { printf '\n==> [%4ds] %s\n' "$((SECONDS - start))" "$*"; }
+step_name=""
+step_start=$SECONDS
+timings=()
+# Records how long the current step took (called when the next step starts, and at exit).
+end_step() {
+  if [[ -n $step_name ]]; then
+    timings+=("$(printf '%5d s  %s' "$((SECONDS - step_start))" "$step_name")")
+  fi
+  step_name=""
+}
+step() {
+  end_step
+  step_name="$*"
+  step_start=$SECONDS
+  printf '\n==> [%4ds] %s\n' "$((SECONDS - start))" "$*"
+}
+# The duration of every step, also when a step fails.
+print_timings() {
+  local status=$?
+  end_step
+  printf '\n==> step durations (total %d s):\n' "$((SECONDS - start))"
+  if ((${#timings[@]})); then printf '  %s\n' "${timings[@]}"; fi
+  exit "$status"
+}
+trap print_timings EXIT
+
+# The test gates of host/Cargo.toml and tests/Cargo.toml: every suite that needs QEMU,
+# python3-opencv, mrcal, the real photos (../shared/datasets) or the system OpenCV. Without
+# them `cargo test` lists those suites as ignored (one line each); here they all run.
+GATES="obscura/external-tools,obscura-tests/external-tools"
 
 # --- system packages --------------------------------------------------------------------------
 APT_PACKAGES=(
@@ -39,23 +76,23 @@ rustup component add rustfmt clippy llvm-tools
 # --- static checks -----------------------------------------------------------------------------
 step "cargo fmt --check"
 cargo fmt --all --check
-step "cargo clippy (workspace, all targets, warnings denied)"
+step "cargo clippy (workspace, all targets, warnings denied: the plain cargo test build)"
 cargo clippy --workspace --all-targets -- -D warnings
+# The dev profile and the features of the test run below, so the OpenCV bindings generated
+# here serve it as well.
+step "cargo clippy (workspace, all targets, with every test gate and opencv)"
+cargo clippy --workspace --all-targets --features "$GATES" -- -D warnings
 step "cargo clippy (obscura-core, every feature)"
 cargo clippy -p obscura-core --all-targets --all-features -- -D warnings
-# Release, so the OpenCV bindings generated here serve the tests below as well.
-step "cargo clippy (obscura with the opencv feature)"
-cargo clippy --release -p obscura --all-targets --features opencv -- -D warnings
 
 # --- tests ---------------------------------------------------------------------------------------
-step "cargo test (every package except the integration tests)"
-cargo test --workspace --exclude obscura-tests
-
-step "integration tests (tests/: the firmware under QEMU on both chips, end-to-end runs)"
+# One build, one run: the unit and integration tests of every package, the firmware under QEMU
+# on both chips, the python3-opencv, mrcal and real-photo suites, the OpenCV cross-checks.
+step "cargo test (the whole workspace with every test gate, dev profile)"
 rm -f target/firmware/checks-summary.txt
 log=$(mktemp)
 set +e
-cargo test -p obscura-tests 2>&1 | tee "$log"
+cargo test --workspace --no-fail-fast --features "$GATES" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
 # Totals over the firmware test binaries (tests/tests/firmware*.rs), from cargo's own lines.
@@ -64,22 +101,24 @@ read -r fw_passed fw_failed < <(awk '
   /Running / { fw = 0 }
   fw && /^test result:/ { p += $4; f += $6 }
   END { print p + 0, f + 0 }' "$log")
+# No suite may be left out of this run: an ignored test is one whose gate is missing from GATES.
+ignored=$(awk '/^test result:/ { n += $8 } END { print n + 0 }' "$log")
 rm -f "$log"
 chips=$(cat target/firmware/checks-summary.txt 2>/dev/null || echo "no on-chip summary written")
-step "firmware tests: ${fw_passed} passed, ${fw_failed} failed (shared checks on the chips: ${chips})"
-[ "$status" -eq 0 ] || { echo "integration tests failed"; exit "$status"; }
-
-step "OpenCV and mrcal cross-checks (obscura with the opencv feature, release)"
-cargo test --release -p obscura --features opencv --lib --test xcheck_opencv --test xcheck_mrcal --test xcheck_cli
+echo "==> firmware tests: ${fw_passed} passed, ${fw_failed} failed (shared checks on the chips: ${chips})"
+[ "$status" -eq 0 ] || { echo "tests failed"; exit "$status"; }
+[ "$ignored" -eq 0 ] || { echo "$ignored tests were ignored: a test gate is missing from GATES"; exit 1; }
 
 # --- fuzzing (bounded) -------------------------------------------------------------------------
+# Every target first replays its committed corpus (core/fuzz/corpus, host/fuzz/corpus), then
+# fuzzes on from there for FUZZ_SECONDS.
 FUZZ_SECONDS=${FUZZ_SECONDS:-10}
 step "fuzzing: nightly toolchain and cargo-fuzz"
 rustup toolchain install nightly --profile minimal
 command -v cargo-fuzz >/dev/null || cargo +nightly install cargo-fuzz --locked
-step "fuzzing obscura-core (each target ${FUZZ_SECONDS} s)"
+step "fuzzing obscura-core (each target: its corpus, then ${FUZZ_SECONDS} s)"
 core/fuzz/run-bounded.sh "$FUZZ_SECONDS"
-step "fuzzing the obscura parsers (each target ${FUZZ_SECONDS} s)"
+step "fuzzing the obscura parsers (each target: its corpus, then ${FUZZ_SECONDS} s)"
 host/fuzz/run-bounded.sh "$FUZZ_SECONDS"
 
 step "cargo doc (warnings denied)"
@@ -93,4 +132,6 @@ for target in thumbv7em-none-eabihf thumbv7m-none-eabi; do
   done
 done
 
-step "all tests passed in $((SECONDS - start)) s"
+end_step
+echo
+echo "==> all tests passed in $((SECONDS - start)) s"

@@ -5,8 +5,11 @@
 #
 # SECONDS is the time per target (libFuzzer -max_total_time). Without TARGETs, all targets of
 # core/fuzz/Cargo.toml run one after the other. Installs cargo-fuzz (crates.io) if it is missing;
-# needs the nightly toolchain (`rustup toolchain install nightly`). Corpora are kept in
-# $OBSCURA_FUZZ_CORPUS (default: core/fuzz/corpus/<target>, git-ignored) so repeated runs build on
+# needs the nightly toolchain (`rustup toolchain install nightly`). Every target starts from its
+# committed corpus core/fuzz/corpus/<target>/ (a few dozen small inputs minimised with
+# `cargo fuzz cmin`; libFuzzer replays all of it before mutating), then fuzzes on for SECONDS.
+# New inputs go to $OBSCURA_FUZZ_CORPUS/<target> (default: core/fuzz/target/corpus-grown, not
+# committed) so the committed corpus is never rewritten by a run and repeated runs build on
 # earlier ones; crashes are written to core/fuzz/artifacts/<target>/. A per-input timeout
 # (OBSCURA_FUZZ_INPUT_TIMEOUT seconds, default 10) turns a non-terminating call into a finding.
 # Prints one line per target with the executions run, and exits non-zero if any target found a
@@ -46,11 +49,13 @@ cargo +nightly fuzz build -O -a --target-dir "$target_dir" >&2
 
 failed=()
 for t in "${targets[@]}"; do
-    corpus=${OBSCURA_FUZZ_CORPUS:-$here/corpus}/$t
-    mkdir -p "$corpus" "$here/artifacts/$t"
+    grown=${OBSCURA_FUZZ_CORPUS:-$here/target/corpus-grown}/$t
+    committed=$here/corpus/$t
+    mkdir -p "$grown" "$committed" "$here/artifacts/$t"
     log=$(mktemp)
     status=0
-    cargo +nightly fuzz run -O -a --target-dir "$target_dir" "$t" "$corpus" -- \
+    # libFuzzer writes new inputs to the first corpus directory only.
+    cargo +nightly fuzz run -O -a --target-dir "$target_dir" "$t" "$grown" "$committed" -- \
         -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb=2048 \
         -print_final_stats=1 >"$log" 2>&1 || status=$?
     execs=$(grep -E '^stat::number_of_executed_units:' "$log" | awk '{print $2}' | tail -1)
@@ -59,7 +64,7 @@ for t in "${targets[@]}"; do
         grep -A3 -E 'panicked|ERROR: libFuzzer|SUMMARY|Test unit written|artifact_prefix|Timeout|out-of-memory' "$log" >&2 || tail -40 "$log" >&2
         failed+=("$t")
     else
-        echo "fuzz $t: ${execs:-?} executions in ${seconds} s, no finding"
+        echo "fuzz $t: $(find "$committed" -type f | wc -l) corpus inputs replayed, ${execs:-?} executions in ${seconds} s, no finding"
     fi
     rm -f "$log"
 done

@@ -2,11 +2,14 @@
 # Runs every fuzz target of the obscura parsers (or the targets named) for SECONDS each.
 #   host/fuzz/run-bounded.sh SECONDS [TARGET...]
 # Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each target starts
-# from its committed seeds (seeds/TARGET) plus the corpus grown by earlier runs
-# (corpus/TARGET, not committed). Per target it prints the executions run and whether it found
-# anything. Exits non-zero if any target crashed, hung (> 10 s on one input), ran out of memory
-# (> 2 GB) or failed to build; the reproducer is in artifacts/TARGET/ — turn it into a
-# regression test in host/tests/parsers_regressions.rs.
+# from its committed inputs — the hand-written seeds (seeds/TARGET) and the corpus minimised
+# with `cargo fuzz cmin` (corpus/TARGET); libFuzzer replays them all before mutating — plus
+# the inputs grown by earlier runs ($OBSCURA_FUZZ_CORPUS/TARGET, default
+# target/corpus-grown/TARGET, not committed: a run never rewrites the committed corpus). Per
+# target it prints the executions run and whether it found anything. Exits non-zero if any
+# target crashed, hung (> 10 s on one input), ran out of memory (> 2 GB) or failed to build;
+# the reproducer is in artifacts/TARGET/ — turn it into a regression test in
+# host/tests/parsers_props.rs.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 if [[ $# -lt 1 || ! "$1" =~ ^[0-9]+$ ]]; then
@@ -29,10 +32,12 @@ if ! cargo +nightly fuzz build --target-dir "$target_dir" >"$target_dir.build.lo
 fi
 failed=0
 for t in "${targets[@]}"; do
-    mkdir -p "corpus/$t" "artifacts/$t"
+    grown="${OBSCURA_FUZZ_CORPUS:-$here/target/corpus-grown}/$t"
+    mkdir -p "$grown" "corpus/$t" "artifacts/$t"
     log="$(mktemp)"
     status=0
-    cargo +nightly fuzz run --target-dir "$target_dir" "$t" "corpus/$t" "seeds/$t" -- \
+    # libFuzzer writes new inputs to the first corpus directory only.
+    cargo +nightly fuzz run --target-dir "$target_dir" "$t" "$grown" "corpus/$t" "seeds/$t" -- \
         -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
         -print_final_stats=1 -artifact_prefix="artifacts/$t/" >"$log" 2>&1 || status=$?
     execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)"
@@ -42,7 +47,7 @@ for t in "${targets[@]}"; do
         ls "artifacts/$t" >&2 || true
         grep -E 'panicked|ERROR|SUMMARY' "$log" | head -5 >&2 || true
     else
-        echo "fuzz $t: ${execs:-?} executions in ${seconds} s, no findings"
+        echo "fuzz $t: $(find "corpus/$t" "seeds/$t" -type f | wc -l) committed inputs replayed, ${execs:-?} executions in ${seconds} s, no findings"
     fi
     rm -f "$log"
 done

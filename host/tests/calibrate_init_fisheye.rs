@@ -5,7 +5,8 @@
 //! datasets README: fx 289.599, cx 399.678, cy 273.887). No view of the full set is dropped:
 //! the detector orders them correctly (its ordering tests), so a drop would be a false alarm.
 //!
-//! Run with `--nocapture` for the spread of fx, cx across the subsets beside the mean σ.
+//! Built with the test gate `real-photos` (host/Cargo.toml); the suite fails in one line when
+//! the folder is absent. Run with `--nocapture` for the spread of fx, cx across the subsets beside the mean σ.
 
 mod support;
 

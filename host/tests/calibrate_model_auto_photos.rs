@@ -1,6 +1,7 @@
 //! `calibrate --model auto --cross-validate` on real photos, through the binary: the fisheye
-//! set `../shared/datasets/ros-fisheye-800` (24 photos of an 8×6 board; the suite fails with
-//! one line when the folder is absent) and the bundled OpenCV photos
+//! set `../shared/datasets/ros-fisheye-800` (24 photos of an 8×6 board; with the feature
+//! `real-photos`, the test fails with one line when the folder is absent; without it, the test
+//! is listed as ignored) and the bundled OpenCV photos
 //! (calib-data/photos/opencv-right, 9×6, a pinhole-like lens).
 //!
 //! Expectations checked (no ground truth exists for photos; what is measured is which model
@@ -71,6 +72,10 @@ fn print_tables(name: &str, doc: &Value) {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "real-photos"),
+    ignore = "needs ../shared/datasets/ros-fisheye-800 (or OBSCURA_DATASETS): tests/run-all.sh runs this test (feature real-photos)"
+)]
 fn fisheye_800_picks_kb4() {
     let dir = support::datasets::require(support::datasets::ROS_FISHEYE_800);
     let doc = calibrate_auto(&support::datasets::images(&dir), "8x6");

@@ -105,6 +105,10 @@ fn temp(name: &str) -> std::path::PathBuf {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "python-opencv"),
+    ignore = "needs /usr/bin/python3 with cv2 (python3-opencv): tests/run-all.sh installs it and runs this test (feature python-opencv)"
+)]
 fn opencv_yaml_loads_in_cv2_filestorage() {
     assert!(python_has("cv2"), "/usr/bin/python3 with cv2 is required");
     for model in [
@@ -159,29 +163,42 @@ fn opencv_yaml_loads_in_cv2_filestorage() {
     }
 }
 
+/// The four models mrcal shares with Obscura.
+const MRCAL_MODELS: [LensModel; 4] = [
+    LensModel::OpenCv4,
+    LensModel::OpenCv5,
+    LensModel::OpenCv8,
+    LensModel::OpenCv12,
+];
+
 #[test]
-fn mrcal_cameramodel_loads_in_mrcal() {
+fn mrcal_cameramodel_text_has_the_extrinsics_and_refuses_kb4() {
     let kb = CameraFile::from_calibration(&calibration(LensModel::KannalaBrandt4));
     assert!(
         mrcal_model::to_cameramodel(&kb).is_err(),
         "mrcal has no kb4"
     );
-    if !python_has("mrcal") {
-        eprintln!("mrcal is not installed for /usr/bin/python3: only the text is checked");
+    for model in MRCAL_MODELS {
+        let cam = CameraFile::from_calibration(&calibration(model));
+        let text = mrcal_model::to_cameramodel(&cam).unwrap();
+        assert!(text.contains("'extrinsics'") && text.contains("'rt_cam_ref'"));
     }
-    for model in [
-        LensModel::OpenCv4,
-        LensModel::OpenCv5,
-        LensModel::OpenCv8,
-        LensModel::OpenCv12,
-    ] {
+}
+
+#[test]
+#[cfg_attr(
+    not(feature = "mrcal"),
+    ignore = "needs the mrcal Python module (python3-mrcal): tests/run-all.sh installs it and runs this test (feature mrcal)"
+)]
+fn mrcal_cameramodel_loads_in_mrcal() {
+    assert!(
+        python_has("mrcal"),
+        "/usr/bin/python3 with the mrcal module is required (Debian: python3-mrcal)"
+    );
+    for model in MRCAL_MODELS {
         let cal = calibration(model);
         let cam = CameraFile::from_calibration(&cal);
         let text = mrcal_model::to_cameramodel(&cam).unwrap();
-        assert!(text.contains("'extrinsics'") && text.contains("'rt_cam_ref'"));
-        if !python_has("mrcal") {
-            continue;
-        }
         let path = temp(&format!("{model}.cameramodel"));
         std::fs::write(&path, &text).unwrap();
         let script = format!(

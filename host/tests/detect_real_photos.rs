@@ -20,8 +20,9 @@
 //! with at least `min_corners` corners): fisheye-800 all 24, udacity at least 18 of 20
 //! (the two 1281×721 images may be refused for their size), every bundled photo.
 //!
-//! `cargo test --release -p obscura --test detect_real_photos -- --nocapture` prints a
-//! per-image table.
+//! Built with the test gates `python-opencv` and `real-photos` (host/Cargo.toml).
+//! `cargo test -p obscura --features python-opencv,real-photos --test detect_real_photos --
+//! --nocapture` prints a per-image table.
 
 mod support;
 

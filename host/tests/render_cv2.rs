@@ -5,7 +5,8 @@
 //! slip would be ≈ 0.7 px). The other bundled scenes are checked where cv2 is reliable (blur
 //! and noise) and reported where it is not (saturated glare defeats its thresholding).
 //!
-//! Python and cv2 are required: the test fails, loudly, if they are missing.
+//! Python and cv2 are required (the suite is built with the test gate `python-opencv`, see
+//! host/Cargo.toml): the test fails, loudly, if they are missing.
 //!
 //! Every fourth view is rendered (the renderer is slow in unoptimised test builds); the whole
 //! set is checked by `cargo run --release -p obscura -- render …` followed by the script.

@@ -1,14 +1,72 @@
 //! `obscura report --quick` end to end (through the library entry point the binary calls): the
-//! files exist and parse, and the report's structural claims hold on its own raw numbers —
-//! f64 is more accurate than f32, more undistortion iterations never increase the error, every
-//! Pareto front is non-empty and monotone, every knob has its table. Absolute times are not
-//! checked (a shared machine's times are not reproducible).
+//! files exist and parse, and the report's claims hold on its own raw numbers — the f64
+//! undistortion round trip is more accurate than every f32 one, the f32 projection stays within
+//! f32 rounding of the f64 reference, more undistortion iterations never increase the error,
+//! every Pareto front is non-empty, monotone and exactly the non-dominated rows of its group
+//! (checked against the definition, not the report's own function), the calibration of the
+//! default scene recovers its camera to the accuracy measured, every knob has its table.
+//! Absolute times are not checked (a shared machine's times are not reproducible).
 
 use std::path::{Path, PathBuf};
 
-use obscura::report::pareto::{is_monotone, pareto_front};
+use obscura::report::pareto::is_monotone;
 use obscura::report::{ReportOptions, run};
 use serde_json::Value;
+
+/// Largest f32 projection error allowed against the f64 reference (px): 8 ulp of an f32
+/// coordinate below 2048 px (ulp 2⁻¹² px there). The bundled cameras are at most 1280 px wide;
+/// each projection rounds a handful of times (rotation, division, the distortion polynomial,
+/// the affine step), and the measured maximum is 1.8e-4 px (≈ 1.5 ulp), so the bound has a
+/// margin of ≈ 5× and fails for any f32 path that loses more than a few bits (an approximate
+/// `sqrt`/`atan` would be ≈ 1e-3 relative). It applies to every backend that rounds correctly:
+/// f32/libm and f32/fpu everywhere, f32/micromath on the polynomial (OpenCV) models; micromath's
+/// `atan` makes its kb4 projection pixels off by design (README: "≈ 2 px off"), so that one is
+/// only printed.
+const F32_PROJECT_MAX_PX: f64 = 8.0 / 4096.0;
+
+/// Bound on the RMS difference between the recovered and the true default camera over the
+/// report's grid in `--quick` (px): measured 0.080 px (opencv5 from 6 training views; the full
+/// report's 20 views give 0.051 px, README) with a margin of 1.5×. The quick run is seeded and
+/// deterministic, so the margin only absorbs deliberate changes to the solver or detector (the
+/// former bound, 1 px, was 12× the figure and could not catch a regression of the accuracy).
+const QUICK_TRUTH_RMS_PX: f64 = 0.12;
+
+/// Bound on the held-out views' reprojection RMS in `--quick` (px): measured 0.0088 px (the
+/// rendered corners are exact to ≈ 0.01 px), with a margin of ≈ 2×.
+const QUICK_HELD_RMS_PX: f64 = 0.02;
+
+/// Whether `a` dominates `b` as the report's Pareto front defines it (cost and error both no
+/// larger, one strictly smaller).
+fn dominates(a: (f64, f64), b: (f64, f64)) -> bool {
+    a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1)
+}
+
+/// A measured point the front may contain: both coordinates finite and non-negative (a failed
+/// measurement is never optimal).
+fn valid(p: (f64, f64)) -> bool {
+    p.0.is_finite() && p.1.is_finite() && p.0 >= 0.0 && p.1 >= 0.0
+}
+
+/// The Pareto front of the rows `members` by brute force from the definition: every valid row
+/// that no other valid row dominates, the first of exact duplicates, sorted by cost.
+fn brute_force_front(points: &[(f64, f64)], members: &[usize]) -> Vec<usize> {
+    let candidates: Vec<usize> = members
+        .iter()
+        .copied()
+        .filter(|&i| valid(points[i]))
+        .collect();
+    let mut front: Vec<usize> = candidates
+        .iter()
+        .copied()
+        .filter(|&i| {
+            candidates
+                .iter()
+                .all(|&j| !dominates(points[j], points[i]) && !(j < i && points[j] == points[i]))
+        })
+        .collect();
+    front.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
+    front
+}
 
 fn calib_data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../calib-data")
@@ -93,8 +151,9 @@ fn quick_report_files_and_structural_claims() {
         );
     }
 
-    // f64 is more accurate than f32 (undistortion: a genuine round trip for both; projection:
-    // f64 is the reference), for every model and every f32 backend.
+    // The f64 undistortion round trip is more accurate than every f32 one (a genuine round trip
+    // for both), and the f32 projection is within f32 rounding of f64 (the reference, whose own
+    // error is zero by construction and so is not compared), for every model and backend.
     let backends = json["raw"]["backends"].as_array().expect("backends");
     let models: Vec<&str> = {
         let mut m: Vec<&str> = backends
@@ -114,15 +173,19 @@ fn quick_report_files_and_structural_claims() {
                 .unwrap_or_else(|| panic!("{model} {scalar} missing"))
         };
         let f64_undistort = of("f64/libm", "undistort");
-        let f64_project = of("f64/libm", "project");
         for f32_like in ["f32/libm", "f32/fpu", "f32/micromath"] {
             assert!(
                 f64_undistort < of(f32_like, "undistort"),
                 "{model}: f64 undistortion {f64_undistort} not below {f32_like}"
             );
+            let project = of(f32_like, "project");
+            eprintln!("{model} {f32_like}: projection max {project:.3e} px vs f64");
+            if f32_like == "f32/micromath" && model == "kb4" {
+                continue;
+            }
             assert!(
-                f64_project < of(f32_like, "project"),
-                "{model}: projection {f32_like}"
+                (0.0..=F32_PROJECT_MAX_PX).contains(&project),
+                "{model}: {f32_like} projection error {project} px outside [0, {F32_PROJECT_MAX_PX}]"
             );
         }
         assert!(
@@ -169,7 +232,7 @@ fn quick_report_files_and_structural_claims() {
     }
 
     // Each knob with an error measure has non-empty, monotone Pareto fronts per group, and
-    // they are what pareto_front computes from the rows.
+    // each is exactly the non-dominated rows of its group (brute force from the definition).
     for k in knobs.iter().filter(|k| k["id"] != "render") {
         let rows = k["rows"].as_array().expect("rows");
         let points: Vec<(f64, f64)> = rows
@@ -200,8 +263,7 @@ fn quick_report_files_and_structural_claims() {
             let members: Vec<usize> = (0..rows.len())
                 .filter(|&i| rows[i]["group"] == f["group"])
                 .collect();
-            let sub: Vec<(f64, f64)> = members.iter().map(|&i| points[i]).collect();
-            let expected: Vec<usize> = pareto_front(&sub).into_iter().map(|j| members[j]).collect();
+            let expected = brute_force_front(&points, &members);
             assert_eq!(idx, expected, "{} group {}", k["id"], f["group"]);
             let sweet = f["sweet_spot"].as_u64().map(|i| i as usize);
             assert!(
@@ -213,12 +275,18 @@ fn quick_report_files_and_structural_claims() {
     }
 
     // The calibration knob found the default scene's camera: the true model's fit is within
-    // a pixel of the truth over the whole image, and the held-back views were evaluated.
+    // the measured accuracy (with its margin) of the truth over the whole image, and the
+    // held-back views were evaluated.
     let m = json["raw"]["models"].as_array().expect("models");
     let opencv5 = m
         .iter()
         .find(|p| p["scene"] == "default" && p["model"] == "opencv5")
         .expect("default/opencv5");
-    assert!(num(&opencv5["truth_error"]["rms"]) < 1.0, "{opencv5}");
-    assert!(num(&opencv5["held_rms_px"]) < 0.1, "{opencv5}");
+    let truth_rms = num(&opencv5["truth_error"]["rms"]);
+    let held_rms = num(&opencv5["held_rms_px"]);
+    eprintln!(
+        "default/opencv5: {truth_rms:.4} px RMS vs the true camera, held-out {held_rms:.4} px"
+    );
+    assert!(truth_rms < QUICK_TRUTH_RMS_PX, "{opencv5}");
+    assert!(held_rms < QUICK_HELD_RMS_PX, "{opencv5}");
 }

@@ -1,5 +1,5 @@
-//! Obscura against mrcal (`mrcal-calibrate-cameras`, Debian's mrcal and python3-mrcal; no
-//! cargo feature needed). Like-for-like (regularisation, board warp and outlier rejection
+//! Obscura against mrcal (`mrcal-calibrate-cameras`, Debian's mrcal and python3-mrcal; built
+//! with the test gate `mrcal`, see host/Cargo.toml). Like-for-like (regularisation, board warp and outlier rejection
 //! off), the two solves put the pixels within 1e-4 px of each other across the image, on the
 //! bundled photos and on the default scene. The tests fail, saying how to install it, when
 //! mrcal is missing.

@@ -12,6 +12,10 @@ use obscura_tests::report::{
 };
 
 #[test]
+#[cfg_attr(
+    not(feature = "qemu"),
+    ignore = "needs qemu-system-arm: tests/run-all.sh installs it and runs this test (feature qemu)"
+)]
 fn instruction_counts_repeat_exactly_and_have_not_regressed() {
     let committed = read_committed("costs.json").expect("the committed cost table");
     let pinned = committed_counts(&committed);

@@ -51,6 +51,10 @@ fn describe(sites: &[PanicSite]) -> String {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "qemu"),
+    ignore = "needs qemu-system-arm: tests/run-all.sh installs it and runs this test (feature qemu)"
+)]
 fn the_firmware_entry_points_have_no_reachable_panic_on_either_chip() {
     let _one_at_a_time = NOPANIC_BINARY
         .lock()

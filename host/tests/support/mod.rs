@@ -7,6 +7,21 @@ pub mod synth;
 
 use std::path::PathBuf;
 
+/// Stands in for a suite that needs something outside Rust (a tool, the real photos): one
+/// test named after the suite, ignored with `$why` as its reason, built only while one of the
+/// suite's features is off. `cargo test` then lists the suite as ignored on one line, never as
+/// passed; with the features on this test is not built and the suite itself runs (its
+/// `[[test]]` entry in host/Cargo.toml has them as `required-features`).
+macro_rules! suite_needs {
+    ($suite:ident, features = [$($feature:literal),+], $why:literal) => {
+        #[cfg(not(all($(feature = $feature),+)))]
+        #[test]
+        #[ignore = $why]
+        fn $suite() {}
+    };
+}
+pub(crate) use suite_needs;
+
 /// The workspace root (host/..).
 pub fn workspace() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
