@@ -9,7 +9,11 @@
 # in-process OpenCV ones included; the fuzz targets replay their committed corpora. Every step
 # prints its start time, and the run ends with the duration of each step.
 #
-# MEASURED-TIMES
+# Time: the previous layout took 1435 s in CI (2 cores), of which the release build of
+# `obscura` with OpenCV (clippy --release, then test --release: a second copy of every crate,
+# codegen-units = 1 with LTO) was the duplicated part; this layout drops it, and the fuzz targets
+# start from their corpora instead of rediscovering them. The per-step durations printed at the
+# end are the measurement; compare them with the 20 min budget (issue 18, item 8).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 

@@ -59,9 +59,9 @@ fn brute_force_front(points: &[(f64, f64)], members: &[usize]) -> Vec<usize> {
         .iter()
         .copied()
         .filter(|&i| {
-            candidates
+            !candidates
                 .iter()
-                .all(|&j| !dominates(points[j], points[i]) && !(j < i && points[j] == points[i]))
+                .any(|&j| dominates(points[j], points[i]) || (j < i && points[j] == points[i]))
         })
         .collect();
     front.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));

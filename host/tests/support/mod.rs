@@ -12,6 +12,7 @@ use std::path::PathBuf;
 /// suite's features is off. `cargo test` then lists the suite as ignored on one line, never as
 /// passed; with the features on this test is not built and the suite itself runs (its
 /// `[[test]]` entry in host/Cargo.toml has them as `required-features`).
+#[allow(unused_macros)] // used by tests/external_suites.rs only
 macro_rules! suite_needs {
     ($suite:ident, features = [$($feature:literal),+], $why:literal) => {
         #[cfg(not(all($(feature = $feature),+)))]
@@ -20,6 +21,7 @@ macro_rules! suite_needs {
         fn $suite() {}
     };
 }
+#[allow(unused_imports)]
 pub(crate) use suite_needs;
 
 /// The workspace root (host/..).
