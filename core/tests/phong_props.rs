@@ -8,8 +8,8 @@
 mod support_optics;
 
 use obscura_core::Real;
-use obscura_core::random::SplitMix64;
 use obscura_core::linalg::{Point3, Vector3, norm, try_normalize};
+use obscura_core::random::SplitMix64;
 use obscura_core::shading::lobe::{reflect, specular_lobe_from_angle};
 use obscura_core::shading::{Channels, Light, PhongMaterial, PhongModel, Rgb};
 use proptest::prelude::*;

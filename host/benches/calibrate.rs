@@ -21,8 +21,8 @@ use std::time::Instant;
 
 use obscura::calibrate::synthetic::{Scene, SceneOptions};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
-use obscura::corners_json::{CornersFile, ImageEntry, read_corners, to_json};
 use obscura::detect::{BoardCorners, Corner, NotFound, RefineStatus};
+use obscura::formats::corners_json::{CornersFile, ImageEntry, read_corners, to_json};
 use obscura_core::camera::distortion::LensModel;
 
 /// The 10 ms target for 20 views.

@@ -18,11 +18,11 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
 
-use obscura::calibrate::camera_json::CameraFile;
 use obscura::calibrate::synthetic::{Scene, SceneOptions, default_intrinsics};
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
-use obscura::corners_json::read_corners;
 use obscura::detect::{BoardSize, Detector};
+use obscura::formats::camera_json::CameraFile;
+use obscura::formats::corners_json::read_corners;
 use obscura::xcheck::mrcal::{MrcalMode, run_mrcal};
 use obscura::xcheck::opencv as cv;
 use obscura::xcheck::run::{plain_options, round_to_f32};

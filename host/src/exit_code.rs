@@ -23,8 +23,8 @@ use crate::cli::calibrate::CalibrateCommandError;
 use crate::cli::demo::DemoCommandError;
 use crate::cli::detect::DetectCommandError;
 use crate::cli::render::RenderCommandError;
-use crate::corners_json::CornersJsonError;
 use crate::demo::DemoError;
+use crate::formats::corners_json::CornersJsonError;
 use crate::imageio::ImageIoError;
 use crate::scene::SceneError;
 

@@ -18,8 +18,7 @@
 //!   flushed, then renamed, so an interrupted run never leaves a half-written file. An existing
 //!   output is never replaced without `--force`; the commands check all their outputs before
 //!   doing any work.
-//! * **Inputs** — every parser ([`scene`], [`corners_json`], [`corners_vnl`],
-//!   [`calibrate::camera_json`], [`calibrate::io`]) rejects a bad file with an error naming the
+//! * **Inputs** — every parser ([`scene`] and the file formats in [`formats`]) rejects a bad file with an error naming the
 //!   file, the line or field, and the problem; they are fuzzed (`host/fuzz/run-bounded.sh`) and
 //!   property-tested (`host/tests/parsers_props.rs`). Images are checked while decoding: an
 //!   empty, truncated or corrupt file is reported per image, never fatal to the run.
@@ -27,8 +26,8 @@
 //!   [`imageio::MAX_PIXELS`] pixels (from the header) and [`imageio::MAX_FILE_BYTES`] bytes;
 //!   at most [`cli::inputs::MAX_IMAGES`] images per run; scenes within [`scene::limits`]
 //!   (image size, 1000 views, 2·10⁶ corners); camera files within
-//!   [`calibrate::io::MAX_CAMERA_FILE_BYTES`]; corners.vnl within
-//!   [`corners_vnl::MAX_VNL_BYTES`].
+//!   [`formats::camera_file::MAX_CAMERA_FILE_BYTES`]; corners.vnl within
+//!   [`formats::corners_vnl::MAX_VNL_BYTES`].
 //! * **Messy folders** — `obscura calibrate DIR` takes a directory, uses each image once
 //!   (identical files are reported as duplicates), leaves out images of another size than the
 //!   others, reports every unusable image with its reason, and calibrates from the rest
@@ -37,14 +36,17 @@
 pub mod atomic_write;
 pub mod calibrate;
 pub mod cli;
-pub mod corners_json;
-pub mod corners_vnl;
 pub mod demo;
 pub mod detect;
 pub mod exit_code;
+pub mod formats;
 pub mod imageio;
 pub mod render;
 pub mod report;
 pub mod scene;
-pub mod truth_json;
 pub mod xcheck;
+
+// The formats' paths before they moved to `formats/`, for callers not yet updated (hidden:
+// the one place to read is `formats`).
+#[doc(hidden)]
+pub use formats::{corners_json, corners_vnl, truth_json};

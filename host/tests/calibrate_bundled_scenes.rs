@@ -15,9 +15,9 @@ use obscura::calibrate::model_choice::select_model;
 use obscura::calibrate::synthetic::Rng;
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::detect::{BoardIndex, BoardSize, Detector};
+use obscura::formats::truth_json::{TruthCamera, build};
 use obscura::render::Renderer;
 use obscura::scene::load_scene;
-use obscura::truth_json::{TruthCamera, build};
 use obscura_core::camera::distortion::LensModel;
 use render_support::bundled;
 

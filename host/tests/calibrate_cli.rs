@@ -67,7 +67,7 @@ fn from_corners_with_every_output() {
     let tz = doc["views"][0]["tvec"][2].as_f64().unwrap();
     assert!((tz / 25.0 - 15.91).abs() < 0.05, "{tz}");
     let camera =
-        obscura::calibrate::camera_json::parse_camera(&std::fs::read_to_string(&cam).unwrap())
+        obscura::formats::camera_json::parse_camera(&std::fs::read_to_string(&cam).unwrap())
             .unwrap();
     assert_eq!(camera.pinhole[0], doc["fx"].as_f64().unwrap());
     assert!(

@@ -5,9 +5,10 @@
 mod calibrate_common;
 
 use calibrate_common::{floats, python_has};
-use obscura::calibrate::camera_json::{CameraFile, parse_camera, to_json};
 use obscura::calibrate::synthetic::{Scene, SceneOptions};
-use obscura::calibrate::{CalibrationOptions, calibrate, mrcal_model, opencv_yaml, output};
+use obscura::calibrate::{CalibrationOptions, calibrate, output};
+use obscura::formats::camera_json::{CameraFile, parse_camera, to_json};
+use obscura::formats::{cameramodel, opencv_yaml};
 use obscura_core::camera::distortion::LensModel;
 use serde_json::Value;
 
@@ -163,7 +164,7 @@ fn opencv_yaml_loads_in_cv2_filestorage() {
 fn mrcal_cameramodel_loads_in_mrcal() {
     let kb = CameraFile::from_calibration(&calibration(LensModel::KannalaBrandt4));
     assert!(
-        mrcal_model::to_cameramodel(&kb).is_err(),
+        cameramodel::to_cameramodel(&kb).is_err(),
         "mrcal has no kb4"
     );
     if !python_has("mrcal") {
@@ -177,7 +178,7 @@ fn mrcal_cameramodel_loads_in_mrcal() {
     ] {
         let cal = calibration(model);
         let cam = CameraFile::from_calibration(&cal);
-        let text = mrcal_model::to_cameramodel(&cam).unwrap();
+        let text = cameramodel::to_cameramodel(&cam).unwrap();
         assert!(text.contains("'extrinsics'") && text.contains("'rt_cam_ref'"));
         if !python_has("mrcal") {
             continue;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use calibrate_common::{fixture, workspace};
-use obscura::corners_json::{CornersJsonError, parse_corners};
+use obscura::formats::corners_json::{CornersJsonError, parse_corners};
 use serde_json::{Value, json};
 
 const W: usize = 9;
@@ -268,7 +268,7 @@ fn full_board_indices_are_optional_and_any_order_reads_in_board_order() {
     let a = parse_corners(full, "a".as_ref()).unwrap();
     let b = parse_corners(shuffled, "b".as_ref()).unwrap();
     assert_eq!(a, b);
-    let text = obscura::corners_json::to_json(&a);
+    let text = obscura::formats::corners_json::to_json(&a);
     assert!(
         text.contains("\"indices\": [[0, 0], [0, 1], [1, 0], [1, 1]]"),
         "{text}"

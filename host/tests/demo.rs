@@ -4,10 +4,10 @@
 
 use std::process::Command;
 
-use obscura::calibrate::camera_json::parse_camera;
-use obscura::corners_json::read_corners;
 use obscura::demo::{self, DemoOptions, DemoProgress};
-use obscura::truth_json::read_truth;
+use obscura::formats::camera_json::parse_camera;
+use obscura::formats::corners_json::read_corners;
+use obscura::formats::truth_json::read_truth;
 
 /// The detector's target on the clean default scene (issue: ≤ 0.03 px RMS).
 const DETECTION_RMS_PX: f64 = 0.03;

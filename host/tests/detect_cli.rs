@@ -4,8 +4,8 @@ mod support;
 
 use std::process::Command;
 
-use obscura::corners_json::{CornersJsonError, parse_corners, read_corners};
 use obscura::detect::NotFound;
+use obscura::formats::corners_json::{CornersJsonError, parse_corners, read_corners};
 
 fn obscura() -> Command {
     Command::new(env!("CARGO_BIN_EXE_obscura"))
@@ -162,7 +162,11 @@ fn reader_accepts_the_schema() {
         })
     );
     // Round trip through the writer.
-    let again = parse_corners(&obscura::corners_json::to_json(&f), "again.json".as_ref()).unwrap();
+    let again = parse_corners(
+        &obscura::formats::corners_json::to_json(&f),
+        "again.json".as_ref(),
+    )
+    .unwrap();
     assert_eq!(again, f);
 }
 

@@ -28,9 +28,9 @@ mod render_support;
 use std::collections::HashMap;
 
 use obscura::detect::{BoardCorners, BoardIndex, BoardSize, DEFAULT_MIN_CORNERS, Detector};
+use obscura::formats::truth_json::{TruthFile, TruthView, build, read_truth, to_json};
 use obscura::render::Renderer;
 use obscura::scene::load_scene;
-use obscura::truth_json::{TruthFile, TruthView, build, read_truth, to_json};
 use render_support::bundled;
 
 /// A corner this close to the image border (px) is not required: the detector's documented

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use image::{DynamicImage, ImageBuffer, ImageFormat, Luma, Rgb};
-use obscura::corners_json::read_corners;
+use obscura::formats::corners_json::read_corners;
 use obscura::imageio::load_grey;
 use support::synth::{Scene, camera_homography};
 

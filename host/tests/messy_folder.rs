@@ -184,7 +184,7 @@ fn messy_folder_calibrates_from_the_usable_images_and_reports_the_rest() {
     // The camera: written, and a sane calibration of the 640×480 camera (OpenCV's result on
     // all 13 photos is fx ≈ fy ≈ 537 px, principal point ≈ (327, 249)).
     let cam =
-        obscura::calibrate::camera_json::parse_camera(&std::fs::read_to_string(&camera).unwrap())
+        obscura::formats::camera_json::parse_camera(&std::fs::read_to_string(&camera).unwrap())
             .unwrap();
     assert_eq!(cam.image_size, [640, 480]);
     let [fx, fy, cx, cy, _] = cam.pinhole;

@@ -10,17 +10,17 @@ mod support;
 
 use std::path::Path;
 
-use obscura::calibrate::camera_json::{self, CameraFile};
-use obscura::calibrate::io::cameramodel::parse_cameramodel;
-use obscura::calibrate::io::opencv_yaml::parse_opencv_yaml;
-use obscura::calibrate::mrcal_model::to_cameramodel;
-use obscura::calibrate::opencv_yaml::to_yaml;
-use obscura::corners_json::{
+use obscura::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound, RefineStatus};
+use obscura::formats::camera_json::{self, CameraFile};
+use obscura::formats::cameramodel::parse_cameramodel;
+use obscura::formats::cameramodel::to_cameramodel;
+use obscura::formats::corners_json::{
     ABSENT_RESIDUAL, ABSENT_SIGMA_PX, ABSENT_STATUS, CornersFile, ImageEntry, parse_corners,
     to_json,
 };
-use obscura::corners_vnl::{parse_vnl, to_vnl};
-use obscura::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound, RefineStatus};
+use obscura::formats::corners_vnl::{parse_vnl, to_vnl};
+use obscura::formats::opencv_yaml::parse_opencv_yaml;
+use obscura::formats::opencv_yaml::to_yaml;
 use obscura::scene::parse_scene;
 use obscura_core::camera::distortion::LensModel;
 use proptest::prelude::*;
@@ -468,8 +468,8 @@ fn reference_files_read_exactly() {
     let dir = support::workspace().join("calib-data/io");
     let k = [537.8123, 537.2514, 327.2156, 249.1087, 0.0];
     let d5 = vec![-0.2961, 0.1432, -5.9e-4, 4.5e-4, -0.0597];
-    let y = obscura::calibrate::io::opencv_yaml::read_opencv_yaml(&dir.join("opencv_opencv5.yaml"))
-        .unwrap();
+    let y =
+        obscura::formats::opencv_yaml::read_opencv_yaml(&dir.join("opencv_opencv5.yaml")).unwrap();
     assert_eq!(
         (y.model, y.image_size, y.pinhole),
         (LensModel::OpenCv5, [640, 480], k)
@@ -478,18 +478,15 @@ fn reference_files_read_exactly() {
         assert!((a - b).abs() <= 1e-15 * b.abs().max(1.0), "{a} vs {b}");
     }
     assert_eq!(y.rms_px, Some(0.1586));
-    let m = obscura::calibrate::io::cameramodel::read_cameramodel(
-        &dir.join("mrcal_opencv5.cameramodel"),
-    )
-    .unwrap();
+    let m = obscura::formats::cameramodel::read_cameramodel(&dir.join("mrcal_opencv5.cameramodel"))
+        .unwrap();
     assert_eq!(
         (m.model, m.image_size, m.pinhole, m.distortion),
         (LensModel::OpenCv5, [640, 480], k, d5)
     );
-    let m8 = obscura::calibrate::io::cameramodel::read_cameramodel(
-        &dir.join("mrcal_opencv8.cameramodel"),
-    )
-    .unwrap();
+    let m8 =
+        obscura::formats::cameramodel::read_cameramodel(&dir.join("mrcal_opencv8.cameramodel"))
+            .unwrap();
     assert_eq!(m8.model, LensModel::OpenCv8);
     assert_eq!(m8.distortion.len(), 8);
 }

@@ -5,7 +5,7 @@ mod render_support;
 
 use std::process::Command;
 
-use obscura::truth_json::read_truth;
+use obscura::formats::truth_json::read_truth;
 use render_support::{MATTE, small_scene};
 
 fn obscura() -> Command {

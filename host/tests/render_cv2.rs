@@ -16,9 +16,9 @@ use std::path::Path;
 use std::process::Command;
 
 use obscura::cli::render::image_name;
+use obscura::formats::truth_json::{build, to_json};
 use obscura::render::Renderer;
 use obscura::scene::load_scene;
-use obscura::truth_json::{build, to_json};
 use render_support::{bundled, workspace};
 
 /// The interpreter with cv2 4.6 (Debian's python3-opencv).

@@ -6,9 +6,9 @@
 mod render_support;
 
 use obscura::detect::{BoardSize, Detector};
+use obscura::formats::truth_json::build;
 use obscura::render::Renderer;
 use obscura::scene::load_scene;
-use obscura::truth_json::build;
 use render_support::bundled;
 
 /// RMS of the detector against the truth over every `step`-th view of a bundled scene.

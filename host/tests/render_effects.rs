@@ -528,7 +528,8 @@ fn chromatic_aberration_renders_each_channel_through_its_own_camera() {
     assert_ne!(rgb.channel(0), rgb.channel(1));
     // The truth records each channel's corners: the red ones 1 % farther from the centre.
     let r = Renderer::new(&s).expect("r");
-    let truth = obscura::truth_json::build(&s, r.plan(), &["a.png".to_owned()]).expect("truth");
+    let truth =
+        obscura::formats::truth_json::build(&s, r.plan(), &["a.png".to_owned()]).expect("truth");
     let chans = truth.views[0]
         .channel_corners
         .as_ref()
@@ -576,7 +577,8 @@ fn a_bowed_board_moves_the_corners_as_the_paraboloid_says() {
     let s = scene(&bowed);
     let r = Renderer::new(&s).expect("r");
     assert!(r.plan().bowed);
-    let truth = obscura::truth_json::build(&s, r.plan(), &["a.png".to_owned()]).expect("truth");
+    let truth =
+        obscura::formats::truth_json::build(&s, r.plan(), &["a.png".to_owned()]).expect("truth");
     // Corner (row i, col j) at (0.03 j, 0.03 i, bow·ρ²/ρ_max²) projected by the pinhole.
     let rho_max2 = (0.09f64 + 0.03 + 0.02).powi(2) + (0.06f64 + 0.03 + 0.02).powi(2);
     for (k, c) in truth.views[0].corners.iter().enumerate() {

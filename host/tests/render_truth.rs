@@ -6,9 +6,9 @@ mod render_support;
 
 use std::path::Path;
 
+use obscura::formats::truth_json::{TruthFile, build, parse_truth, to_json};
 use obscura::render::EffectPlan;
 use obscura::scene::{Scene, load_scene};
-use obscura::truth_json::{TruthFile, build, parse_truth, to_json};
 use obscura_core::linalg::Point3;
 use obscura_core::{AnyDistortion, Camera, Rigid3};
 use render_support::{BUNDLED, bundled};

@@ -60,7 +60,7 @@ fn a_board_that_does_not_match_the_corners_is_an_error() {
 
 #[test]
 fn a_bad_cameramodel_names_the_field() {
-    use obscura::calibrate::io::cameramodel::parse_cameramodel;
+    use obscura::formats::cameramodel::parse_cameramodel;
     let text =
         "{ 'lensmodel': 'LENSMODEL_OPENCV5', 'intrinsics': [ 1, 2, 3 ], 'imagersize': [ 64, 48 ] }";
     let e = parse_cameramodel(text, "c.cameramodel".as_ref())

@@ -7,10 +7,10 @@
 mod calibrate_common;
 
 use calibrate_common::workspace;
-use obscura::calibrate::camera_json::CameraFile;
 use obscura::calibrate::lens::parse_model;
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
-use obscura::corners_json::read_corners;
+use obscura::formats::camera_json::CameraFile;
+use obscura::formats::corners_json::read_corners;
 use obscura::xcheck::compare::projection_difference;
 use obscura::xcheck::mrcal::{MRCAL_INSTALL, MrcalMode, mrcal_available, run_mrcal};
 use obscura::xcheck::run::plain_options;

@@ -7,11 +7,11 @@
 mod calibrate_common;
 
 use calibrate_common::workspace;
-use obscura::calibrate::camera_json::CameraFile;
 use obscura::calibrate::lens::parse_model;
 use obscura::calibrate::synthetic::{Scene, SceneOptions, default_intrinsics};
 use obscura::calibrate::{Observations, calibrate};
-use obscura::corners_json::read_corners;
+use obscura::formats::camera_json::CameraFile;
+use obscura::formats::corners_json::read_corners;
 use obscura::xcheck::compare::projection_difference;
 use obscura::xcheck::opencv as cv;
 use obscura::xcheck::opencv_checks::{projection_check, undistortion_check};

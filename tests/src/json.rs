@@ -1,45 +1,50 @@
-//! A small JSON reader and writer for the workspace's fixtures and generated tables.
+//! The JSON documents of the workspace's fixtures and generated tables, read and written with
+//! `serde_json`.
 //!
-//! Numbers keep their source text ([`Json::Number`]), so a test compares a fixture's number
-//! with a table entry by parsing the text with Rust's correctly rounded `str::parse::<f64>`:
-//! the comparison is exact, whatever library wrote the JSON. The reader accepts standard JSON
-//! (RFC 8259) and nothing else; the writer emits objects with their keys in insertion order.
+//! Reading: [`Json::parse`] is `serde_json` (with `float_roundtrip`, so a number parses
+//! correctly rounded, exactly as Rust's `str::parse::<f64>` does: a test compares a fixture's
+//! number with a table entry bit for bit, whatever library wrote the JSON).
+//!
+//! Writing: a [`Json`] keeps its object keys in the order they were built (the generated
+//! tables list operations, chips and backends in a meaningful order; `serde_json`'s own map
+//! sorts them), and [`Json::pretty`] writes it through `serde_json` with the tables' layout
+//! (`TableFormatter`): two-space indentation, arrays of scalars on one line, floats as
+//! Rust's `{:?}` writes them (shortest round-trip form).
 
-use std::fmt::Write as _;
+use std::io::{self, Write};
 
-/// A JSON value. Objects keep their keys in source order.
+use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+use serde_json::ser::{CharEscape, Formatter};
+
+/// A JSON value. Objects keep their keys in the order given (a parsed document: in
+/// `serde_json`'s order, sorted).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Json {
     /// `null`.
     Null,
     /// `true` or `false`.
     Bool(bool),
-    /// A number, as its source text.
-    Number(String),
+    /// An integer.
+    Int(i128),
+    /// A number that is not an integer of 64 bits (always finite).
+    Float(f64),
     /// A string.
     String(String),
     /// An array.
     Array(Vec<Json>),
-    /// An object, in source order.
+    /// An object, in the order given.
     Object(Vec<(String, Json)>),
 }
 
 impl Json {
-    /// Parses a whole document.
+    /// Parses a whole document (standard JSON, RFC 8259, and nothing else).
     ///
     /// # Errors
-    /// A message with the byte offset of the first syntax error.
+    /// `serde_json`'s message, with the line and column of the first error.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let mut p = Parser {
-            s: text.as_bytes(),
-            i: 0,
-        };
-        let v = p.value()?;
-        p.ws();
-        if p.i != p.s.len() {
-            return Err(format!("trailing characters at byte {}", p.i));
-        }
-        Ok(v)
+        serde_json::from_str::<serde_json::Value>(text)
+            .map(Self::from)
+            .map_err(|e| e.to_string())
     }
 
     /// The member `key` of an object.
@@ -60,11 +65,13 @@ impl Json {
         }
     }
 
-    /// A number, parsed from its text (correctly rounded).
+    /// A number as f64 (an integer converted, correctly rounded).
     #[must_use]
     pub fn as_f64(&self) -> Option<f64> {
         match self {
-            Self::Number(t) => t.parse().ok(),
+            Self::Float(x) => Some(*x),
+            #[allow(clippy::cast_precision_loss)]
+            Self::Int(n) => Some(*n as f64),
             _ => None,
         }
     }
@@ -73,7 +80,7 @@ impl Json {
     #[must_use]
     pub fn as_u64(&self) -> Option<u64> {
         match self {
-            Self::Number(t) => t.parse().ok(),
+            Self::Int(n) => u64::try_from(*n).ok(),
             _ => None,
         }
     }
@@ -87,12 +94,11 @@ impl Json {
         }
     }
 
-    /// A number value from an f64, written with Rust's shortest round-trip formatting
-    /// (non-finite values become `null`).
+    /// A number value from an f64 (non-finite values become `null`).
     #[must_use]
     pub fn num(x: f64) -> Self {
         if x.is_finite() {
-            Self::Number(format!("{x:?}"))
+            Self::Float(x)
         } else {
             Self::Null
         }
@@ -101,7 +107,7 @@ impl Json {
     /// A number value from an integer.
     #[must_use]
     pub fn int(x: impl Into<i128>) -> Self {
-        Self::Number(x.into().to_string())
+        Self::Int(x.into())
     }
 
     /// A string value.
@@ -111,264 +117,203 @@ impl Json {
     }
 
     /// The document, pretty-printed with two-space indentation; arrays of scalars stay on
-    /// one line.
+    /// one line (`TableFormatter`); a final newline.
     #[must_use]
     pub fn pretty(&self) -> String {
-        let mut out = String::new();
-        self.write(&mut out, 0);
-        out.push('\n');
-        out
+        let mut one_line = Vec::new();
+        self.arrays_on_one_line(&mut one_line);
+        let formatter = TableFormatter {
+            one_line_arrays: one_line.into_iter(),
+            indent: 0,
+            has_value: false,
+            open: Vec::new(),
+        };
+        let mut out = Vec::new();
+        let mut ser = serde_json::Serializer::with_formatter(&mut out, formatter);
+        // Writing a `Json` into a Vec cannot fail: every key is a string.
+        let _ = self.serialize(&mut ser);
+        out.push(b'\n');
+        String::from_utf8(out).unwrap_or_default()
     }
 
     fn is_scalar(&self) -> bool {
         !matches!(self, Self::Array(_) | Self::Object(_))
     }
 
-    fn write(&self, out: &mut String, indent: usize) {
-        let pad = |out: &mut String, n: usize| out.extend(std::iter::repeat_n(' ', n));
+    /// For every array inside `self`, in the order they are written: whether all its elements
+    /// are scalars (it goes on one line).
+    fn arrays_on_one_line(&self, out: &mut Vec<bool>) {
         match self {
-            Self::Null => out.push_str("null"),
-            Self::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
-            Self::Number(t) => out.push_str(t),
-            Self::String(s) => write_string(out, s),
-            Self::Array(a) if a.iter().all(Self::is_scalar) => {
-                out.push('[');
-                for (k, v) in a.iter().enumerate() {
-                    if k > 0 {
-                        out.push_str(", ");
-                    }
-                    v.write(out, indent);
-                }
-                out.push(']');
-            }
             Self::Array(a) => {
-                out.push_str("[\n");
-                for (k, v) in a.iter().enumerate() {
-                    pad(out, indent + 2);
-                    v.write(out, indent + 2);
-                    out.push_str(if k + 1 < a.len() { ",\n" } else { "\n" });
+                out.push(a.iter().all(Self::is_scalar));
+                for v in a {
+                    v.arrays_on_one_line(out);
                 }
-                pad(out, indent);
-                out.push(']');
             }
             Self::Object(m) => {
-                out.push_str("{\n");
-                for (k, (key, v)) in m.iter().enumerate() {
-                    pad(out, indent + 2);
-                    write_string(out, key);
-                    out.push_str(": ");
-                    v.write(out, indent + 2);
-                    out.push_str(if k + 1 < m.len() { ",\n" } else { "\n" });
+                for (_, v) in m {
+                    v.arrays_on_one_line(out);
                 }
-                pad(out, indent);
-                out.push('}');
+            }
+            _ => {}
+        }
+    }
+}
+
+impl From<serde_json::Value> for Json {
+    fn from(v: serde_json::Value) -> Self {
+        use serde_json::Value as V;
+        match v {
+            V::Null => Self::Null,
+            V::Bool(b) => Self::Bool(b),
+            V::Number(n) => match (n.as_i64(), n.as_u64()) {
+                (Some(i), _) => Self::Int(i.into()),
+                (None, Some(u)) => Self::Int(u.into()),
+                (None, None) => n.as_f64().map_or(Self::Null, Self::Float),
+            },
+            V::String(s) => Self::String(s),
+            V::Array(a) => Self::Array(a.into_iter().map(Self::from).collect()),
+            V::Object(m) => Self::Object(m.into_iter().map(|(k, v)| (k, Self::from(v))).collect()),
+        }
+    }
+}
+
+impl Serialize for Json {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Null => s.serialize_unit(),
+            Self::Bool(b) => s.serialize_bool(*b),
+            Self::Int(n) => s.serialize_i128(*n),
+            Self::Float(x) => s.serialize_f64(*x),
+            Self::String(t) => s.serialize_str(t),
+            Self::Array(a) => {
+                let mut seq = s.serialize_seq(Some(a.len()))?;
+                for v in a {
+                    seq.serialize_element(v)?;
+                }
+                seq.end()
+            }
+            Self::Object(m) => {
+                let mut map = s.serialize_map(Some(m.len()))?;
+                for (k, v) in m {
+                    map.serialize_entry(k, v)?;
+                }
+                map.end()
             }
         }
     }
 }
 
-fn write_string(out: &mut String, s: &str) {
-    out.push('"');
-    for ch in s.chars() {
-        match ch {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\r' => out.push_str("\\r"),
-            '\t' => out.push_str("\\t"),
-            c if u32::from(c) < 0x20 => {
-                let _ = write!(out, "\\u{:04x}", u32::from(c));
+/// The tables' layout: `serde_json`'s pretty form (two spaces, `"key": value`), except that an
+/// array of scalars is written on one line (`[1, 2]`), an object's closing brace always on its
+/// own line, floats as Rust's `{:?}` (`1.0`, `1e-7`) and control characters other than `\n`,
+/// `\r`, `\t` as `\u00XX` — the bytes of every table written so far. A formatter cannot look
+/// ahead into an array, so it is given, array by array in the order they open, whether each
+/// goes on one line (`Json::arrays_on_one_line`).
+struct TableFormatter {
+    one_line_arrays: std::vec::IntoIter<bool>,
+    indent: usize,
+    has_value: bool,
+    /// The open containers, innermost last: `true` for an array on one line.
+    open: Vec<bool>,
+}
+
+impl TableFormatter {
+    fn in_one_line(&self) -> bool {
+        self.open.last().copied().unwrap_or(false)
+    }
+
+    fn newline<W: ?Sized + Write>(&self, w: &mut W, comma: bool) -> io::Result<()> {
+        w.write_all(if comma { b",\n" } else { b"\n" })?;
+        for _ in 0..self.indent {
+            w.write_all(b"  ")?;
+        }
+        Ok(())
+    }
+}
+
+impl Formatter for TableFormatter {
+    fn begin_array<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        let one_line = self.one_line_arrays.next().unwrap_or(false);
+        self.open.push(one_line);
+        if !one_line {
+            self.indent += 1;
+            self.has_value = false;
+        }
+        w.write_all(b"[")
+    }
+
+    fn end_array<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        if !self.open.pop().unwrap_or(false) {
+            self.indent = self.indent.saturating_sub(1);
+            if self.has_value {
+                self.newline(w, false)?;
             }
-            c => out.push(c),
         }
-    }
-    out.push('"');
-}
-
-struct Parser<'a> {
-    s: &'a [u8],
-    i: usize,
-}
-
-impl Parser<'_> {
-    fn ws(&mut self) {
-        while let Some(b' ' | b'\t' | b'\n' | b'\r') = self.s.get(self.i) {
-            self.i += 1;
-        }
+        w.write_all(b"]")
     }
 
-    fn err<T>(&self, what: &str) -> Result<T, String> {
-        Err(format!("{what} at byte {}", self.i))
-    }
-
-    fn literal(&mut self, word: &str, v: Json) -> Result<Json, String> {
-        if self.s[self.i..].starts_with(word.as_bytes()) {
-            self.i += word.len();
-            Ok(v)
+    fn begin_array_value<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        if self.in_one_line() {
+            if first { Ok(()) } else { w.write_all(b", ") }
         } else {
-            self.err("invalid literal")
+            self.newline(w, !first)
         }
     }
 
-    fn value(&mut self) -> Result<Json, String> {
-        self.ws();
-        match self.s.get(self.i) {
-            Some(b'{') => self.object(),
-            Some(b'[') => self.array(),
-            Some(b'"') => self.string().map(Json::String),
-            Some(b't') => self.literal("true", Json::Bool(true)),
-            Some(b'f') => self.literal("false", Json::Bool(false)),
-            Some(b'n') => self.literal("null", Json::Null),
-            Some(b'-' | b'0'..=b'9') => self.number(),
-            _ => self.err("expected a value"),
+    fn end_array_value<W: ?Sized + Write>(&mut self, _: &mut W) -> io::Result<()> {
+        if !self.in_one_line() {
+            self.has_value = true;
         }
+        Ok(())
     }
 
-    fn object(&mut self) -> Result<Json, String> {
-        self.i += 1;
-        let mut members = Vec::new();
-        self.ws();
-        if self.s.get(self.i) == Some(&b'}') {
-            self.i += 1;
-            return Ok(Json::Object(members));
-        }
-        loop {
-            self.ws();
-            if self.s.get(self.i) != Some(&b'"') {
-                return self.err("expected a key");
-            }
-            let key = self.string()?;
-            self.ws();
-            if self.s.get(self.i) != Some(&b':') {
-                return self.err("expected ':'");
-            }
-            self.i += 1;
-            let v = self.value()?;
-            members.push((key, v));
-            self.ws();
-            match self.s.get(self.i) {
-                Some(b',') => self.i += 1,
-                Some(b'}') => {
-                    self.i += 1;
-                    return Ok(Json::Object(members));
-                }
-                _ => return self.err("expected ',' or '}'"),
-            }
-        }
+    fn begin_object<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.open.push(false);
+        self.indent += 1;
+        w.write_all(b"{")
     }
 
-    fn array(&mut self) -> Result<Json, String> {
-        self.i += 1;
-        let mut items = Vec::new();
-        self.ws();
-        if self.s.get(self.i) == Some(&b']') {
-            self.i += 1;
-            return Ok(Json::Array(items));
-        }
-        loop {
-            items.push(self.value()?);
-            self.ws();
-            match self.s.get(self.i) {
-                Some(b',') => self.i += 1,
-                Some(b']') => {
-                    self.i += 1;
-                    return Ok(Json::Array(items));
-                }
-                _ => return self.err("expected ',' or ']'"),
-            }
-        }
+    fn end_object<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.open.pop();
+        self.indent = self.indent.saturating_sub(1);
+        self.newline(w, false)?;
+        w.write_all(b"}")
     }
 
-    fn string(&mut self) -> Result<String, String> {
-        self.i += 1;
-        let mut out = String::new();
-        loop {
-            let Some(&b) = self.s.get(self.i) else {
-                return self.err("unterminated string");
-            };
-            self.i += 1;
-            match b {
-                b'"' => return Ok(out),
-                b'\\' => {
-                    let Some(&e) = self.s.get(self.i) else {
-                        return self.err("unterminated escape");
-                    };
-                    self.i += 1;
-                    match e {
-                        b'"' => out.push('"'),
-                        b'\\' => out.push('\\'),
-                        b'/' => out.push('/'),
-                        b'b' => out.push('\u{8}'),
-                        b'f' => out.push('\u{c}'),
-                        b'n' => out.push('\n'),
-                        b'r' => out.push('\r'),
-                        b't' => out.push('\t'),
-                        b'u' => {
-                            let hex = self
-                                .s
-                                .get(self.i..self.i + 4)
-                                .and_then(|h| std::str::from_utf8(h).ok())
-                                .and_then(|h| u32::from_str_radix(h, 16).ok());
-                            let Some(code) = hex else {
-                                return self.err("invalid \\u escape");
-                            };
-                            self.i += 4;
-                            // Surrogate pairs do not occur in the workspace's files.
-                            out.push(char::from_u32(code).unwrap_or('\u{fffd}'));
-                        }
-                        _ => return self.err("invalid escape"),
-                    }
-                }
-                _ => {
-                    // Copy a run of plain UTF-8 bytes.
-                    let start = self.i - 1;
-                    while let Some(&c) = self.s.get(self.i) {
-                        if c == b'"' || c == b'\\' {
-                            break;
-                        }
-                        self.i += 1;
-                    }
-                    match std::str::from_utf8(&self.s[start..self.i]) {
-                        Ok(t) => out.push_str(t),
-                        Err(_) => return self.err("invalid UTF-8"),
-                    }
-                }
-            }
-        }
+    fn begin_object_key<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        self.newline(w, !first)
     }
 
-    fn number(&mut self) -> Result<Json, String> {
-        let start = self.i;
-        if self.s.get(self.i) == Some(&b'-') {
-            self.i += 1;
+    fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        w.write_all(b": ")
+    }
+
+    fn end_object_value<W: ?Sized + Write>(&mut self, _: &mut W) -> io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+
+    fn write_f64<W: ?Sized + Write>(&mut self, w: &mut W, value: f64) -> io::Result<()> {
+        write!(w, "{value:?}")
+    }
+
+    fn write_char_escape<W: ?Sized + Write>(
+        &mut self,
+        w: &mut W,
+        escape: CharEscape,
+    ) -> io::Result<()> {
+        match escape {
+            CharEscape::Quote => w.write_all(b"\\\""),
+            CharEscape::ReverseSolidus => w.write_all(b"\\\\"),
+            CharEscape::LineFeed => w.write_all(b"\\n"),
+            CharEscape::CarriageReturn => w.write_all(b"\\r"),
+            CharEscape::Tab => w.write_all(b"\\t"),
+            CharEscape::Solidus => w.write_all(b"/"),
+            CharEscape::Backspace => w.write_all(b"\\u0008"),
+            CharEscape::FormFeed => w.write_all(b"\\u000c"),
+            CharEscape::AsciiControl(c) => write!(w, "\\u{:04x}", c),
         }
-        let digits = |p: &mut Self| {
-            let from = p.i;
-            while let Some(b'0'..=b'9') = p.s.get(p.i) {
-                p.i += 1;
-            }
-            p.i > from
-        };
-        if !digits(self) {
-            return self.err("expected digits");
-        }
-        if self.s.get(self.i) == Some(&b'.') {
-            self.i += 1;
-            if !digits(self) {
-                return self.err("expected fraction digits");
-            }
-        }
-        if let Some(b'e' | b'E') = self.s.get(self.i) {
-            self.i += 1;
-            if let Some(b'+' | b'-') = self.s.get(self.i) {
-                self.i += 1;
-            }
-            if !digits(self) {
-                return self.err("expected exponent digits");
-            }
-        }
-        let text = std::str::from_utf8(&self.s[start..self.i]).map_err(|e| e.to_string())?;
-        Ok(Json::Number(text.to_owned()))
     }
 }
 
@@ -378,7 +323,7 @@ mod tests {
 
     #[test]
     fn round_trips_a_document() {
-        let text = r#"{"a": [1, -2.5e-3, 0.1], "b": {"c": "x\"y\u0041"}, "d": [true, false, null], "e": []}"#;
+        let text = r#"{"a": [1, -2.5e-3, 0.1], "b": {"c": "x\"y\u0041\u0001"}, "d": [true, false, null], "e": [], "f": [[1], {"g": 2}]}"#;
         let v = Json::parse(text).expect("parses");
         assert_eq!(
             v.get("a").and_then(|a| a.as_array()).map(<[Json]>::len),
@@ -392,9 +337,30 @@ mod tests {
         );
         assert_eq!(
             v.get("b").and_then(|b| b.get("c")).and_then(Json::as_str),
-            Some("x\"yA")
+            Some("x\"yA\u{1}")
         );
         assert_eq!(Json::parse(&v.pretty()).expect("re-parses"), v);
+    }
+
+    #[test]
+    fn writes_the_tables_layout() {
+        let v = Json::Object(vec![
+            (
+                "z".into(),
+                Json::Array(vec![Json::int(1), Json::num(1e-7), Json::Null]),
+            ),
+            (
+                "a".into(),
+                Json::Array(vec![Json::Array(vec![]), Json::str("t\u{8}")]),
+            ),
+            ("o".into(), Json::Object(vec![])),
+            ("x".into(), Json::num(2.0)),
+        ]);
+        assert_eq!(
+            v.pretty(),
+            "{\n  \"z\": [1, 1e-7, null],\n  \"a\": [\n    [],\n    \"t\\u0008\"\n  ],\n  \"o\": {\n  \
+             },\n  \"x\": 2.0\n}\n"
+        );
     }
 
     #[test]
@@ -414,8 +380,8 @@ mod tests {
     }
 
     #[test]
-    fn keeps_number_text_exact() {
-        // 0.1 + 2^-56 is not representable: the text survives and parses correctly rounded.
+    fn parses_numbers_correctly_rounded() {
+        // 0.1 + 0.2 is not 0.3: its shortest text parses back to the same double.
         let v = Json::parse("[0.30000000000000004, 5e-324, 1e308]").expect("parses");
         let a = v.as_array().expect("array");
         assert_eq!(a[0].as_f64(), Some(0.1 + 0.2));

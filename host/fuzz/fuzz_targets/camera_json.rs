@@ -1,6 +1,6 @@
 //! Obscura's camera JSON: any bytes give a camera or an error; a camera round-trips.
 #![no_main]
-use obscura::calibrate::camera_json::{parse_camera, to_json};
+use obscura::formats::camera_json::{parse_camera, to_json};
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data)
         && let Ok(cam) = parse_camera(text)

@@ -1,8 +1,8 @@
 //! mrcal .cameramodel: any bytes give a camera or an error; a camera round-trips through
 //! the writer.
 #![no_main]
-use obscura::calibrate::io::cameramodel::parse_cameramodel;
-use obscura::calibrate::mrcal_model::to_cameramodel;
+use obscura::formats::cameramodel::parse_cameramodel;
+use obscura::formats::cameramodel::to_cameramodel;
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data)
         && let Ok(cam) = parse_cameramodel(text, "fuzz.cameramodel".as_ref())

@@ -1,7 +1,7 @@
 //! corners.json: any bytes give a corners file or a `CornersJsonError`; a file that parses
 //! writes back to text that parses to the same value.
 #![no_main]
-use obscura::corners_json::{parse_corners, to_json};
+use obscura::formats::corners_json::{parse_corners, to_json};
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data)
         && let Ok(file) = parse_corners(text, "fuzz.json".as_ref())

@@ -1,6 +1,6 @@
 //! corners.vnl: any bytes (and any board from the first two bytes) give corners or an error.
 #![no_main]
-use obscura::corners_vnl::parse_vnl;
+use obscura::formats::corners_vnl::parse_vnl;
 use obscura::detect::BoardSize;
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let (board, rest) = match data {

@@ -28,15 +28,14 @@
 //!   error (`--cross-validate`);
 //! * [`model_choice`] — the lens model chosen by held-out error (`--model auto`);
 //! * [`solve`] — the pipeline; [`result`] — what it returns;
-//! * [`output`], [`camera_json`], [`opencv_yaml`], [`mrcal_model`] — the output formats;
-//!   [`io`] — readers of the OpenCV YAML and mrcal `.cameramodel` files;
+//! * [`output`] — what `obscura calibrate` prints and writes (the files' formats, reader and
+//!   writer together, are in [`crate::formats`]);
 //! * [`synthetic`] — seeded synthetic scenes for tests and benchmarks.
 //!
 //! Conventions: pixels as in the rest of the crate ((0, 0) is the centre of the top-left
 //! pixel), poses camera_from_board as OpenCV's rvec/tvec, distortion coefficients in OpenCV's
 //! order, cost = Σ‖e‖² in px², RMS = √(cost/N) over N corners (OpenCV's convention).
 
-pub mod camera_json;
 pub mod covariance;
 pub mod coverage;
 pub mod cross_validation;
@@ -44,15 +43,12 @@ pub mod degeneracy;
 pub mod error;
 pub mod held_out;
 pub mod init;
-pub mod io;
 pub mod labelling;
 pub mod lens;
 pub mod lm;
 pub mod misfit;
 pub mod model_choice;
-pub mod mrcal_model;
 pub mod observations;
-pub mod opencv_yaml;
 pub mod output;
 pub mod params;
 pub mod pose;
@@ -65,6 +61,21 @@ pub mod synthetic;
 pub mod zhang;
 
 pub use error::CalibrateError;
+
+// The camera files' paths before they moved to `crate::formats`, for callers not yet updated
+// (hidden: the one place to read is `formats`).
+#[doc(hidden)]
+pub use crate::formats::camera_json;
+#[doc(hidden)]
+pub use crate::formats::cameramodel as mrcal_model;
+#[doc(hidden)]
+pub use crate::formats::opencv_yaml;
+/// Old path of the camera-file readers (now [`crate::formats`]).
+#[doc(hidden)]
+pub mod io {
+    pub use crate::formats::camera_file::*;
+    pub use crate::formats::{cameramodel, opencv_yaml};
+}
 pub use observations::Observations;
 pub use params::{Fix, Fixes};
 pub use result::Calibration;

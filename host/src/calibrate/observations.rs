@@ -12,8 +12,8 @@
 use obscura_core::linalg::Point3;
 
 use super::error::CalibrateError;
-use crate::corners_json::CornersFile;
 use crate::detect::{BoardIndex, BoardSize, NotFound};
+use crate::formats::corners_json::CornersFile;
 
 /// One observed corner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -333,8 +333,8 @@ fn describe_not_found(reason: &NotFound) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::corners_json::ImageEntry;
     use crate::detect::{BoardCorners, Corner, RefineStatus};
+    use crate::formats::corners_json::ImageEntry;
 
     fn entry(image: &str, size: [usize; 2]) -> ImageEntry {
         let board = BoardSize::new(3, 2).unwrap();

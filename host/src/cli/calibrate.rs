@@ -26,7 +26,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
-use crate::calibrate::camera_json::{self, CameraFile};
 use crate::calibrate::cross_validation::{
     self, CrossValidationOptions, DEFAULT_SEED, LEAVE_ONE_OUT_MAX_VIEWS,
 };
@@ -35,12 +34,16 @@ use crate::calibrate::lm::LmOptions;
 use crate::calibrate::robust::RobustOptions;
 use crate::calibrate::{
     CalibrateError, CalibrationOptions, Fix, Fixes, Observations, Progress,
-    calibrate_with_progress, model_choice, mrcal_model, opencv_yaml, output,
+    calibrate_with_progress, model_choice, output,
 };
 use crate::cli::detect::{describe, detect_file};
 use crate::cli::inputs::{expand_inputs, find_duplicates};
-use crate::corners_json::{CornersFile, CornersJsonError, ImageEntry, read_corners, to_json};
 use crate::detect::{BoardSize, Detector};
+use crate::formats::camera_json::{self, CameraFile};
+use crate::formats::corners_json::{
+    CornersFile, CornersJsonError, ImageEntry, read_corners, to_json,
+};
+use crate::formats::{cameramodel, opencv_yaml};
 
 /// Arguments of `obscura calibrate`.
 #[derive(Clone, Debug, clap::Args)]
@@ -506,7 +509,7 @@ fn write_outputs(
         write_file(p, &opencv_yaml::to_yaml(&camera), args.force)?;
     }
     if let Some(p) = &args.mrcal {
-        write_file(p, &mrcal_model::to_cameramodel(&camera)?, args.force)?;
+        write_file(p, &cameramodel::to_cameramodel(&camera)?, args.force)?;
     }
     let text = if args.json {
         if sections.is_empty() {

@@ -13,15 +13,15 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
-use crate::calibrate::camera_json::{self, CameraFile};
 use crate::calibrate::lens::cli_name;
 use crate::calibrate::lens::parse_model;
-use crate::corners_json::{self, CornersFile};
 use crate::demo::compare::GRID_STEP_PX;
 use crate::demo::{self, DEFAULT_SCENE_PATH, DemoError, DemoOptions, DemoProgress, DemoResult};
 use crate::detect::BoardSize;
+use crate::formats::camera_json::{self, CameraFile};
+use crate::formats::corners_json::{self, CornersFile};
+use crate::formats::truth_json;
 use crate::scene::{SceneError, load_scene};
-use crate::truth_json;
 
 /// The files `--out` writes.
 const OUTPUT_FILES: [&str; 3] = ["truth.json", "corners.json", "camera.json"];

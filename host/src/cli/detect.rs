@@ -1,7 +1,7 @@
 //! `obscura detect IMAGES... --board WxH [--out corners.json]`.
 //!
 //! Loads every image (PNG, JPEG, PNM, TIFF or BMP; 8/16-bit; grey or colour), finds the board, refines the
-//! corners and writes [`corners.json`](crate::corners_json) to `--out` or standard output.
+//! corners and writes [`corners.json`](crate::formats::corners_json) to `--out` or standard output.
 //! Images are processed in parallel (`--jobs`); the JSON lists them in the order given. One
 //! line per image goes to standard error as it finishes (`[k/n] path: found …` or
 //! `… : not found: reason`), which doubles as progress on long runs. An image that cannot be
@@ -17,8 +17,8 @@ use rayon::prelude::*;
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::cli::inputs::{InputsError, expand_inputs};
-use crate::corners_json::{CornersFile, ImageEntry, to_json};
 use crate::detect::{BoardSize, DEFAULT_MIN_CORNERS, Detector, DetectorSettings, NotFound};
+use crate::formats::corners_json::{CornersFile, ImageEntry, to_json};
 use crate::imageio::{ImageIoError, load_grey};
 
 /// Arguments of `obscura detect`.

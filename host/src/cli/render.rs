@@ -2,7 +2,7 @@
 //!
 //! Reads and checks the scene ([`crate::scene`]), decides its effect plan
 //! ([`crate::render::plan`]; `--explain` prints it), renders every view (or those of `--views`)
-//! to `DIR/view_NNN.png`, and writes `DIR/truth.json` ([`crate::truth_json`]). Rows are
+//! to `DIR/view_NNN.png`, and writes `DIR/truth.json` ([`crate::formats::truth_json`]). Rows are
 //! rendered in parallel (`--jobs` threads); the images do not depend on the thread count. On a
 //! terminal a progress bar runs on standard error; a line per view is printed either way
 //! (unless `--quiet`). PNG files are encoded and written on a separate thread while the next
@@ -16,10 +16,10 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
+use crate::formats::truth_json::{build, to_json};
 use crate::imageio::ImageIoError;
 use crate::render::{RenderError, RenderedView, Renderer};
 use crate::scene::{SceneError, load_scene};
-use crate::truth_json::{build, to_json};
 
 /// Arguments of `obscura render`.
 #[derive(Clone, Debug, clap::Args)]

@@ -16,8 +16,8 @@ use std::path::PathBuf;
 use crate::calibrate::CalibrateError;
 use crate::cli::calibrate::{CalibrateArgs, options};
 use crate::cli::detect::{describe, detect_file};
-use crate::corners_json::{CornersFile, read_corners};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
+use crate::formats::corners_json::{CornersFile, read_corners};
 use crate::xcheck::report::{XcheckReport, to_json, to_text};
 use crate::xcheck::run::find_image;
 use crate::xcheck::scene::render_and_detect;
@@ -79,7 +79,7 @@ pub enum XcheckCommandError {
     Arguments(String),
     /// The corners file could not be read.
     #[error(transparent)]
-    Corners(#[from] crate::corners_json::CornersJsonError),
+    Corners(#[from] crate::formats::corners_json::CornersJsonError),
 }
 
 impl From<CalibrateError> for XcheckCommandError {

@@ -21,11 +21,11 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use crate::calibrate::{CalibrateError, Calibration, CalibrationOptions, Observations, calibrate};
-use crate::corners_json::{CornersFile, ImageEntry};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
+use crate::formats::corners_json::{CornersFile, ImageEntry};
+use crate::formats::truth_json::{TruthFile, build};
 use crate::render::{RenderError, Renderer};
 use crate::scene::{Scene, SceneCamera, SceneError, parse_scene};
-use crate::truth_json::{TruthFile, build};
 use compare::{ParameterError, ProjectionDifference, parameter_errors, projection_difference};
 
 /// Where the bundled default scene lives in the repository (its name in messages).
@@ -269,7 +269,7 @@ pub fn run(
 /// # Errors
 /// [`DemoError::Camera`] if the parameters do not make a valid camera.
 pub fn recovered_camera(cal: &Calibration) -> Result<SceneCamera, DemoError> {
-    let file = crate::calibrate::camera_json::CameraFile::from_calibration(cal);
+    let file = crate::formats::camera_json::CameraFile::from_calibration(cal);
     let pinhole = file.pinhole().map_err(DemoError::Camera)?;
     let distortion = file.distortion().map_err(DemoError::Camera)?;
     Ok(SceneCamera::new(pinhole, distortion))

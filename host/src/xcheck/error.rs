@@ -57,7 +57,7 @@ pub enum XcheckError {
     Unsupported(String),
     /// A camera file (mrcal's `.cameramodel` output) that cannot be read.
     #[error(transparent)]
-    CameraFile(#[from] crate::calibrate::io::CameraReadError),
+    CameraFile(#[from] crate::formats::camera_file::CameraReadError),
 }
 
 impl XcheckError {

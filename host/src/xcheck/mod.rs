@@ -17,7 +17,7 @@
 //! One job per module:
 //! * [`compare`] — the parameter table and the projection difference of two cameras;
 //! * [`error`] — what can go wrong;
-//! * [`vnl`] — mrcal's `corners.vnl`;
+//! * the mrcal input `corners.vnl` — [`crate::formats::corners_vnl::observations_to_vnl`];
 //! * [`mrcal`] — running `mrcal-calibrate-cameras` like-for-like and with best practice;
 //! * `opencv` (feature `opencv`) — OpenCV's functions on Obscura's types;
 //! * `opencv_checks` (feature `opencv`) — the OpenCV comparisons and checks;
@@ -51,6 +51,5 @@ pub mod opencv_checks;
 pub mod report;
 pub mod run;
 pub mod scene;
-pub mod vnl;
 pub use error::XcheckError;
 pub use run::{ImageSource, XcheckInput, XcheckOptions, cross_check};

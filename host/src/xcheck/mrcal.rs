@@ -1,7 +1,7 @@
 //! mrcal's side: `mrcal-calibrate-cameras` (Debian packages `mrcal` and `python3-mrcal`, run
 //! by Debian's `/usr/bin/python3`) on the same corners, read back from its `.cameramodel`.
 //!
-//! Each run gets its own directory with the corners as `corners.vnl` ([`super::vnl`]) and the
+//! Each run gets its own directory with the corners as `corners.vnl` ([`crate::formats::corners_vnl::observations_to_vnl`]) and the
 //! model mrcal writes, `camera-0.cameramodel`:
 //!
 //! ```text
@@ -28,10 +28,10 @@ use std::time::Instant;
 use obscura_core::camera::distortion::LensModel;
 
 use super::error::XcheckError;
-use super::vnl::{FRAME_GLOB, to_vnl};
 use crate::calibrate::Observations;
-use crate::calibrate::camera_json::CameraFile;
-use crate::calibrate::io::cameramodel::read_cameramodel;
+use crate::formats::camera_json::CameraFile;
+use crate::formats::cameramodel::read_cameramodel;
+use crate::formats::corners_vnl::{FRAME_GLOB, observations_to_vnl};
 
 /// The tool run.
 pub const MRCAL_CALIBRATE: &str = "mrcal-calibrate-cameras";
@@ -151,7 +151,7 @@ pub fn run_mrcal(
     let lensmodel = mrcal_lensmodel(model)?;
     std::fs::create_dir_all(dir).map_err(XcheckError::io(dir))?;
     let vnl = dir.join("corners.vnl");
-    std::fs::write(&vnl, to_vnl(obs)).map_err(XcheckError::io(&vnl))?;
+    std::fs::write(&vnl, observations_to_vnl(obs)).map_err(XcheckError::io(&vnl))?;
     let model_file = dir.join("camera-0.cameramodel");
     if model_file.exists() {
         std::fs::remove_file(&model_file).map_err(XcheckError::io(&model_file))?;

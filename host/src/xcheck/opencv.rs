@@ -23,9 +23,9 @@ use opencv::prelude::*;
 
 use super::error::XcheckError;
 use super::scene::GreyImage;
-use crate::calibrate::camera_json::CameraFile;
 use crate::calibrate::{CalibrationOptions, Fix, Observations};
 use crate::detect::BoardSize;
+use crate::formats::camera_json::CameraFile;
 use obscura_core::camera::distortion::LensModel;
 
 /// Iteration cap of the calibrations.

@@ -16,9 +16,9 @@ use super::error::XcheckError;
 use super::opencv::{self as cv, CALIBRATION_EPS, CALIBRATION_MAX_ITERATIONS};
 use super::report::{Check, XcheckReport};
 use super::run::{ImageSource, XcheckInput, compare_camera, round_to_f32};
-use crate::calibrate::camera_json::CameraFile;
 use crate::calibrate::{CalibrationOptions, Observations, calibrate};
-use crate::corners_json::ImageEntry;
+use crate::formats::camera_json::CameraFile;
+use crate::formats::corners_json::ImageEntry;
 use obscura_core::camera::distortion::UndistortOptions;
 use obscura_core::linalg::Point2;
 

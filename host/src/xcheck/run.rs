@@ -19,10 +19,10 @@ use super::error::XcheckError;
 use super::mrcal::{MrcalMode, run_mrcal};
 use super::report::{Comparison, XcheckReport};
 use super::scene::GreyImage;
-use crate::calibrate::camera_json::CameraFile;
 use crate::calibrate::lens::cli_name;
 use crate::calibrate::{Calibration, CalibrationOptions, Observations, calibrate};
-use crate::corners_json::CornersFile;
+use crate::formats::camera_json::CameraFile;
+use crate::formats::corners_json::CornersFile;
 
 /// Where the images of the corners are, for OpenCV's detector.
 #[derive(Clone, Debug, PartialEq)]

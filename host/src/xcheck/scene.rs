@@ -9,14 +9,14 @@ use std::path::Path;
 use obscura_core::camera::distortion::LensModel;
 
 use super::error::XcheckError;
-use crate::calibrate::camera_json::CameraFile;
 use crate::cli::render::image_name;
-use crate::corners_json::{CornersFile, ImageEntry};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
+use crate::formats::camera_json::CameraFile;
+use crate::formats::corners_json::{CornersFile, ImageEntry};
+use crate::formats::truth_json::build;
 use crate::imageio::ImageF32;
 use crate::render::Renderer;
 use crate::scene::load_scene;
-use crate::truth_json::build;
 
 /// Full scale of an 8-bit sample.
 const MAX_CODE_8: f32 = 255.0;

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use obscura::calibrate::Observations;
-use obscura::corners_json::read_corners;
+use obscura::formats::corners_json::read_corners;
 use serde_json::Value;
 
 /// The workspace root (host/..).

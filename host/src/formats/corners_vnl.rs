@@ -1,4 +1,6 @@
 //! mrcal's `corners.vnl`: the corner cache `mrcal-calibrate-cameras --corners-cache` reads.
+//! Written from a [`CornersFile`] ([`to_vnl`]) or from the observations `obscura xcheck` hands
+//! to mrcal ([`observations_to_vnl`]) by one row writer; read by [`parse_vnl`] / [`read_vnl`].
 //!
 //! A [vnlog](https://github.com/dkogan/vnlog): `#` comment lines, the first of which names the
 //! columns, then one row per corner, whitespace-separated:
@@ -27,8 +29,8 @@
 //! runs of rows, is an error naming the file, the line, the column and the problem.
 //!
 //! ```
-//! use obscura::corners_vnl::{parse_vnl, to_vnl};
-//! use obscura::corners_json::{CornersFile, ImageEntry};
+//! use obscura::formats::corners_vnl::{parse_vnl, to_vnl};
+//! use obscura::formats::corners_json::{CornersFile, ImageEntry};
 //! use obscura::detect::{BoardCorners, BoardSize, Corner, NotFound, RefineStatus};
 //! let board = BoardSize::new(2, 2).unwrap();
 //! let corner = |x: f64, y: f64| Corner { position: [x, y], sigma: 0.01, residual: 0.0,
@@ -53,8 +55,8 @@
 //! A partial board: the corners that are not visible are `-1 -1 -1` rows, and come back as
 //! the same partial board.
 //! ```
-//! use obscura::corners_vnl::{parse_vnl, to_vnl};
-//! use obscura::corners_json::{CornersFile, ImageEntry};
+//! use obscura::formats::corners_vnl::{parse_vnl, to_vnl};
+//! use obscura::formats::corners_json::{CornersFile, ImageEntry};
 //! use obscura::detect::{BoardCorners, BoardIndex, BoardSize, Corner, RefineStatus};
 //! let board = BoardSize::new(3, 2).unwrap();
 //! let corner = |x: f64| Corner { position: [x, 5.0], sigma: 1.0, residual: 0.0,
@@ -74,9 +76,10 @@ use std::collections::HashMap;
 use std::fmt::{self, Write as _};
 use std::path::{Path, PathBuf};
 
-use crate::corners_json::{
+use super::corners_json::{
     ABSENT_RESIDUAL, ABSENT_SIGMA_PX, ABSENT_STATUS, CornersFile, ImageEntry,
 };
+use crate::calibrate::Observations;
 use crate::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound};
 
 /// The row written for a corner of a partial board that is not visible: x, y and weight −1
@@ -214,7 +217,8 @@ impl fmt::Display for VnlError {
 
 /// The `corners.vnl` text of a corners file: W·H rows per found board in board order, a
 /// `weight` of 1 for every visible corner and `-1 -1 -1` for each corner a partial board lacks;
-/// one `- - -` row per image without a board (module docs).
+/// one `- - -` row per image without a board (module docs). Coordinates are written in their
+/// shortest round-trip form (Rust's `Display`).
 ///
 /// # Errors
 /// [`VnlError`] for an image name that a vnlog row cannot hold (empty, white space, a leading
@@ -226,7 +230,7 @@ pub fn to_vnl(file: &CornersFile) -> Result<String, VnlError> {
         column: "filename".into(),
         problem,
     };
-    let mut s = String::from("# filename x y weight\n");
+    let mut images = Vec::with_capacity(file.images.len());
     for e in &file.images {
         let name = e.image.as_str();
         if name.is_empty() || name.starts_with('#') || name.chars().any(char::is_whitespace) {
@@ -236,16 +240,16 @@ pub fn to_vnl(file: &CornersFile) -> Result<String, VnlError> {
                     .into(),
             ));
         }
-        match &e.outcome {
+        let rows = match &e.outcome {
             Ok(b) => {
-                let mut rows: Vec<Option<[f64; 2]>> = vec![None; file.board.corner_count()];
+                let mut rows: Vec<VnlCorner> = vec![None; file.board.corner_count()];
                 for (k, c) in b.iter() {
                     let [x, y] = c.position;
                     if !(x.is_finite() && y.is_finite()) {
                         return Err(err(name, format!("corner ({x}, {y}) is not finite")));
                     }
                     match rows.get_mut(k.linear(file.board)) {
-                        Some(r) => *r = Some(c.position),
+                        Some(r) => *r = Some((c.position, 1.0)),
                         None => {
                             return Err(err(
                                 name,
@@ -257,23 +261,125 @@ pub fn to_vnl(file: &CornersFile) -> Result<String, VnlError> {
                         }
                     }
                 }
-                for r in rows {
-                    match r {
-                        Some([x, y]) => {
-                            let _ = writeln!(s, "{name} {x} {y} 1");
-                        }
-                        None => {
-                            let _ = writeln!(s, "{name} {MISSING_ROW}");
-                        }
-                    }
+                Some(rows)
+            }
+            Err(_) => None,
+        };
+        images.push(VnlImage {
+            image: name.to_owned(),
+            corners: rows,
+        });
+    }
+    Ok(write_vnl(&images, RowStyle::CORNERS_FILE))
+}
+
+/// The glob that matches every [`frame_name`] (the images argument of
+/// `mrcal-calibrate-cameras`).
+pub const FRAME_GLOB: &str = "frame-*.png";
+
+/// The name under which view `k` of [`observations_to_vnl`] is written.
+///
+/// ```
+/// assert_eq!(obscura::formats::corners_vnl::frame_name(7), "frame-0007.png");
+/// ```
+#[must_use]
+pub fn frame_name(k: usize) -> String {
+    format!("frame-{k:04}.png")
+}
+
+/// The `corners.vnl` text of the views of `obs`, as `mrcal-calibrate-cameras --corners-cache
+/// corners.vnl --corners-cache-has-weights` reads them (`obscura xcheck`): W·H rows per view,
+/// coordinates with 17 significant digits (mrcal reads exactly the `f64` Obscura solved with),
+/// the corner's weight in the 4th column, and `- - -` for a corner the view does not list or
+/// lists with weight 0.
+///
+/// File names: mrcal takes the first whitespace-free field as the file name and numbers the
+/// frames from the digits in the names, so every view is written as `frame-NNNN.png` (its
+/// index in the observations, [`frame_name`]) rather than its own path, which may contain
+/// spaces or no digits.
+///
+/// ```
+/// use obscura::calibrate::Observations;
+/// use obscura::detect::BoardSize;
+/// use obscura::formats::corners_vnl::observations_to_vnl;
+/// let mut obs = Observations::new(BoardSize::new(2, 2).unwrap(), 1.0, [64, 48]).unwrap();
+/// obs.push_full_view("a b.png", &[[1.0, 2.0], [3.5, 2.0], [1.0, 4.25], [3.5, 4.25]]).unwrap();
+/// obs.views[0].corners[3].weight = 0.0;
+/// let text = observations_to_vnl(&obs);
+/// assert_eq!(text.lines().nth(1), Some("frame-0000.png 1.0000000000000000e0 2.0000000000000000e0 1"));
+/// assert_eq!(text.lines().nth(4), Some("frame-0000.png - - -"));
+/// ```
+#[must_use]
+pub fn observations_to_vnl(obs: &Observations) -> String {
+    let n = obs.board.corner_count();
+    let images: Vec<VnlImage> = obs
+        .views
+        .iter()
+        .enumerate()
+        .map(|(k, view)| {
+            let mut rows: Vec<VnlCorner> = vec![None; n];
+            for c in &view.corners {
+                if let Some(r) = rows.get_mut(c.index)
+                    && c.weight > 0.0
+                {
+                    *r = Some((c.pixel, c.weight));
                 }
             }
-            Err(_) => {
-                let _ = writeln!(s, "{name} - - -");
+            VnlImage {
+                image: frame_name(k),
+                corners: Some(rows),
             }
+        })
+        .collect();
+    write_vnl(&images, RowStyle::MRCAL_INPUT)
+}
+
+/// How the two writers spell their rows (each keeps the bytes it has always written).
+#[derive(Clone, Copy)]
+struct RowStyle {
+    /// The fields after the file name of a corner that is not observed.
+    missing: &'static str,
+    /// Coordinates with 17 significant digits (`{:.16e}`) rather than the shortest form.
+    seventeen_digits: bool,
+}
+
+impl RowStyle {
+    /// [`to_vnl`]: shortest coordinates; a missing corner of a partial board has weight −1.
+    const CORNERS_FILE: Self = Self {
+        missing: MISSING_ROW,
+        seventeen_digits: false,
+    };
+    /// [`observations_to_vnl`]: 17 digits; an unused corner is `- - -`.
+    const MRCAL_INPUT: Self = Self {
+        missing: NO_BOARD_ROW,
+        seventeen_digits: true,
+    };
+}
+
+/// The fields of the one row of an image without a board (and of an unused corner for mrcal).
+const NO_BOARD_ROW: &str = "- - -";
+
+/// The header and the rows of `images`: W·H rows of `name x y weight` per board, one
+/// `name - - -` row per image without one.
+fn write_vnl(images: &[VnlImage], style: RowStyle) -> String {
+    let mut s = String::from("# filename x y weight\n");
+    for image in images {
+        let name = &image.image;
+        let Some(rows) = &image.corners else {
+            let _ = writeln!(s, "{name} {NO_BOARD_ROW}");
+            continue;
+        };
+        for row in rows {
+            let _ = match row {
+                Some(([x, y], w)) if style.seventeen_digits => {
+                    writeln!(s, "{name} {x:.16e} {y:.16e} {w}")
+                }
+                Some(([x, y], w)) => writeln!(s, "{name} {x} {y} {w}"),
+                None => writeln!(s, "{name} {}", style.missing),
+            };
         }
     }
-    Ok(s)
+    s
 }
 
 /// Reads a `corners.vnl` of a `board` (module docs).

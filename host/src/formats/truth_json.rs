@@ -49,7 +49,7 @@
 //! the file, the field path and the problem.
 //!
 //! ```
-//! use obscura::truth_json::{TruthFile, parse_truth};
+//! use obscura::formats::truth_json::{TruthFile, parse_truth};
 //! let text = r#"{"format": "obscura-truth", "version": 2}"#;
 //! let err = parse_truth(text, "t.json".as_ref()).unwrap_err();
 //! assert!(err.to_string().starts_with("t.json: "));
@@ -61,6 +61,7 @@ use obscura_core::linalg::{Point3, Vector3};
 use obscura_core::{AnyDistortion, LensModel, Pinhole, Rigid3};
 use serde::{Deserialize, Serialize};
 
+use super::json_layout::{self, Floats, OneLine};
 use crate::render::{CHANNEL_NAMES, EffectPlan, RenderError, channel_cameras};
 use crate::scene::{Scene, SceneCamera, observe};
 
@@ -394,88 +395,12 @@ pub fn build(
     })
 }
 
-/// The JSON text of `truth`: indented, with arrays of plain values (numbers, pixels) on one
-/// line.
+/// The JSON text of `truth`: indented, with arrays of plain values (numbers, flags, names, a
+/// pixel) on one line ([`OneLine::WithoutContainers`]), numbers in `serde_json`'s shortest
+/// round-trip form.
 #[must_use]
 pub fn to_json(truth: &TruthFile) -> String {
-    let pretty = serde_json::to_string_pretty(truth).unwrap_or_default();
-    collapse_leaf_arrays(&pretty) + "\n"
-}
-
-/// Puts every array that holds no array or object on one line.
-fn collapse_leaf_arrays(s: &str) -> String {
-    let bytes: Vec<char> = s.chars().collect();
-    let mut out = String::with_capacity(s.len());
-    let mut i = 0;
-    while let Some(&c) = bytes.get(i) {
-        if c == '"' {
-            let end = string_end(&bytes, i);
-            out.extend(bytes.get(i..end).unwrap_or(&[]));
-            i = end;
-            continue;
-        }
-        if c == '['
-            && let Some(end) = leaf_array_end(&bytes, i)
-        {
-            let mut j = i;
-            let mut prev_space = false;
-            while j < end {
-                let ch = bytes.get(j).copied().unwrap_or(' ');
-                if ch == '"' {
-                    let e = string_end(&bytes, j);
-                    out.extend(bytes.get(j..e).unwrap_or(&[]));
-                    j = e;
-                    prev_space = false;
-                    continue;
-                }
-                if ch == '\n' || ch == ' ' {
-                    if !prev_space && out.ends_with(',') {
-                        out.push(' ');
-                    }
-                    prev_space = true;
-                } else {
-                    out.push(ch);
-                    prev_space = false;
-                }
-                j += 1;
-            }
-            i = end;
-            continue;
-        }
-        out.push(c);
-        i += 1;
-    }
-    out
-}
-
-/// Index just past the string literal starting at `start`.
-fn string_end(b: &[char], start: usize) -> usize {
-    let mut j = start + 1;
-    while let Some(&c) = b.get(j) {
-        if c == '\\' {
-            j += 2;
-            continue;
-        }
-        j += 1;
-        if c == '"' {
-            break;
-        }
-    }
-    j.min(b.len())
-}
-
-/// If the array at `start` holds no array or object, the index just past its `]`.
-fn leaf_array_end(b: &[char], start: usize) -> Option<usize> {
-    let mut j = start + 1;
-    while let Some(&c) = b.get(j) {
-        match c {
-            '"' => j = string_end(b, j),
-            '[' | '{' => return None,
-            ']' => return Some(j + 1),
-            _ => j += 1,
-        }
-    }
-    None
+    json_layout::to_string(truth, OneLine::WithoutContainers, Floats::Shortest)
 }
 
 /// A `truth.json` problem: `file: field: message`.

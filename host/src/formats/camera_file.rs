@@ -1,18 +1,8 @@
-//! Readers of the camera files Obscura exchanges with other tools, each returning the same
-//! [`CameraFile`] as Obscura's own JSON:
-//! * [`opencv_yaml`] — OpenCV `FileStorage` YAML (what `--opencv-yaml` and OpenCV's
-//!   calibration samples write);
-//! * [`cameramodel`] — mrcal's `.cameramodel` (what `--mrcal` and `mrcal-calibrate-cameras`
-//!   write).
-//!
-//! (The writers are [`super::opencv_yaml`] and [`super::mrcal_model`]; Obscura's JSON has both
-//! in [`super::camera_json`].) Every reader is strict and total: any byte string gives a camera
-//! or a [`CameraReadError`] naming the file, the line (where the format has lines) or field,
-//! and the problem — never a panic (fuzzed by `host/fuzz`, property-tested in
-//! `host/tests/parsers_props.rs`).
-
-pub mod cameramodel;
-pub mod opencv_yaml;
+//! What the camera-file readers share ([`super::opencv_yaml`], [`super::cameramodel`]): each
+//! returns the same [`CameraFile`] as Obscura's own JSON ([`crate::formats::camera_json`]). Every reader
+//! is strict and total: any byte string gives a camera or a [`CameraReadError`] naming the
+//! file, the line (where the format has lines) or field, and the problem — never a panic
+//! (fuzzed by `host/fuzz`, property-tested in `host/tests/parsers_props.rs`).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -95,7 +85,7 @@ pub(crate) fn validated(
     rms_px: Option<f64>,
 ) -> Result<CameraFile, CameraReadError> {
     let bad = |field: &str, problem: String| Err(CameraReadError::new(file, None, field, problem));
-    if super::lens::parse_model(model.name()).is_err() {
+    if crate::calibrate::lens::parse_model(model.name()).is_err() {
         return bad(
             "model",
             format!("lens model {} is not supported by obscura", model.name()),

@@ -76,7 +76,7 @@
 //! A minimal file, as another tool would write it — a full board (row-major, no indices), a
 //! partial board (three corners with their indices) and an image without a board:
 //! ```
-//! use obscura::corners_json::parse_corners;
+//! use obscura::formats::corners_json::parse_corners;
 //! use obscura::detect::{BoardIndex, RefineStatus};
 //! let text = r#"{
 //!   "board": [3, 2],
@@ -111,7 +111,7 @@
 //!
 //! What the writer writes reads back equal:
 //! ```
-//! use obscura::corners_json::{CornersFile, ImageEntry, parse_corners, to_json};
+//! use obscura::formats::corners_json::{CornersFile, ImageEntry, parse_corners, to_json};
 //! use obscura::detect::{BoardSize, NotFound};
 //! let file = CornersFile {
 //!     board: BoardSize::new(9, 6).unwrap(),
@@ -127,11 +127,12 @@
 //! assert!(err.unwrap_err().to_string().contains("c.json: board:"));
 //! ```
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use serde::Serialize;
 use serde_json::{Map, Value};
 
+use super::json_layout::{self, Floats, OneLine};
 use crate::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound, RefineStatus};
 
 /// The value of the `format` field.
@@ -225,111 +226,131 @@ pub enum CornersJsonError {
     },
 }
 
-/// Serialises a [`CornersFile`] (one image per block, one line per array).
+/// Serialises a [`CornersFile`] (one image per block, each array on one line:
+/// [`OneLine::WithoutObjects`]; numbers as Rust's `Display` writes them, e.g. `130.5`, `100`).
 ///
 /// Non-finite numbers — which the detector never produces — are written as `null`, which
 /// the reader rejects.
 #[must_use]
 pub fn to_json(file: &CornersFile) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "{{");
-    let _ = writeln!(s, "  \"format\": {},", json_str(FORMAT));
-    let _ = writeln!(s, "  \"version\": {VERSION},");
-    let _ = writeln!(
-        s,
-        "  \"board\": [{}, {}],",
-        file.board.cols(),
-        file.board.rows()
-    );
-    let _ = write!(s, "  \"images\": [");
-    for (k, e) in file.images.iter().enumerate() {
-        s.push_str(if k == 0 { "\n" } else { ",\n" });
-        write_entry(&mut s, e);
-    }
-    if !file.images.is_empty() {
-        s.push_str("\n  ");
-    }
-    s.push_str("]\n}\n");
-    s
-}
-
-fn json_str(v: &str) -> String {
-    serde_json::to_string(v).unwrap_or_else(|_| "\"\"".to_owned())
-}
-
-fn num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v}")
-    } else {
-        "null".to_owned()
-    }
-}
-
-fn write_entry(s: &mut String, e: &ImageEntry) {
-    let _ = writeln!(s, "    {{");
-    let _ = writeln!(s, "      \"image\": {},", json_str(&e.image));
-    let size = match e.image_size {
-        Some([w, h]) => format!("[{w}, {h}]"),
-        None => "null".to_owned(),
+    let written = WrittenFile {
+        format: FORMAT,
+        version: VERSION,
+        board: [file.board.cols(), file.board.rows()],
+        images: file.images.iter().map(WrittenEntry::of).collect(),
     };
-    match &e.outcome {
-        Ok(b) => {
-            let _ = writeln!(s, "      \"found\": true,");
-            if !b.is_full() {
-                let _ = writeln!(s, "      \"partial\": true,");
+    json_layout::to_string(&written, OneLine::WithoutObjects, Floats::Display)
+}
+
+/// The written file, field by field in the order written (the schema in the module docs).
+#[derive(Serialize)]
+struct WrittenFile<'a> {
+    format: &'static str,
+    version: u64,
+    /// `[W, H]`.
+    board: [usize; 2],
+    images: Vec<WrittenEntry<'a>>,
+}
+
+/// One written image entry: a found board, or none.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum WrittenEntry<'a> {
+    Found(WrittenBoard<'a>),
+    NotFound(WrittenNotFound<'a>),
+}
+
+/// The entry of a found board (full or partial).
+#[derive(Serialize)]
+struct WrittenBoard<'a> {
+    image: &'a str,
+    /// Always `true`.
+    found: bool,
+    /// `Some(true)` for a partial board, absent for a full one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    partial: Option<bool>,
+    image_size: Option<[usize; 2]>,
+    corners: Vec<[f64; 2]>,
+    /// `[row, col]` of each corner.
+    indices: Vec<[usize; 2]>,
+    corner_sigma: Vec<f64>,
+    corner_residual: Vec<f64>,
+    corner_status: Vec<&'static str>,
+}
+
+/// The entry of an image without a board; the reason's fields only where it has them.
+#[derive(Serialize)]
+struct WrittenNotFound<'a> {
+    image: &'a str,
+    /// Always `false`.
+    found: bool,
+    /// `null` for a file that could not be decoded.
+    image_size: Option<[usize; 2]>,
+    /// [`NotFound::kind`].
+    reason: &'static str,
+    /// [`NotFound`]'s message.
+    detail: String,
+    /// `unreadable`: the decoder's message.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    message: Option<&'a str>,
+    /// `partial_board`: the corners found ([`NotFound::PartialBoard`]'s `found`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    found_corners: Option<usize>,
+    /// `wrong_board_size`: `[cols, rows]` of the grid found.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grid: Option<[usize; 2]>,
+    /// `low_quality`: the corners that could not be refined.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failed: Option<usize>,
+    /// `partial_board` and `low_quality`: W·H.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    expected: Option<usize>,
+}
+
+impl<'a> WrittenEntry<'a> {
+    fn of(e: &'a ImageEntry) -> Self {
+        match &e.outcome {
+            Ok(b) => Self::Found(WrittenBoard {
+                image: &e.image,
+                found: true,
+                partial: (!b.is_full()).then_some(true),
+                image_size: e.image_size,
+                corners: b.corners.iter().map(|c| c.position).collect(),
+                indices: b.indices.iter().map(|k| [k.row, k.col]).collect(),
+                corner_sigma: b.corners.iter().map(|c| c.sigma).collect(),
+                corner_residual: b.corners.iter().map(|c| c.residual).collect(),
+                corner_status: b.corners.iter().map(|c| c.status.as_str()).collect(),
+            }),
+            Err(reason) => {
+                let mut entry = WrittenNotFound {
+                    image: &e.image,
+                    found: false,
+                    image_size: e.image_size,
+                    reason: reason.kind(),
+                    detail: reason.to_string(),
+                    message: None,
+                    found_corners: None,
+                    grid: None,
+                    failed: None,
+                    expected: None,
+                };
+                match reason {
+                    NotFound::Unreadable(m) => entry.message = Some(m),
+                    NotFound::PartialBoard { found, expected } => {
+                        entry.found_corners = Some(*found);
+                        entry.expected = Some(*expected);
+                    }
+                    NotFound::WrongBoardSize { cols, rows } => entry.grid = Some([*cols, *rows]),
+                    NotFound::LowQuality { failed, expected } => {
+                        entry.failed = Some(*failed);
+                        entry.expected = Some(*expected);
+                    }
+                    _ => {}
+                }
+                Self::NotFound(entry)
             }
-            let _ = writeln!(s, "      \"image_size\": {size},");
-            let list = |f: &dyn Fn(&Corner) -> String| {
-                b.corners.iter().map(f).collect::<Vec<_>>().join(", ")
-            };
-            let _ = writeln!(
-                s,
-                "      \"corners\": [{}],",
-                list(&|c| format!("[{}, {}]", num(c.position[0]), num(c.position[1])))
-            );
-            let indices: Vec<String> = b
-                .indices
-                .iter()
-                .map(|k| format!("[{}, {}]", k.row, k.col))
-                .collect();
-            let _ = writeln!(s, "      \"indices\": [{}],", indices.join(", "));
-            let _ = writeln!(s, "      \"corner_sigma\": [{}],", list(&|c| num(c.sigma)));
-            let _ = writeln!(
-                s,
-                "      \"corner_residual\": [{}],",
-                list(&|c| num(c.residual))
-            );
-            let _ = writeln!(
-                s,
-                "      \"corner_status\": [{}]",
-                list(&|c| json_str(c.status.as_str()))
-            );
-        }
-        Err(reason) => {
-            let _ = writeln!(s, "      \"found\": false,");
-            let _ = writeln!(s, "      \"image_size\": {size},");
-            let _ = writeln!(s, "      \"reason\": {},", json_str(reason.kind()));
-            let extra = match reason {
-                NotFound::Unreadable(m) => format!(",\n      \"message\": {}", json_str(m)),
-                NotFound::PartialBoard { found, expected } => {
-                    format!(",\n      \"found_corners\": {found},\n      \"expected\": {expected}")
-                }
-                NotFound::WrongBoardSize { cols, rows } => {
-                    format!(",\n      \"grid\": [{cols}, {rows}]")
-                }
-                NotFound::LowQuality { failed, expected } => {
-                    format!(",\n      \"failed\": {failed},\n      \"expected\": {expected}")
-                }
-                _ => String::new(),
-            };
-            let _ = writeln!(
-                s,
-                "      \"detail\": {}{extra}",
-                json_str(&reason.to_string())
-            );
         }
     }
-    s.push_str("    }");
 }
 
 /// Reads and validates a `corners.json` file.

@@ -1,0 +1,34 @@
+//! Every file format the tool reads or writes, one module per format, each with its schema
+//! (as types or as a documented grammar), its writer and its reader together:
+//!
+//! | module | file | written by | read by |
+//! | --- | --- | --- | --- |
+//! | [`corners_json`] | `corners.json`: detected corners | `obscura detect` | `obscura calibrate`, `xcheck` |
+//! | [`corners_vnl`] | mrcal's `corners.vnl` corner cache | `xcheck` (mrcal's input), or from a [`corners_json::CornersFile`] | [`corners_vnl::read_vnl`] (to a `CornersFile`) |
+//! | [`truth_json`] | `truth.json`: ground truth of a rendered set | `obscura render` | `calibrate`, `demo`, `report` |
+//! | [`camera_json`] | Obscura's camera file (`--out camera.json`) | `obscura calibrate` | `xcheck`, `demo` |
+//! | [`opencv_yaml`] | OpenCV `FileStorage` YAML camera (`--opencv-yaml`) | `obscura calibrate` | the camera readers |
+//! | [`cameramodel`] | mrcal's `.cameramodel` (`--mrcal`) | `obscura calibrate` | the camera readers |
+//!
+//! [`camera_file`] holds what the readers of the three camera files share (the error type, the
+//! size limit, the checks of a camera). The JSON formats are written with `serde_json` (with
+//! `float_roundtrip`, so numbers read back bit for bit) through one layout, [`json_layout`],
+//! which keeps the bytes every committed file and fixture has.
+//!
+//! Every reader is strict and total: a bad file is an error naming the file, the line or
+//! field, and the problem, never a panic (fuzzed by `host/fuzz`, property-tested in
+//! `host/tests/parsers_props.rs`).
+//!
+//! Not here: the scene TOML ([`crate::scene`]) is the scene *model* — schema, validation,
+//! limits and the pose generators of a scene are one domain, read through `toml` + serde in
+//! [`crate::scene::schema`]; images are [`crate::imageio`]; the report's `report.json` belongs to
+//! [`crate::report`].
+
+pub mod camera_file;
+pub mod camera_json;
+pub mod cameramodel;
+pub mod corners_json;
+pub mod corners_vnl;
+pub mod json_layout;
+pub mod opencv_yaml;
+pub mod truth_json;
