@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes camera files with the reference tools themselves (mrcal and OpenCV), so that
-Obscura's readers (host/src/calibrate/io/) are tested against files they did not write.
+Obscura's readers (host/src/formats/opencv_yaml.rs, host/src/formats/cameramodel.rs) are tested against files they did not write.
 
 Run from the repository root:  /usr/bin/python3 calib-data/io/make_reference_files.py
 Needs Debian's python3-mrcal and python3-opencv. The camera is OpenCV's calibration of the

@@ -5,6 +5,10 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data)
         && let Ok(cam) = parse_camera(text)
     {
-        assert_eq!(parse_camera(&to_json(&cam)).ok().as_ref(), Some(&cam), "camera round trip");
+        assert_eq!(
+            parse_camera(&to_json(&cam)).ok().as_ref(),
+            Some(&cam),
+            "camera round trip"
+        );
     }
 });

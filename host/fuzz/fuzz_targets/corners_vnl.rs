@@ -1,7 +1,7 @@
 //! corners.vnl: any bytes (and any board from the first two bytes) give corners or an error.
 #![no_main]
-use obscura::formats::corners_vnl::parse_vnl;
 use obscura::detect::BoardSize;
+use obscura::formats::corners_vnl::parse_vnl;
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let (board, rest) = match data {
         [w, h, rest @ ..] => (

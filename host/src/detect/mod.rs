@@ -302,7 +302,7 @@ pub enum NotFound {
     /// occluded, or too weak).
     #[error("partial board: {found} of {expected} corners")]
     PartialBoard {
-        /// Corners found.
+        /// Corners found (written as `found_corners` in `corners.json`).
         found: usize,
         /// W·H.
         expected: usize,

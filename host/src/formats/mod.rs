@@ -20,8 +20,8 @@
 //! `host/tests/parsers_props.rs`).
 //!
 //! Not here: the scene TOML ([`crate::scene`]) is the scene *model* — schema, validation,
-//! limits and the pose generators of a scene are one domain, read through `toml` + serde in
-//! [`crate::scene::schema`]; images are [`crate::imageio`]; the report's `report.json` belongs to
+//! limits and the pose generators of a scene are one domain, read with `toml` + serde in
+//! `scene/validate.rs`; images are [`crate::imageio`]; the report's `report.json` belongs to
 //! [`crate::report`].
 
 pub mod camera_file;
