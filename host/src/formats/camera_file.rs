@@ -30,14 +30,7 @@ pub struct CameraReadError {
 
 impl fmt::Display for CameraReadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some(l) = self.line {
-            write!(f, ":{l}")?;
-        }
-        if !self.field.is_empty() {
-            write!(f, ": {}", self.field)?;
-        }
-        write!(f, ": {}", self.problem)
+        super::write_located(f, &self.file, self.line, &self.field, &self.problem)
     }
 }
 

@@ -204,14 +204,7 @@ pub struct VnlError {
 
 impl fmt::Display for VnlError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some(l) = self.line {
-            write!(f, ":{l}")?;
-        }
-        if !self.column.is_empty() {
-            write!(f, ": {}", self.column)?;
-        }
-        write!(f, ": {}", self.problem)
+        super::write_located(f, &self.file, self.line, &self.column, &self.problem)
     }
 }
 

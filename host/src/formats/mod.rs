@@ -32,3 +32,26 @@ pub mod corners_vnl;
 pub mod json_layout;
 pub mod opencv_yaml;
 pub mod truth_json;
+
+use std::fmt;
+use std::path::Path;
+
+/// Writes a reader's error as `file[:line][: field]: problem` (the line where the format has
+/// lines and the problem has one; the field — key, column or JSON path — unless the problem
+/// is the whole file's).
+pub(crate) fn write_located(
+    f: &mut fmt::Formatter<'_>,
+    file: &Path,
+    line: Option<usize>,
+    field: &str,
+    problem: &str,
+) -> fmt::Result {
+    write!(f, "{}", file.display())?;
+    if let Some(l) = line {
+        write!(f, ":{l}")?;
+    }
+    if !field.is_empty() {
+        write!(f, ": {field}")?;
+    }
+    write!(f, ": {problem}")
+}
