@@ -14,10 +14,10 @@ mod render_support;
 use obscura::calibrate::model_choice::select_model;
 use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
 use obscura::detect::{BoardIndex, BoardSize, Detector};
+use obscura::formats::truth_json::{TruthCamera, build};
 use obscura::random::SplitMix64;
 use obscura::render::Renderer;
 use obscura::scene::load_scene;
-use obscura::truth_json::{TruthCamera, build};
 use obscura_core::camera::distortion::LensModel;
 use render_support::bundled;
 

@@ -5,9 +5,10 @@
 mod calibrate_common;
 
 use calibrate_common::{floats, python_has};
-use obscura::calibrate::camera_json::{CameraFile, parse_camera, to_json};
 use obscura::calibrate::synthetic::{Scene, SceneOptions};
-use obscura::calibrate::{CalibrationOptions, calibrate, mrcal_model, opencv_yaml, output};
+use obscura::calibrate::{CalibrationOptions, calibrate, output};
+use obscura::formats::camera_json::{CameraFile, parse_camera, to_json};
+use obscura::formats::{cameramodel, opencv_yaml};
 use obscura_core::camera::distortion::LensModel;
 use serde_json::Value;
 
@@ -175,12 +176,12 @@ const MRCAL_MODELS: [LensModel; 4] = [
 fn mrcal_cameramodel_text_has_the_extrinsics_and_refuses_kb4() {
     let kb = CameraFile::from_calibration(&calibration(LensModel::KannalaBrandt4));
     assert!(
-        mrcal_model::to_cameramodel(&kb).is_err(),
+        cameramodel::to_cameramodel(&kb).is_err(),
         "mrcal has no kb4"
     );
     for model in MRCAL_MODELS {
         let cam = CameraFile::from_calibration(&calibration(model));
-        let text = mrcal_model::to_cameramodel(&cam).unwrap();
+        let text = cameramodel::to_cameramodel(&cam).unwrap();
         assert!(text.contains("'extrinsics'") && text.contains("'rt_cam_ref'"));
     }
 }
@@ -198,7 +199,7 @@ fn mrcal_cameramodel_loads_in_mrcal() {
     for model in MRCAL_MODELS {
         let cal = calibration(model);
         let cam = CameraFile::from_calibration(&cal);
-        let text = mrcal_model::to_cameramodel(&cam).unwrap();
+        let text = cameramodel::to_cameramodel(&cam).unwrap();
         let path = temp(&format!("{model}.cameramodel"));
         std::fs::write(&path, &text).unwrap();
         let script = format!(

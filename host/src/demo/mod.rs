@@ -23,11 +23,11 @@ use crate::compare::{
     Alignment, ParameterComparison, ProjectionDifference, calibrated_camera, compare_parameters,
     projection_difference,
 };
-use crate::corners_json::{CornersFile, ImageEntry};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
+use crate::formats::corners_json::{CornersFile, ImageEntry};
+use crate::formats::truth_json::{TruthFile, build};
 use crate::render::{RenderError, Renderer};
 use crate::scene::{Scene, SceneError, parse_scene};
-use crate::truth_json::{TruthFile, build};
 
 /// Where the bundled default scene lives in the repository (its name in messages).
 pub const DEFAULT_SCENE_PATH: &str = "calib-data/scenes/default.toml";

@@ -6,10 +6,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::detect::{BoardCorners, BoardSize, Detector};
+use crate::formats::truth_json::build;
 use crate::imageio::ImageF32;
 use crate::render::Renderer;
 use crate::scene::{Scene, load_scene};
-use crate::truth_json::build;
 
 use super::ReportError;
 use crate::stats::median;

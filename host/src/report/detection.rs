@@ -26,10 +26,10 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::detect::{BoardCorners, BoardSize, Detector};
+use crate::formats::truth_json::{TruthView, build};
 use crate::imageio::ImageF32;
 use crate::render::Renderer;
 use crate::scene::load_scene;
-use crate::truth_json::{TruthView, build};
 
 use super::ReportError;
 use super::table::{Cell, Knob, Row};

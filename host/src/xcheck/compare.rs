@@ -7,8 +7,8 @@
 use obscura_core::linalg::Point2;
 
 use super::error::XcheckError;
-use crate::calibrate::camera_json::CameraFile;
 use crate::compare::{self, Alignment, ParameterComparison, ProjectionDifference};
+use crate::formats::camera_json::CameraFile;
 use crate::scene::SceneCamera;
 
 /// A camera file as the core's camera; `which` names it in errors.
@@ -60,7 +60,7 @@ pub fn parameter_rows(
 /// different image sizes.
 ///
 /// ```
-/// use obscura::calibrate::camera_json::CameraFile;
+/// use obscura::formats::camera_json::CameraFile;
 /// use obscura::xcheck::compare::projection_difference;
 /// use obscura_core::camera::distortion::LensModel;
 /// let a = CameraFile {
