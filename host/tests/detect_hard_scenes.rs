@@ -34,15 +34,15 @@ use obscura::truth_json::{TruthFile, TruthView, build, read_truth, to_json};
 use render_support::bundled;
 
 /// A corner this close to the image border (px) is not required: the detector's documented
-/// reach (its smallest refinement window with its move margin and sample footprint).
+/// reach (its smallest clipped refinement window with its move margin, 3.5 px).
 const BORDER_MARGIN_PX: f64 = obscura::detect::BORDER_REACH_PX;
 /// Corners the detector is known to miss, by (scene, view, true corner index), each with its
 /// reason. They are not counted as detectable; the test fails if one of them *is* found (the
-/// list must then shrink), so it records exactly what the detector cannot do yet.
-/// * steep-tilt view 4, corner 0: the outer corner of a board tilted ≈ 72° at the side of the
-///   view, where both outer squares are ≈ 25° wedges a few px wide against the margin: the
-///   point-symmetric window cannot fit inside them (issue 12, open).
-const KNOWN_MISSES: &[(&str, usize, usize)] = &[("steep-tilt", 4, 0)];
+/// list must then shrink), so it records exactly what the detector cannot do yet. Empty: the
+/// last entry (steep-tilt view 4, corner 0, the outer corner of a board tilted ≈ 72°) is found
+/// since the probe's ring test also tries the cell's height (`obscura::detect`, grid
+/// completion).
+const KNOWN_MISSES: &[(&str, usize, usize)] = &[];
 /// Corner RMS against the truth on the clean scenes (issue 12's acceptance).
 const CLEAN_RMS_PX: f64 = 0.03;
 /// A detected corner is "on" a true corner when within this distance: 15× the RMS target,

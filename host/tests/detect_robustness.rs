@@ -452,3 +452,80 @@ fn mirrored_print_is_labelled_as_a_rotation() {
         );
     }
 }
+
+/// An X-junction through `c` whose two edges have directions `angles` (rad), dark 0.2 and
+/// bright 0.8, area-sampled by 16 × 16 sub-pixels per pixel (the reference: exact to
+/// ≈ 1/256 of a pixel's area along the edges, symmetric about `c`).
+fn supersampled_junction(w: usize, h: usize, c: [f64; 2], angles: [f64; 2]) -> ImageF32 {
+    const SUB: usize = 16;
+    let n = angles.map(|a| [-a.sin(), a.cos()]);
+    ImageF32::from_fn(w, h, |x, y| {
+        let mut bright = 0usize;
+        for sy in 0..SUB {
+            for sx in 0..SUB {
+                let px = x as f64 - 0.5 + (sx as f64 + 0.5) / SUB as f64 - c[0];
+                let py = y as f64 - 0.5 + (sy as f64 + 0.5) / SUB as f64 - c[1];
+                let s0 = n[0][0] * px + n[0][1] * py > 0.0;
+                let s1 = n[1][0] * px + n[1][1] * py > 0.0;
+                bright += usize::from(s0 == s1);
+            }
+        }
+        (0.2 + 0.6 * bright as f64 / (SUB * SUB) as f64) as f32
+    })
+}
+
+/// Near the image border the window is clipped (module `detect::refine`, "Near the
+/// border"): a corner at least `BORDER_REACH_PX` from each border is refined to within
+/// [`CLIPPED_ERROR_BOUND_PX`] of the truth, on every side of the image and for edges at
+/// several angles to the border; nearer the border it is not refined (never a wrong
+/// position).
+#[test]
+fn corner_near_the_border_is_refined_in_a_clipped_window() {
+    use obscura::detect::BORDER_REACH_PX;
+    /// Error bound (px) of a clipped window on a clean corner: measured ≤ 0.06 px here (the
+    /// replicated smoothing beyond the border biases the outer samples slightly), a quarter of
+    /// the 0.5 px that would confuse a corner with its neighbour's basin.
+    const CLIPPED_ERROR_BOUND_PX: f64 = 0.1;
+    let s = RefineSettings::default();
+    let (w, h) = (48usize, 40usize);
+    let mut worst: f64 = 0.0;
+    for angles in [[0.0, 90.0], [20.0, 105.0], [-35.0, 40.0], [60.0, 160.0]] {
+        let angles = angles.map(f64::to_radians);
+        for d in [BORDER_REACH_PX + 0.05, 4.0, 4.6, 5.5, 6.5] {
+            // Distance d from the left, top, right and bottom image edge (at −0.5, size − 0.5).
+            for c in [
+                [d - 0.5, 19.3],
+                [23.7, d - 0.5],
+                [w as f64 - 0.5 - d, 20.2],
+                [24.4, h as f64 - 0.5 - d],
+            ] {
+                let img = supersampled_junction(w, h, c, angles);
+                let init = [c[0] + 0.3, c[1] - 0.2];
+                let out = refine_corner(&img, init, 24.0, &s);
+                let err = (out.position[0] - c[0]).hypot(out.position[1] - c[1]);
+                assert_eq!(
+                    out.status,
+                    RefineStatus::Converged,
+                    "{c:?} {angles:?}: {out:?}"
+                );
+                assert!(
+                    err <= CLIPPED_ERROR_BOUND_PX,
+                    "{c:?} {angles:?}: error {err:.4} px"
+                );
+                worst = worst.max(err);
+            }
+        }
+        // Nearer than the reach: not refined, the start returned.
+        for c in [[BORDER_REACH_PX - 1.0, 19.3], [23.7, h as f64 - 1.5]] {
+            let img = supersampled_junction(w, h, c, angles);
+            let out = refine_corner(&img, c, 24.0, &s);
+            assert!(!out.status.is_refined(), "{c:?}: {out:?}");
+            assert_eq!(out.position, c);
+        }
+    }
+    eprintln!("clipped windows: worst error {worst:.4} px");
+    // An edge alone near the border (no second edge through the window): not a corner.
+    let edge = ImageF32::from_fn(w, h, |x, _| if x < 24 { 0.2 } else { 0.8 });
+    let out = refine_corner(&edge, [23.5, 3.6], 24.0, &s);
+    assert!(!out.status.is_refined(), "{out:?}");
+}

@@ -96,8 +96,8 @@ mod smooth;
 
 pub use board::{BoardSize, BoardSizeError};
 pub use refine::{
-    BORDER_REACH_PX, MAX_ITERATIONS, MAX_RESIDUAL, MIN_CONTRAST, MIN_HALF_WINDOW, RefineSettings,
-    RefineStatus,
+    BORDER_REACH_PX, MAX_ITERATIONS, MAX_RESIDUAL, MIN_CLIPPED_HALF_WIDTH, MIN_CONTRAST,
+    MIN_HALF_WINDOW, RefineSettings, RefineStatus,
 };
 
 use crate::imageio::ImageF32;
@@ -625,9 +625,14 @@ impl Detector {
                 strength: hs[1] * hs[1] - hs[0] * hs[2],
                 hessian: hs,
             };
+            // The ring is tried at the prediction's spacing and, if that fails on a sheared
+            // cell, at the cell's height (see `cell_height`).
+            let ring_ok =
+                |s: f32| candidates::ring_is_x_junction(&sample, q, ring_spacing(q, s, w, h));
+            let height = cell_height(ej, ei);
             (c.strength > PROBE_MIN_RELATIVE_RESPONSE * typical
                 && c.mixed(ej, ei) * want > 0.0
-                && candidates::ring_is_x_junction(&sample, q, ring_spacing(q, spacing, w, h)))
+                && (ring_ok(spacing) || (height < spacing && ring_ok(height))))
             .then_some(q)
         };
         let outcome =
@@ -853,6 +858,21 @@ fn half_window(spacing: f64, rs: &RefineSettings) -> usize {
     } else {
         MIN_HALF_WINDOW
     }
+}
+
+/// The smaller height of the grid cell spanned by the local axes `e_j`, `e_i` (detection
+/// px): `|e_j × e_i| / max(|e_j|, |e_i|)`, the distance from a corner to the far side of the
+/// narrower of its four squares. A ring of radius `RING_FRACTION · spacing` stays inside the
+/// four squares around the corner only when `spacing` is at most this height; on a steeply
+/// tilted board the prediction's spacing (a distance along a grid line) can exceed it by far
+/// (steep-tilt view 4, corner 0: line spacing 25.5 px, height 9.2 px at the coarse search
+/// level), and the ring then crosses into the neighbouring squares or the board's margin.
+/// Domain: any two vectors; 0 when they are parallel or zero (the ring then falls back to its
+/// minimum radius), never NaN for finite input.
+fn cell_height(ej: [f32; 2], ei: [f32; 2]) -> f32 {
+    let cross = (ej[0] * ei[1] - ej[1] * ei[0]).abs();
+    let longer = ej[0].hypot(ej[1]).max(ei[0].hypot(ei[1]));
+    if longer > 0.0 { cross / longer } else { 0.0 }
 }
 
 /// The spacing to give the ring test at `q` (detection px) so that its ring, of radius

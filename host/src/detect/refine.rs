@@ -34,9 +34,33 @@
 //! window holds only the two edges through the corner, and a move limit `≤ 0.4 ×` that
 //! distance: a refined corner that would move further is reported [`RefineStatus::NotConverged`]
 //! at its initial position. Near the image border `R` shrinks so that no sample is read
-//! outside the image; below [`MIN_HALF_WINDOW`] the corner is [`RefineStatus::NearBorder`]. A
+//! outside the image; below [`MIN_HALF_WINDOW`] the window is clipped (next section). A
 //! flat or edge-like window (structure tensor `det < 1e-6 · trace²`, or contrast below
 //! [`MIN_CONTRAST`]) is [`RefineStatus::LowContrast`]. Outputs are always finite.
+//!
+//! # Near the border: the clipped window
+//! Where a disc of radius [`MIN_HALF_WINDOW`] (with its move margin) no longer fits, the
+//! window is clipped to the box `|u_x| ≤ r_x`, `|u_y| ≤ r_y` that the image holds, keeping the
+//! disc `|u| ≤ R` and its weights: `r_a = min(R, n_a − m, size_a − 2 − m − n_a)` on each axis
+//! `a`, with `n` the start pixel and `m` = `CLIPPED_MOVE_MARGIN` = 1 px (the move limit is
+//! then 1 px). The clipped set is still symmetric under `u ↦ −u`, so `E(c, g)` keeps its
+//! minimum at the centre of symmetry: the estimator is the same, on fewer samples. Two
+//! details differ from the disc:
+//! * the outer lattice line that only feeds the central-difference gradient of the outermost
+//!   samples may lie outside the image; it is extrapolated linearly, which makes that
+//!   gradient one-sided (it changes the Gauss–Newton steps, not the residuals);
+//! * the fit must be conditioned in both directions: the position information left after
+//!   eliminating `g` (a Schur complement of `JᵀWJ`) must have
+//!   `λ_min ≥ CLIPPED_MIN_ISOTROPY · λ_max`, and the residual must be below
+//!   [`MAX_RESIDUAL`]. A clipped window always holds both sides of every line through its
+//!   centre (point symmetry); what can fail is an edge that crosses it over too few pixels.
+//!   A clipped corner that fails either test is [`RefineStatus::NearBorder`] (left out, never
+//!   a doubtful position).
+//!
+//! Domain: `r_x, r_y ≥` [`MIN_CLIPPED_HALF_WIDTH`], i.e. corners farther than
+//! [`BORDER_REACH_PX`] = 3.5 px from the image edge. The smoothing near the border replicates
+//! the edge pixels, which biases the samples within ≈ 3σ of the border slightly: measured
+//! ≤ 0.05 px on clean synthetic and rendered corners at the reach (vs ≤ 0.015 px inside).
 //!
 //! # Quality
 //! * `residual = sqrt(E / Σw) / contrast` with `contrast = 2 ×` the weighted standard deviation
@@ -82,12 +106,35 @@ const SATURATED_FRACTION: f64 = 0.05;
 const GRADIENT_FRACTION: f64 = 0.1;
 /// Least room (px) left for the centre to move when a window near the border is shrunk.
 const MIN_MOVE_MARGIN: i64 = 2;
-/// A corner at least this far from the image border (px, from the image edge at −0.5 or
-/// size − 0.5) can always be refined: the smallest window ([`MIN_HALF_WINDOW`]) plus its move
-/// margin plus the bilinear footprint of the samples (up to 3 px beyond the window). Nearer
-/// the border a corner may be dropped (its squares are in view over fewer pixels than a
-/// point-symmetric fit needs).
-pub const BORDER_REACH_PX: f64 = (MIN_HALF_WINDOW as i64 + MIN_MOVE_MARGIN + 3) as f64;
+/// A corner farther than this from every image border (px, from the image edge at −0.5 or
+/// size − 0.5) can be refined: its clipped window (module docs, "Near the border") keeps
+/// [`MIN_CLIPPED_HALF_WIDTH`] px on each side of the centre plus the move margin (1 px)
+/// plus the pixel's half width: on the low side the start must lie in pixel
+/// `n ≥ m + r_min`, i.e. `x ≥ m + r_min` = 3 px from the centre of pixel 0, 3.5 px from the
+/// image edge (the high side is the mirror image). Measured on clean corners at this reach:
+/// ≤ 0.05 px from the truth (`detect_robustness`, `detect_hard_scenes`). Nearer the border a
+/// corner is dropped (its squares are in view over fewer pixels than the fit needs).
+pub const BORDER_REACH_PX: f64 = (MIN_CLIPPED_HALF_WIDTH as i64 + CLIPPED_MOVE_MARGIN) as f64 + 0.5;
+/// Least half-width (px) of a clipped window across the border (module docs, "Near the
+/// border"): 5 sample columns (lines) across it, two on each side of the centre, so that an
+/// edge crossing the window is seen over at least 5 px and the gradient's extrapolated outer
+/// line (one-sided differences) touches only the outermost samples.
+pub const MIN_CLIPPED_HALF_WIDTH: usize = 2;
+/// Move margin (px) of a clipped window: a centre within 1 px of its start reads only the
+/// samples the window was clipped for, so the move limit is 1 px.
+const CLIPPED_MOVE_MARGIN: i64 = 1;
+/// Largest inward pull (px per axis) of a clipped fit's start ([`pull_inward`]): the start
+/// error of a grid estimate (≤ 0.5 px measured on the hard scenes) with a margin; the move
+/// limit of 1 px still has to reach the corner from the pulled start.
+const CLIPPED_MAX_PULL_PX: f64 = 1.0;
+/// How far inside the last admissible pixel a start pulled from the high side is placed
+/// (px): any value in (0, 1) works; small keeps the pull minimal.
+const PULL_INSIDE_PX: f64 = 1.0 / 64.0;
+/// Least ratio of the smaller to the larger eigenvalue of a clipped window's position
+/// information ([`clipped_conditioning_ok`]). A full disc on a square corner has 1; clipped
+/// windows of the `partial-border` scene's border corners measured ≥ 0.19, a lone edge ≈ 0
+/// (≤ 1e-4 measured). 0.05 separates the two with a margin of 4× on the good side.
+const CLIPPED_MIN_ISOTROPY: f64 = 0.05;
 /// Initial Levenberg–Marquardt damping relative to the diagonal.
 const INITIAL_DAMPING: f64 = 1e-3;
 /// Damping floor after accepted steps.
@@ -258,6 +305,80 @@ struct View<'a> {
     vy: (i64, i64),
 }
 
+/// The sample window of one fit: the offsets `u` of the disc `|u| ≤ r` (weights from `r`)
+/// with `|u_x| ≤ rx` and `|u_y| ≤ ry`. A full window has `rx = ry = r`; a *clipped* one
+/// (near the border) is narrower on the axis that meets the border, and may lack the outer
+/// lattice line there (see [`extrapolate_outer_lines`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Window {
+    r: usize,
+    rx: usize,
+    ry: usize,
+    clipped: bool,
+}
+
+impl Window {
+    /// The full disc of radius `r`.
+    fn disc(r: usize) -> Self {
+        Self {
+            r,
+            rx: r,
+            ry: r,
+            clipped: false,
+        }
+    }
+
+    /// The clipped window for a start in pixel `n` of a `dims` image with disc radius
+    /// `half_window`, or `None` when the border leaves less than [`MIN_CLIPPED_HALF_WIDTH`]
+    /// on an axis (or the disc is below [`MIN_HALF_WINDOW`]). A centre within
+    /// [`CLIPPED_MOVE_MARGIN`] of `n` reads its residual samples from
+    /// `n − m − r_a ..= n + m + r_a + 1` on axis `a` (the bilinear footprint), so
+    /// `r_a = min(r, n − m, size − 2 − m − n)`.
+    fn clipped(half_window: usize, n: [i64; 2], dims: [i64; 2]) -> Option<Self> {
+        let r = half_window as i64;
+        if r < MIN_HALF_WINDOW as i64 {
+            return None;
+        }
+        let m = CLIPPED_MOVE_MARGIN;
+        let reach = |n: i64, size: i64| r.min(n - m).min(size - 2 - m - n);
+        let (rx, ry) = (reach(n[0], dims[0]), reach(n[1], dims[1]));
+        if rx.min(ry) < MIN_CLIPPED_HALF_WIDTH as i64 {
+            return None;
+        }
+        Some(Self {
+            r: half_window,
+            rx: rx as usize,
+            ry: ry as usize,
+            clipped: true,
+        })
+    }
+}
+
+/// The start of a clipped fit: `init` moved inward, by at most [`CLIPPED_MAX_PULL_PX`] per
+/// axis, into the pixels `lo ..= size − 2 − lo` (`lo` = move margin + least half-width) whose
+/// clipped window has [`MIN_CLIPPED_HALF_WIDTH`]; `None` when a larger pull is needed (the
+/// corner is nearer the border than the reach by more than a start error) or the image is
+/// too small. A start estimate that is off by up to that much towards the border thus does
+/// not lose a corner that lies inside the reach; the 1 px move limit is then measured from
+/// the pulled start.
+fn pull_inward(init: [f64; 2], dims: [i64; 2]) -> Option<[f64; 2]> {
+    let lo = (CLIPPED_MOVE_MARGIN + MIN_CLIPPED_HALF_WIDTH as i64) as f64;
+    let mut out = init;
+    for (v, size) in out.iter_mut().zip(dims) {
+        // The last start inside pixel size − 2 − lo.
+        let hi = (size - 1) as f64 - lo - PULL_INSIDE_PX;
+        if hi < lo {
+            return None;
+        }
+        let pulled = v.clamp(lo, hi);
+        if !((pulled - *v).abs() <= CLIPPED_MAX_PULL_PX) {
+            return None;
+        }
+        *v = pulled;
+    }
+    Some(out)
+}
+
 /// A window offset `u` (one of each ± pair): lattice indices of `+u` and `−u`, `u`, weight.
 #[derive(Clone, Copy, Debug)]
 struct Offset {
@@ -278,7 +399,7 @@ pub(crate) struct Refiner {
     smooth: Vec<f32>,
     lattice: Vec<f64>,
     offsets: Vec<Offset>,
-    offsets_r: usize,
+    offsets_window: Option<Window>,
 }
 
 impl Refiner {
@@ -334,16 +455,34 @@ impl Refiner {
         // Keep the full window if possible and give up move room first (down to
         // MIN_MOVE_MARGIN), then shrink the window.
         let r = (half_window as i64).min(room - MIN_MOVE_MARGIN);
-        if r < MIN_HALF_WINDOW as i64 {
-            return fallback(RefineStatus::NearBorder, r.max(0) as usize);
-        }
-        let margin = wanted_margin.min(room - r);
-        let max_move = max_move.max(0.5).min((margin - 1) as f64);
-        let ri = r;
-        let r = r as usize;
-        self.build_offsets(r);
-        let vx = (ix - margin - ri - 1, ix + margin + ri + 2);
-        let vy = (iy - margin - ri - 1, iy + margin + ri + 2);
+        let (window, vx, vy, max_move, start) = if r >= MIN_HALF_WINDOW as i64 {
+            let margin = wanted_margin.min(room - r);
+            let max_move = max_move.max(0.5).min((margin - 1) as f64);
+            let window = Window::disc(r as usize);
+            let vx = (ix - margin - r - 1, ix + margin + r + 2);
+            let vy = (iy - margin - r - 1, iy + margin + r + 2);
+            (window, vx, vy, max_move, init)
+        } else {
+            // Too near the border for a disc: the clipped window (module docs, "Near the
+            // border"), from a start pulled inward to where the narrowest window fits.
+            let Some(start) = pull_inward(init, [w, h]) else {
+                return fallback(RefineStatus::NearBorder, r.max(0) as usize);
+            };
+            let (ix, iy) = (start[0].floor() as i64, start[1].floor() as i64);
+            let Some(window) = Window::clipped(half_window, [ix, iy], [w, h]) else {
+                return fallback(RefineStatus::NearBorder, r.max(0) as usize);
+            };
+            let m = CLIPPED_MOVE_MARGIN;
+            let (rx, ry) = (window.rx as i64, window.ry as i64);
+            let vx = ((ix - m - rx - 1).max(0), (ix + m + rx + 2).min(w - 1));
+            let vy = ((iy - m - ry - 1).max(0), (iy + m + ry + 2).min(h - 1));
+            (window, vx, vy, max_move.max(0.5).min(m as f64), start)
+        };
+        // The fit's start (the move limit is measured from it); a failure still reports
+        // `init`.
+        let init = start;
+        let r = window.r;
+        self.build_offsets(window);
         let view = match src {
             Source::Smoothed { data, width, .. } => View {
                 data,
@@ -371,7 +510,7 @@ impl Refiner {
 
         let mut c = [init[0], init[1]];
         let mut g = [0.0f64; 2];
-        let Some(mut cur) = eval(&view, lattice, offsets, c, g, r) else {
+        let Some(mut cur) = eval(&view, lattice, offsets, c, g, window) else {
             return fallback(RefineStatus::NotConverged, r);
         };
         if !(cur.contrast >= MIN_CONTRAST) || !cornerness_ok(&cur.a) {
@@ -401,7 +540,7 @@ impl Refiner {
             let g_new = [g[0] - step[2], g[1] - step[3]];
             let moved = (c_new[0] - init[0]).hypot(c_new[1] - init[1]);
             let trial = if moved <= max_move {
-                eval(&view, lattice, offsets, c_new, g_new, r)
+                eval(&view, lattice, offsets, c_new, g_new, window)
             } else {
                 None
             };
@@ -444,6 +583,11 @@ impl Refiner {
         if !(c[0].is_finite() && c[1].is_finite()) {
             return fallback(RefineStatus::NotConverged, r);
         }
+        // A clipped window is kept only when it fits as well as a full one would: symmetric,
+        // and conditioned in both directions; otherwise the corner is left out.
+        if window.clipped && (residual > MAX_RESIDUAL || !clipped_conditioning_ok(&cur.a)) {
+            return fallback(RefineStatus::NearBorder, r);
+        }
         Refined {
             pos: c,
             sigma: if sigma_pos.is_finite() {
@@ -468,19 +612,20 @@ impl Refiner {
         }
     }
 
-    /// The half-disc of offsets for half-window `r` with biweight weights and their lattice
-    /// indices (lattice side `2r + 3`, centre at `(r + 1, r + 1)`).
-    fn build_offsets(&mut self, r: usize) {
-        if self.offsets_r == r && !self.offsets.is_empty() {
+    /// The offsets of `window` (one of each ± pair) with biweight weights and their lattice
+    /// indices (lattice `(2 rx + 3) × (2 ry + 3)`, centre at `(rx + 1, ry + 1)`).
+    fn build_offsets(&mut self, window: Window) {
+        if self.offsets_window == Some(window) && !self.offsets.is_empty() {
             return;
         }
         self.offsets.clear();
-        let ri = r as i64;
-        let side = 2 * ri + 3;
-        let o = ri + 1;
-        let scale = 1.0 / ((r + 1) * (r + 1)) as f64;
-        for uy in 0..=ri {
-            for ux in -ri..=ri {
+        let ri = window.r as i64;
+        let (rx, ry) = (window.rx as i64, window.ry as i64);
+        let side = 2 * rx + 3;
+        let (ox, oy) = (rx + 1, ry + 1);
+        let scale = 1.0 / ((window.r + 1) * (window.r + 1)) as f64;
+        for uy in 0..=ry {
+            for ux in -rx..=rx {
                 if uy == 0 && ux <= 0 {
                     continue;
                 }
@@ -490,15 +635,15 @@ impl Refiner {
                 }
                 let t = 1.0 - d2 * scale;
                 self.offsets.push(Offset {
-                    plus: ((uy + o) * side + ux + o) as usize,
-                    minus: ((o - uy) * side + o - ux) as usize,
+                    plus: ((uy + oy) * side + ux + ox) as usize,
+                    minus: ((oy - uy) * side + ox - ux) as usize,
                     ux: ux as f64,
                     uy: uy as f64,
                     w: t * t,
                 });
             }
         }
-        self.offsets_r = r;
+        self.offsets_window = Some(window);
     }
 
     /// Copies the raw samples the fit may read (plus the kernel's reach, replicated at the
@@ -541,39 +686,54 @@ fn eval(
     offsets: &[Offset],
     c: [f64; 2],
     g: [f64; 2],
-    r: usize,
+    window: Window,
 ) -> Option<Eval> {
     let (nx, ny) = (c[0].floor(), c[1].floor());
     let (fx, fy) = (c[0] - nx, c[1] - ny);
     let (nx, ny) = (nx as i64, ny as i64);
-    let ri = r as i64;
+    let (rx, ry) = (window.rx as i64, window.ry as i64);
     // Samples reach n − R − 1 .. n + R + 2 (the lattice ± 1 for the gradient, + 1 for the
-    // bilinear weights).
-    if nx - ri - 1 < view.vx.0
-        || nx + ri + 2 > view.vx.1
-        || ny - ri - 1 < view.vy.0
-        || ny + ri + 2 > view.vy.1
+    // bilinear weights); a clipped window may lack the outer lattice line on each side (it
+    // only serves the gradient and is extrapolated below).
+    let e = i64::from(window.clipped);
+    if nx - rx - 1 + e < view.vx.0
+        || nx + rx + 2 - e > view.vx.1
+        || ny - ry - 1 + e < view.vy.0
+        || ny + ry + 2 - e > view.vy.1
     {
         return None;
     }
-    // Interpolated lattice B(n + d), |d| ≤ R + 1: one bilinear weight set for all.
-    let side = 2 * r + 3;
+    // Interpolated lattice B(n + d), |d| ≤ R + 1: one bilinear weight set for all. Lattice
+    // columns `lo_x..hi_x` and rows `lo_y..hi_y` are read from the view.
+    let side = 2 * window.rx + 3;
+    let side_y = 2 * window.ry + 3;
+    let lo_x = usize::from(nx - rx - 1 < view.vx.0);
+    let hi_x = side - usize::from(nx + rx + 2 > view.vx.1);
+    let lo_y = usize::from(ny - ry - 1 < view.vy.0);
+    let hi_y = side_y - usize::from(ny + ry + 2 > view.vy.1);
     let (w00, w10, w01, w11) = (
         (1.0 - fx) * (1.0 - fy),
         fx * (1.0 - fy),
         (1.0 - fx) * fy,
         fx * fy,
     );
-    lattice.resize(side * side, 0.0);
-    let x0 = (nx - ri - 1 - view.ox) as usize;
-    let y0 = (ny - ri - 1 - view.oy) as usize;
-    for (dy, out) in lattice.chunks_exact_mut(side).enumerate() {
+    lattice.resize(side * side_y, 0.0);
+    let x0 = (nx - rx - 1 - view.ox) as usize + lo_x;
+    let y0 = (ny - ry - 1 - view.oy) as usize;
+    let n_read = hi_x - lo_x;
+    for (dy, out) in lattice
+        .chunks_exact_mut(side)
+        .enumerate()
+        .take(hi_y)
+        .skip(lo_y)
+    {
         let y = y0 + dy;
-        let (Some(row0), Some(row1)) = (
+        let (Some(row0), Some(row1), Some(out)) = (
             view.data
-                .get(y * view.stride + x0..y * view.stride + x0 + side + 1),
+                .get(y * view.stride + x0..y * view.stride + x0 + n_read + 1),
             view.data
-                .get((y + 1) * view.stride + x0..(y + 1) * view.stride + x0 + side + 1),
+                .get((y + 1) * view.stride + x0..(y + 1) * view.stride + x0 + n_read + 1),
+            out.get_mut(lo_x..hi_x),
         ) else {
             return None;
         };
@@ -583,6 +743,9 @@ fn eval(
                 + w01 * f64::from(b[0])
                 + w11 * f64::from(b[1]);
         }
+    }
+    if window.clipped {
+        extrapolate_outer_lines(lattice, side, side_y, [lo_x, hi_x, lo_y, hi_y]);
     }
     let at = |k: usize| lattice.get(k).copied().unwrap_or(0.0);
     let mut a = [[0.0f64; 4]; 4];
@@ -628,6 +791,75 @@ fn eval(
         b: bv,
         contrast: 2.0 * var.sqrt(),
     })
+}
+
+/// Fills the lattice lines a clipped window could not read (column 0 when `lo_x = 1`,
+/// column `side − 1` when `hi_x = side − 1`, likewise rows) by linear extrapolation from the
+/// two lines inside, `B₀ = 2 B₁ − B₂`. Those lines serve only the central-difference
+/// gradient of the outermost samples, which thereby becomes the one-sided difference
+/// `B₂ − B₁`; the residuals (hence the minimum of `E` on a clean corner) do not use them.
+/// Needs at least 3 read lines per axis (`rx, ry ≥ 1`).
+fn extrapolate_outer_lines(lattice: &mut [f64], side: usize, side_y: usize, read: [usize; 4]) {
+    let [lo_x, hi_x, lo_y, hi_y] = read;
+    let set = |k: usize, a: usize, b: usize, lattice: &mut [f64]| {
+        let v =
+            2.0 * lattice.get(a).copied().unwrap_or(0.0) - lattice.get(b).copied().unwrap_or(0.0);
+        if let Some(o) = lattice.get_mut(k) {
+            *o = v;
+        }
+    };
+    for y in lo_y..hi_y {
+        let row = y * side;
+        if lo_x == 1 {
+            set(row, row + 1, row + 2, lattice);
+        }
+        if hi_x + 1 == side {
+            set(row + side - 1, row + side - 2, row + side - 3, lattice);
+        }
+    }
+    for x in 0..side {
+        if lo_y == 1 {
+            set(x, side + x, 2 * side + x, lattice);
+        }
+        if hi_y + 1 == side_y {
+            let last = (side_y - 1) * side + x;
+            set(last, last - side, last - 2 * side, lattice);
+        }
+    }
+}
+
+/// The conditioning test of a clipped window: the information about the position after the
+/// illumination gradient is eliminated — the Schur complement
+/// `M = A_cc − A_cg A_gg⁻¹ A_gc` of `A = JᵀWJ` (c = position, g = gradient) — must be
+/// nearly as isotropic as a full window's, `λ_min(M) ≥ CLIPPED_MIN_ISOTROPY · λ_max(M)`. A
+/// clipped window holds both sides of every line through its centre (it is point-symmetric),
+/// so what can go wrong is that one of the two edges crosses it over too few pixels to fix
+/// the position across that edge.
+#[must_use]
+fn clipped_conditioning_ok(a: &[[f64; 4]; 4]) -> bool {
+    let (g00, g01, g11) = (a[2][2], a[2][3], a[3][3]);
+    let det_g = g00 * g11 - g01 * g01;
+    if !(det_g > 0.0) {
+        return false;
+    }
+    let ginv = [[g11 / det_g, -g01 / det_g], [-g01 / det_g, g00 / det_g]];
+    let mut m = [[a[0][0], a[0][1]], [a[1][0], a[1][1]]];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for (k, gk) in ginv.iter().enumerate() {
+                for (l, gkl) in gk.iter().enumerate() {
+                    s += a[i][2 + k] * gkl * a[2 + l][j];
+                }
+            }
+            *v -= s;
+        }
+    }
+    let tr = m[0][0] + m[1][1];
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let disc = (0.25 * tr * tr - det).max(0.0).sqrt();
+    let (lo, hi) = (0.5 * tr - disc, 0.5 * tr + disc);
+    hi > 0.0 && lo >= CLIPPED_MIN_ISOTROPY * hi
 }
 
 /// `true` if more than [`SATURATED_FRACTION`] of the raw samples within `r` of `c` are at
