@@ -476,14 +476,14 @@ fn supersampled_junction(w: usize, h: usize, c: [f64; 2], angles: [f64; 2]) -> I
 
 /// Near the image border the window is clipped (module `detect::refine`, "Near the
 /// border"): a corner at least `BORDER_REACH_PX` from each border is refined to within
-/// [`CLIPPED_ERROR_BOUND_PX`] of the truth, on every side of the image and for edges at
-/// several angles to the border; nearer the border it is not refined (never a wrong
-/// position).
+/// `CLIPPED_ERROR_BOUND_PX` of the truth, on every side of the image and for edges at
+/// several angles to the border; more than the start's 1 px pull nearer it is not refined
+/// (never a wrong position).
 #[test]
 fn corner_near_the_border_is_refined_in_a_clipped_window() {
     use obscura::detect::BORDER_REACH_PX;
-    /// Error bound (px) of a clipped window on a clean corner: measured ≤ 0.06 px here (the
-    /// replicated smoothing beyond the border biases the outer samples slightly), a quarter of
+    /// Error bound (px) of a clipped window on a clean corner: measured ≤ 0.082 px here (the
+    /// replicated smoothing beyond the border biases the outer samples slightly), a fifth of
     /// the 0.5 px that would confuse a corner with its neighbour's basin.
     const CLIPPED_ERROR_BOUND_PX: f64 = 0.1;
     let s = RefineSettings::default();
@@ -515,8 +515,9 @@ fn corner_near_the_border_is_refined_in_a_clipped_window() {
                 worst = worst.max(err);
             }
         }
-        // Nearer than the reach: not refined, the start returned.
-        for c in [[BORDER_REACH_PX - 1.0, 19.3], [23.7, h as f64 - 1.5]] {
+        // Nearer than the reach by more than the start's inward pull (1 px): not refined, the
+        // start returned. (Between the two, a corner may be refined, accurately.)
+        for c in [[BORDER_REACH_PX - 1.5 - 0.5, 19.3], [23.7, h as f64 - 1.5]] {
             let img = supersampled_junction(w, h, c, angles);
             let out = refine_corner(&img, c, 24.0, &s);
             assert!(!out.status.is_refined(), "{c:?}: {out:?}");

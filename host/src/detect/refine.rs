@@ -60,7 +60,8 @@
 //! Domain: `r_x, r_y ≥` [`MIN_CLIPPED_HALF_WIDTH`], i.e. corners farther than
 //! [`BORDER_REACH_PX`] = 3.5 px from the image edge. The smoothing near the border replicates
 //! the edge pixels, which biases the samples within ≈ 3σ of the border slightly: measured
-//! ≤ 0.05 px on clean synthetic and rendered corners at the reach (vs ≤ 0.015 px inside).
+//! ≤ 0.082 px on clean synthetic corners from the reach inward and RMS 0.023 px on the
+//! rendered border corners of `partial-border` (vs ≈ 0.01 px inside).
 //!
 //! # Quality
 //! * `residual = sqrt(E / Σw) / contrast` with `contrast = 2 ×` the weighted standard deviation
@@ -111,9 +112,12 @@ const MIN_MOVE_MARGIN: i64 = 2;
 /// [`MIN_CLIPPED_HALF_WIDTH`] px on each side of the centre plus the move margin (1 px)
 /// plus the pixel's half width: on the low side the start must lie in pixel
 /// `n ≥ m + r_min`, i.e. `x ≥ m + r_min` = 3 px from the centre of pixel 0, 3.5 px from the
-/// image edge (the high side is the mirror image). Measured on clean corners at this reach:
-/// ≤ 0.05 px from the truth (`detect_robustness`, `detect_hard_scenes`). Nearer the border a
-/// corner is dropped (its squares are in view over fewer pixels than the fit needs).
+/// image edge (the high side is the mirror image). Measured on clean corners from this reach
+/// inward: ≤ 0.082 px from the truth on supersampled junctions at four angles on all four
+/// borders (`detect_robustness`), RMS 0.023 px (max 0.044 px) over the 9 corners of the
+/// `partial-border` scene within 10 px of the border. Nearer the border a corner is dropped
+/// (its squares are in view over fewer pixels than the fit needs), except that a start
+/// error of up to 1 px towards the border is absorbed (see `pull_inward`).
 pub const BORDER_REACH_PX: f64 = (MIN_CLIPPED_HALF_WIDTH as i64 + CLIPPED_MOVE_MARGIN) as f64 + 0.5;
 /// Least half-width (px) of a clipped window across the border (module docs, "Near the
 /// border"): 5 sample columns (lines) across it, two on each side of the centre, so that an
