@@ -34,6 +34,13 @@
 //!   common instantiations. Tolerances scale with the type's ε: a constant that f64 meets is not
 //!   silently imposed on f32.
 //!
+//! ## Hard cases
+//!
+//! Docs cite the numerical hard cases by id, as in `hard-cases ROT-2` or `(hard-cases
+//! DIST-1)`: each id is a section of `docs/hard-cases.md` in the repository (anchor `#rot-2`),
+//! which states the input that breaks naive code, the pass criterion and the test that checks
+//! it. Check names and test comments use the bare ids (`ROT-2 …`) for the same sections.
+//!
 //! ## Features
 //!
 //! | feature     | default | effect                                                         |

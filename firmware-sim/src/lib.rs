@@ -20,7 +20,8 @@
 //! | `nopanic` | the no-panic proof (feature `nopanic`): links only if no panic is reachable   |
 //!
 //! See `firmware-sim/README.md` for how to link `obscura-core` into one's own firmware and for
-//! the generated cost and memory tables.
+//! the generated cost and memory tables. Case ids such as `hard-cases DIST-3` are sections of
+//! `docs/hard-cases.md` in the repository.
 //!
 //! ## Output protocol
 //! One record per line, fields separated by `|`:

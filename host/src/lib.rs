@@ -8,6 +8,9 @@
 //!   (row i, col j) is the board point (j·s, i·s, 0) (mrcal's convention). See
 //!   [`detect`] for the ordering rules.
 //! * Errors: `thiserror` enums per module; nothing in the library panics on bad input.
+//! * Case ids such as `hard-cases CORNER-3` or `LM-1` are sections of `docs/hard-cases.md` in
+//!   the repository (anchor `#corner-3`): the input that breaks naive code, the pass criterion
+//!   and the test that checks it.
 //!
 //! # Reliability
 //! * **Exit status** — one table for every subcommand, in [`exit_code`] and in `obscura

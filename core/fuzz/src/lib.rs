@@ -5,7 +5,8 @@
 //! values or ordinary values scaled by a power of two, and then calls the entry points and
 //! asserts what their docs promise: no panic, only documented errors, finite `Ok` values, and
 //! the round trips that the docs state with a tolerance. A failed assertion is a panic, which
-//! libFuzzer reports as a crash with the input that caused it.
+//! libFuzzer reports as a crash with the input that caused it. Case ids such as
+//! `hard-cases ROT-1` are sections of `docs/hard-cases.md` in the repository.
 
 #![forbid(unsafe_code)]
 
