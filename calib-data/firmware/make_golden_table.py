@@ -13,7 +13,7 @@ cases (OpenCV 4, 5, 8 and 12 coefficients, two Kannala-Brandt fisheyes):
 * UNDISTORT_POINTS undistortions of image pixels by cv2.undistortPointsIter /
   cv2.fisheye.undistortPoints, evenly spaced over the pixels where OpenCV itself converged
   (its forward residual below CONVERGED_PX): where OpenCV's fixed-point iteration fails it
-  is no reference (HARD-CASES DIST-4).
+  is no reference (docs/hard-cases.md DIST-4).
 
 and writes them as the Rust table core/src/checks/golden/data.rs that the GOLDEN check group
 embeds, on the host and on the chips. Every number is copied as the JSON's own text (Python's

@@ -13,7 +13,7 @@ What it computes (all in float64, written with Python's shortest round-trip repr
 * ``cv2.undistortPointsIter`` (normalised output, R = P = None) with tight criteria on a pixel
   grid, plus OpenCV's own forward residual of each result (re-projected with projectPoints), so
   the consumer can exclude pixels where OpenCV's fixed-point iteration did not converge or
-  returned its input (the ``icdist < 0`` branch, HARD-CASES DIST-4).
+  returned its input (the ``icdist < 0`` branch, docs/hard-cases.md DIST-4).
 * ``cv2.fisheye.projectPoints`` (Kannala-Brandt, pure and general cases, with the Jacobian:
   columns f 2, c 2, k 4, rvec 3, tvec 3, alpha 1) and ``cv2.fisheye.undistortPoints`` with
   tight criteria, with OpenCV's forward residual.

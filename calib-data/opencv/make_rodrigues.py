@@ -9,7 +9,7 @@ What it computes (float64, written with Python's shortest round-trip repr as str
   row-major);
 * matrix → vector: ``cv2.Rodrigues(R)`` for the same matrices, with the angle recorded so the
   consumer can exclude the ranges where OpenCV is known to be inaccurate (it returns exactly 0
-  for angles below 1e-5 rad and can flip the axis within 1e-5 of π; HARD-CASES ROT-2/3).
+  for angles below 1e-5 rad and can flip the axis within 1e-5 of π; docs/hard-cases.md ROT-2/3).
 
 Regenerate (from the repository root; deterministic for a given OpenCV build):
 

@@ -20,7 +20,7 @@ use support::{ErrorStats, Suite};
 const WIDTH: f64 = 1280.0;
 const HEIGHT: f64 = 960.0;
 const K: [f64; 5] = [800.0, 800.0, 639.5, 479.5, 0.0];
-/// Typical lens (HARD-CASES DIST-3) plus small higher-order terms for the longer models.
+/// Typical lens (hard-cases DIST-3) plus small higher-order terms for the longer models.
 const COEFFS: [f64; 12] = [
     -0.28, 0.07, 5e-4, -3e-4, -0.01, 0.02, -0.004, 0.001, 1e-4, -2e-4, 5e-5, 1e-5,
 ];

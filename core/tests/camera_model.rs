@@ -246,7 +246,7 @@ fn points_behind_or_outside_are_rejected_not_projected() {
         cam.project(&Point3::new(f64::NAN, 0.1, 1.0)),
         Err(Error::NotFinite)
     );
-    // Beyond the fold radius r* = 0.745 of k1 = −0.6 (HARD-CASES DIST-1).
+    // Beyond the fold radius r* = 0.745 of k1 = −0.6 (hard-cases DIST-1).
     assert_eq!(
         cam.project(&Point3::new(1.2, 0.0, 1.0)),
         Err(Error::OutsideValidRegion)

@@ -129,7 +129,7 @@ fn pair<S: Real>(k: &[f64]) -> Vec<S> {
     k.iter().map(|&v| S::from_f64(v)).collect()
 }
 
-/// k1 = −0.28, k2 = 0.07, p1 = 5e-4, p2 = −3e-4 (HARD-CASES DIST-3).
+/// k1 = −0.28, k2 = 0.07, p1 = 5e-4, p2 = −3e-4 (hard-cases DIST-3).
 const TYPICAL: [f64; 4] = [-0.28, 0.07, 5e-4, -3e-4];
 /// A strong barrel lens (valid to r = 1.65, r_d,max = 0.966 > the image corner at 0.83).
 const STRONG: [f64; 5] = [-0.42, 0.18, 1e-3, -8e-4, -0.03];

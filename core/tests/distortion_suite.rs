@@ -5,7 +5,7 @@
 //! - zero coefficients reduce to the closed form (identity; equidistant for the fisheye);
 //! - distort∘undistort round trips over a 50×50 grid of the whole sampled valid region, in
 //!   undistorted and in distorted coordinates: converged, forward residual ≤ 1e-12 (f64) or
-//!   4e-6 (f32) normalised (HARD-CASES DIST-2/3), and ≤ 10 Newton steps in the image of an
+//!   4e-6 (f32) normalised (hard-cases DIST-2/3), and ≤ 10 Newton steps in the image of an
 //!   ordinary lens (DIST-3);
 //! - analytic Jacobians (point and coefficients) against central differences of the f64 twin,
 //!   with the maximum relative error per column reported, Ceres-gradient-checker style;
@@ -27,7 +27,7 @@ use proptest::prelude::*;
 use support_dist::*;
 
 /// Forward residual bound of a returned undistortion at the solution x, normalised:
-/// HARD-CASES DIST-2/3's 1e-12 (f64) and 4e-6 (f32) where the model's terms are O(1), scaled
+/// hard-cases DIST-2/3's 1e-12 (f64) and 4e-6 (f32) where the model's terms are O(1), scaled
 /// by their size Σ|terms| beyond (no evaluation in the precision can resolve less: at r = 2.6
 /// the typical lens has terms of 16 and ulp_f32(16) = 1.9e-6; next to a pole they are larger).
 /// On the image of an ordinary lens (DIST-3) the absolute bound is asserted unscaled.
@@ -417,7 +417,7 @@ fn outside_region<S: Real, const N: usize, D: Model<S, N>>() {
 }
 
 /// Random finite coefficients and arbitrary inputs: no panic, Ok means finite, valid, and a
-/// small residual (HARD-CASES DIST-2: Ok with residual > 1e-6 is a failure).
+/// small residual (hard-cases DIST-2: Ok with residual > 1e-6 is a failure).
 fn random_inputs<S: Real, const N: usize, D: Model<S, N>>(
     k: &[f64],
     p: [f64; 2],

@@ -544,7 +544,7 @@ fn huge_coordinates_f32() {
 }
 
 /// HOMOG-1 with 0.1 px Gaussian noise on the 54 board images: the error of the estimate
-/// against the true map, RMS over the board, is ≈ σ·√(2·8/108) ≈ 0.038 px (HARD-CASES measured
+/// against the true map, RMS over the board, is ≈ σ·√(2·8/108) ≈ 0.038 px (hard-cases measured
 /// 0.037), the same in f32 and f64; the residual RMS is ≈ σ·√(2·100/108) ≈ 0.136 px.
 fn noisy_board<S: Real>() -> (f64, f64) {
     use obscura_core::checks::homog_fit::data;

@@ -1,5 +1,5 @@
 //! Property suite of the field-of-view conversions and the angle helpers, for f32 and f64
-//! (HARD-CASES PROJ-3, F32-2).
+//! (hard-cases PROJ-3, F32-2).
 //!
 //! References: `std`'s f64 `tan`/`atan` (glibc, an implementation independent of the
 //! crate's libm backend), the f64 instantiation for f32 inputs, the 50-digit sweeps of the

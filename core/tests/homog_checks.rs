@@ -1,6 +1,6 @@
 //! Runs the HOMO group of the shared checks on the host for f32 and f64 and prints every
 //! measured value (`cargo test -p obscura-core --test homog_checks -- --nocapture`), so the
-//! margins against the HARD-CASES tolerances are visible. `checks.rs` runs all groups.
+//! margins against the hard-cases tolerances are visible. `checks.rs` runs all groups.
 
 use obscura_core::Real;
 use obscura_core::checks::{Checker, Outcome, Report, homo};

@@ -172,7 +172,7 @@ fn homo4_tables_match_json() {
 }
 
 /// Spot checks of the references against closed forms, independent of the script: the public
-/// HOMO-1 variant as stated in HARD-CASES.md, x = −1/dz for HOMO-2, 0.6/0.8 for HOMO-4.
+/// HOMO-1 variant as stated in docs/hard-cases.md, x = −1/dz for HOMO-2, 0.6/0.8 for HOMO-4.
 #[test]
 fn references_agree_with_closed_forms() {
     let public = data::HOMO1_F64

@@ -1,10 +1,10 @@
-//! The Jacobi SVD against independent facts (HARD-CASES HOMOG-1 "SVD backend check"), including
+//! The Jacobi SVD against independent facts (hard-cases HOMOG-1 "SVD backend check"), including
 //! rank-deficient input, which must converge.
 
-use obscura_core::random::SplitMix64;
 use obscura_core::linalg::qr::GivensQr;
 use obscura_core::linalg::svd::svd_jacobi;
 use obscura_core::linalg::{SMatrix, norm};
+use obscura_core::random::SplitMix64;
 
 fn random<const N: usize>(rng: &mut SplitMix64) -> SMatrix<f64, N, N> {
     SMatrix::from_fn(|_, _| rng.uniform(-1.0, 1.0))

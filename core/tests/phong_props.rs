@@ -1,4 +1,4 @@
-//! Property suite of Phong shading, for f32 and f64 (HARD-CASES PHONG-1…4).
+//! Property suite of Phong shading, for f32 and f64 (hard-cases PHONG-1…4).
 //!
 //! References: exact identities (the unlit side gives exactly the ambient term, monotonicity
 //! in k_d, bounds), the 50-digit lobe sweep of the reference JSON, and the f64 instantiation
@@ -8,8 +8,8 @@
 mod support_optics;
 
 use obscura_core::Real;
-use obscura_core::random::SplitMix64;
 use obscura_core::linalg::{Point3, Vector3, norm, try_normalize};
+use obscura_core::random::SplitMix64;
 use obscura_core::shading::lobe::{reflect, specular_lobe_from_angle};
 use obscura_core::shading::{Channels, Light, PhongMaterial, PhongModel, Rgb};
 use proptest::prelude::*;
@@ -553,7 +553,7 @@ macro_rules! phong_suite {
 phong_suite!(f32_suite, f32);
 phong_suite!(f64_suite, f64);
 
-/// The micromath backend (an explicit opt-in for shading on the firmware, STYLE.md G3):
+/// The micromath backend (an explicit opt-in for shading on the firmware, feature `micromath`):
 /// its approximate sqrt, ln and exp must not break the robustness rules (no NaN, output in
 /// [0, k_a·L_a + Σ (k_d + k_s)·L_i]), and its error against the
 /// libm f32 path is measured and printed (max and RMS, in units of the total light).

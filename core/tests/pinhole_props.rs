@@ -1,5 +1,5 @@
 //! Property suite of the pinhole camera, run for f32 and f64: round trips, unit rays, the
-//! behind-camera and overflow rules (HARD-CASES PROJ-1, PROJ-2, F32-4), every analytic
+//! behind-camera and overflow rules (hard-cases PROJ-1, PROJ-2, F32-4), every analytic
 //! Jacobian against central differences (worst relative error printed), K and K⁻¹, and the
 //! field of view from edge rays against the closed form.
 //!

@@ -2,7 +2,7 @@
 //! exp (vector → matrix) everywhere; its 3×9 Jacobian and log (matrix → vector) where OpenCV is
 //! itself accurate. OpenCV's log takes acos((tr − 1)/2), whose relative error grows as ε/θ²
 //! (≈ 1e-8 at θ = 1e-4; exactly 0 returned below 1e-5; the axis may flip within 1e-5 of π —
-//! HARD-CASES ROT-2/3), and its Jacobian formula has the same (1 − cos θ)/θ² cancellation. The
+//! hard-cases ROT-2/3), and its Jacobian formula has the same (1 − cos θ)/θ² cancellation. The
 //! comparison with OpenCV is therefore restricted to θ ∈ [1e-2, π − 1e-2], where those errors
 //! are below 2e-12; everywhere, Obscura's log is checked against the exact rotation vector the
 //! matrix was made from (its Jacobian is checked against 50-digit references in

@@ -82,7 +82,7 @@ fn rot4<S: Real>() {
         let r = to_s::<S>(&(unit(&mut rng) * (std::f64::consts::PI - delta)));
         // Rodrigues near π is orthonormal only to ≈ 17ε, which alone puts R at ≈ 8ε from the
         // nearest rotation; the case is about the conversion, so the input is first brought to
-        // the rounding floor (a rounded exact rotation, as in HARD-CASES).
+        // the rounding floor (a rounded exact rotation, as in hard-cases).
         let rot = Rotation3::exp(&r).renormalize();
         let q = UnitQuaternion::from_rotation(&rot);
         worst_norm = worst_norm.max((q.norm().to_f64() - 1.0).abs());
@@ -145,7 +145,7 @@ fn rot8<S: Real>() {
          |‖q‖ − 1| ≤ {worst_qnorm:e}",
         S::NAME
     );
-    // HARD-CASES ROT-8: ≤ 1e-6 (f32) / 1e-14 (f64) after the compositions with the policy (the
+    // hard-cases ROT-8: ≤ 1e-6 (f32) / 1e-14 (f64) after the compositions with the policy (the
     // chain ends on a renormalisation, which leaves at most 8ε); between renormalisations the
     // defect stays below 8ε plus ≈ 1ε per product.
     let limit = tol::<S>(1e-14, 1e-6);

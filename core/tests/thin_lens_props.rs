@@ -1,4 +1,4 @@
-//! Property suite of the thin lens, for f32 and f64 (HARD-CASES F32-1 and the thin-lens
+//! Property suite of the thin lens, for f32 and f64 (hard-cases F32-1 and the thin-lens
 //! identities).
 //!
 //! The lens equation 1/f = 1/o + 1/i is checked exactly on the host: multiplied through by

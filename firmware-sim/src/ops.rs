@@ -379,7 +379,7 @@ const PIXELS: [[f64; 2]; 8] = [
     [250.0, 300.0],
 ];
 
-/// k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4 of the OpenCV lenses: the typical lens of HARD-CASES
+/// k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4 of the OpenCV lenses: the typical lens of hard-cases
 /// DIST-3 (k1 = −0.28, k2 = 0.07, p1 = 5e-4, p2 = −3e-4) with small higher-order terms.
 const OPENCV_K: [f64; 12] = [
     -0.28, 0.07, 5e-4, -3e-4, -0.01, 0.02, -0.004, 0.001, 1e-4, -2e-4, 5e-5, 1e-5,

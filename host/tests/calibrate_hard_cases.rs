@@ -1,4 +1,4 @@
-//! HARD-CASES HOMOG-4, ZHANG-1..3 and LM-1..4 for the calibrator, plus the degenerate inputs
+//! hard-cases HOMOG-4, ZHANG-1..3 and LM-1..4 for the calibrator, plus the degenerate inputs
 //! of the issue (fewer than 3 views, too many unknowns) and injected outliers.
 
 use obscura::calibrate::covariance::covariance;

@@ -1,4 +1,4 @@
-//! Detector accuracy on synthetic renders with exact truth (HARD-CASES CORNER-1, CORNER-3),
+//! Detector accuracy on synthetic renders with exact truth (hard-cases CORNER-1, CORNER-3),
 //! and the hard scenes of the renderer to come: fisheye, strong perspective, glare, low light,
 //! telephoto, 16-bit.
 //!

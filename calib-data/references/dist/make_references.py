@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """50-digit references for the distortion hard cases DIST-1..5 and FISH-1..3
-(/work/shared/HARD-CASES.md, sections 5 and 6).
+(docs/hard-cases.md, sections 5 and 6).
 
 Every reference is computed with mpmath at 50 significant digits from the exact binary value of
 each float64 input (mpmath.mpf(float)), then rounded once to float64. Roots are found by

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Exact references for the 2D transform and homography hard cases of obscura-core.
 
-What it computes (HARD-CASES.md ids in brackets), always from the exact binary value of each
+What it computes (docs/hard-cases.md ids in brackets), always from the exact binary value of each
 input (`Fraction(float)` is exact; f32 inputs are first rounded to f32 with `struct`):
 
 - [HOMOG-1] a 9x6 board (30 mm pitch, 0..240 x 0..150 mm) mapped by an exactly representable

@@ -5,7 +5,7 @@ What it computes
     With mpmath at 50 significant digits, from the *exact binary value* of every input
     (mpmath.mpf(float)), the reference results of:
       - the pinhole camera: projection, its Jacobian, back-projected unit rays
-        (HARD-CASES PROJ-1, PROJ-2, F32-4);
+        (docs/hard-cases.md PROJ-1, PROJ-2, F32-4);
       - field of view <-> focal length, including the 180 degree limit (PROJ-3);
       - the thin lens: image distance near o = f (F32-1), magnification, circle of confusion,
         hyperfocal distance and depth-of-field limits;

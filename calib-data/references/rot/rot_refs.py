@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""High-precision references for the ROT hard cases (HARD-CASES.md §1) of obscura-core.
+"""High-precision references for the ROT hard cases (docs/hard-cases.md §1) of obscura-core.
 
 What it computes
 ----------------
@@ -544,7 +544,7 @@ def main():
         rust.append("#[derive(Clone, Copy, Debug)]")
         rust.append(f"pub struct {struct_name} {{")
         checks = CHECKS[key]
-        rust.append("    /// Name of the case (HARD-CASES id, case, precision).")
+        rust.append("    /// Name of the case (hard-cases id, case, precision).")
         rust.append("    pub name: &'static str,")
         rust.append("    /// Names of the checks run on the case: " + "; ".join(f"{i}: {c}" for i, c in enumerate(checks)) + ".")
         rust.append(f"    pub names: [&'static str; {len(checks)}],")

@@ -12,7 +12,7 @@
 //! - `Rotation3::log`, `UnitQuaternion::log`: finite, |r| ≤ π(1 + 4ε), and exp(log(R)) = R to
 //!   64ε per entry (the docs: accurate to a few ulp relative to θ at every angle).
 //! - Round trip log(exp(r)) = r for θ = |r| ≤ π − 10⁻³: ‖·‖∞ error ≤ 64εθ·max(1, 0.1/(π − θ)),
-//!   plus 16 smallest subnormals for subnormal r (HARD-CASES ROT-1…3).
+//!   plus 16 smallest subnormals for subnormal r (hard-cases ROT-1…3).
 //! - `Rotation3::try_from_matrix`, `UnitQuaternion::try_new`: only their documented errors;
 //!   `Ok` values are rotations whose log is finite.
 

@@ -12,7 +12,7 @@
 //! of pixel W − 1). Horizontal, vertical and diagonal fields of view use the width, the height
 //! and the diagonal √(w² + h²).
 //!
-//! ## Near 180° (HARD-CASES PROJ-3)
+//! ## Near 180° (hard-cases PROJ-3)
 //!
 //! The naive inverse `f = d / (2·tan(FOV/2))` breaks at the limit: `f32::consts::PI` rounds
 //! *above* π, so `PI/2` is above π/2 and `tan(PI/2)` is a large negative number; the focal
@@ -32,7 +32,7 @@
 //! is above π) gives a FOV that [`focal_from_fov`] rejects: a round trip then returns
 //! [`Error::InvalidParameter`], never a negative or NaN focal length.
 //!
-//! ## Angles between rays (HARD-CASES F32-2)
+//! ## Angles between rays (hard-cases F32-2)
 //!
 //! [`angle_between`] uses `atan2(‖a × b‖, a · b)` with error-free products, accurate to a few
 //! ulp over the whole range [0, π] (`acos(a · b)` returns 0 for f32 unit vectors closer than
@@ -92,7 +92,7 @@ pub fn fov_from_focal<S: Real>(focal: S, extent: S) -> Result<S> {
 /// // 90° across 640 px: f = 320 px.
 /// let f = focal_from_fov(core::f64::consts::FRAC_PI_2, 640.0).unwrap();
 /// assert!((f - 320.0).abs() < 1e-12);
-/// // HARD-CASES PROJ-3: 3.14 rad across 640 px in f32.
+/// // hard-cases PROJ-3: 3.14 rad across 640 px in f32.
 /// let f = focal_from_fov(3.14_f32, 640.0).unwrap();
 /// assert!((f - 0.2548078).abs() < 1e-4 * 0.2548078);
 /// // 180° (or the rounded PI, which is above π in f32) has no focal length.
@@ -162,7 +162,7 @@ impl<S: Real> FieldOfView<S> {
 /// component is a difference of products computed with an error-free product (Kahan), the
 /// dot product is compensated, and both vectors are first scaled by powers of two (exactly)
 /// so that nothing overflows or underflows. `acos(â · b̂)` would lose everything below
-/// ≈ √ε rad (HARD-CASES F32-2).
+/// ≈ √ε rad (hard-cases F32-2).
 ///
 /// # Errors
 /// [`Error::NotFinite`] for a NaN or infinite component, [`Error::ZeroVector`] if either

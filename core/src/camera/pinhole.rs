@@ -15,7 +15,7 @@
 //! The parameter order of every parameter vector and Jacobian is (fx, fy, cx, cy, s).
 //!
 //! The pinhole sees only the half-space in front of it: a point with Z ≤ 0 is
-//! [`Error::BehindCamera`], never the pixel of its mirror image (HARD-CASES PROJ-1). A tiny
+//! [`Error::BehindCamera`], never the pixel of its mirror image (hard-cases PROJ-1). A tiny
 //! positive Z is valid as long as the pixel is finite; overflow is [`Error::NotFinite`], and no
 //! operation returns an infinite or NaN pixel (PROJ-2).
 
@@ -406,7 +406,7 @@ impl<S: Real> Pinhole<S> {
     /// - [`Error::NotFinite`] for a NaN or infinite coordinate, or when X/Z, Y/Z or the pixel
     ///   overflows (e.g. f32 (1e10, 0, 1e-30)).
     /// - [`Error::BehindCamera`] for Z ≤ 0 (including −0): the pinhole has no image of
-    ///   points behind it or on its plane (HARD-CASES PROJ-1, PROJ-2).
+    ///   points behind it or on its plane (hard-cases PROJ-1, PROJ-2).
     ///
     /// # Examples
     /// ```
@@ -433,7 +433,7 @@ impl<S: Real> Pinhole<S> {
     ///
     /// Use it where the last ulp matters, e.g. when re-projecting f32 rays: pixel → ray →
     /// pixel with this function returns within 1 ulp of the pixel at (4000, 3000) with
-    /// c = (2000, 1500), ≤ 2.44e-4 px for every focal length (HARD-CASES F32-4). It costs
+    /// c = (2000, 1500), ≤ 2.44e-4 px for every focal length (hard-cases F32-4). It costs
     /// ≈ 40 more floating-point operations than `project` (compensated arithmetic is an
     /// explicit choice, never the default path).
     ///
@@ -515,7 +515,7 @@ impl<S: Real> Pinhole<S> {
     /// *same* rounded r, so the ratios X/Z and Y/Z of the ray carry only the roundings of
     /// x = (u − cx − s·y)/fx and of X = x·r, ≤ 2·2⁻ᵖ relative to the offset from the
     /// principal point: re-projecting the ray with [`project_accurate`](Self::project_accurate)
-    /// returns the pixel within 1 ulp at (4000, 3000) with c = (2000, 1500) (HARD-CASES F32-4:
+    /// returns the pixel within 1 ulp at (4000, 3000) with c = (2000, 1500) (hard-cases F32-4:
     /// ≤ 2.44e-4 px in f32 for every focal length, against a pass limit of 3e-4 px), with
     /// [`project`](Self::project) within 2 ulp (4.9e-4 px there).
     ///

@@ -11,7 +11,7 @@
 //! the lens along the optical axis; o > 0 is a real object. o > f gives a real image (i > 0),
 //! o < f a virtual one (i < 0), o = f an image at infinity.
 //!
-//! ## Why i = f·o/(o − f) (HARD-CASES F32-1)
+//! ## Why i = f·o/(o − f) (hard-cases F32-1)
 //!
 //! The textbook `1/(1/f − 1/o)` rounds both reciprocals before subtracting them; when o is
 //! within a few ulp of f the difference has no correct digits (f32, f = 0.035, o = f + 5 ulp:
@@ -162,7 +162,7 @@ impl<S: Real> ThinLens<S> {
     /// The image distance i = f·o/(o − f) of an object at distance `object_distance` = o,
     /// computed as f·(o/(o − f)) (see the [module docs](self)): positive (real image) for
     /// o > f, negative (virtual image) for o < f, f for o = +∞. Relative error ≈ ε for every
-    /// o (HARD-CASES F32-1: ≤ 3e-7 in f32, 5e-16 in f64).
+    /// o (hard-cases F32-1: ≤ 3e-7 in f32, 5e-16 in f64).
     ///
     /// # Errors
     /// - [`Error::InvalidParameter`] for o ≤ 0 or NaN.
@@ -175,7 +175,7 @@ impl<S: Real> ThinLens<S> {
     /// let lens = ThinLens::try_new(0.05_f64, 2.0).unwrap();
     /// // Object at 2f: image at 2f (unit magnification).
     /// assert!((lens.image_distance(0.1).unwrap() - 0.1).abs() < 1e-16);
-    /// // HARD-CASES F32-1: f32, object 5 ulp beyond f.
+    /// // hard-cases F32-1: f32, object 5 ulp beyond f.
     /// let f = 0.035_f32;
     /// let o = f32::from_bits(f.to_bits() + 5);
     /// let i = ThinLens::try_new(f, 2.0).unwrap().image_distance(o).unwrap();

@@ -1,5 +1,5 @@
 //! Shared checks: group `homo`, the homogeneous-geometry hard cases HOMO-1 … HOMO-4 of
-//! HARD-CASES.md (section 2), for the primitives of [`crate::homog`].
+//! docs/hard-cases.md (section 2), for the primitives of [`crate::homog`].
 //!
 //! References are independent of the code under test: exact rational arithmetic and 60-digit
 //! mpmath in `calib-data/references/homo/homo_refs.py` (the tables in [`data`]), or closed forms

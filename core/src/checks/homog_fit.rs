@@ -90,7 +90,7 @@ fn board<S: Real>(ck: &mut Checker<'_>) {
         ck.holds("HOMOG-1 board fit is Ok", false);
         return;
     };
-    // f64: HARD-CASES bound 1e-9 px. f32: no f32 pipeline beats the coordinate floor
+    // f64: hard-cases bound 1e-9 px. f32: no f32 pipeline beats the coordinate floor
     // ulp(3900) = 2.4e-4 px (F32-4). Storing any H in f32 (even the exact one, whose entries
     // are dyadic) rounds h₀₂, h₁₂ and h₂₂ by ε/2, i.e. up to 1 ulp(3900) each in the mapped
     // point, and the division adds ½ ulp: the exact H stored and evaluated in f32 reprojects

@@ -1,11 +1,11 @@
-//! Shared checks: group `rot` — the rotation hard cases ROT-1 … ROT-9 of HARD-CASES.md, the
+//! Shared checks: group `rot` — the rotation hard cases ROT-1 … ROT-9 of docs/hard-cases.md, the
 //! SO(3) coefficients (F32-2) and the exp Jacobian, over the mpmath tables of [`data`].
 //!
 //! Every check is a few hundred floating-point operations (ROT-8 composes 64 rotations), so the
 //! whole group runs on the Cortex-M firmware; the large randomized sweeps (10⁵ random
 //! rotations, 10⁶ compositions) are host tests in `core/tests/rotation3_*.rs`.
 //!
-//! Tolerances follow HARD-CASES.md, per precision through [`crate::checks::tol`]; where the
+//! Tolerances follow docs/hard-cases.md, per precision through [`crate::checks::tol`]; where the
 //! catalogue gives none, the limit is stated beside the check in ε units of the scalar.
 
 #[rustfmt::skip] // generated: formatted by its generator

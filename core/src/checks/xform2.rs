@@ -210,7 +210,7 @@ fn similarity_scale<S: Real>(ck: &mut Checker<'_>) {
         "XFORM-2 similarity with subnormal s (1/s = ∞) is Err",
         Similarity2::try_new(subnormal, r, t) == Err(Error::InvalidParameter),
     );
-    // A tiny but normal s: 1e-30 in f32 (HARD-CASES), 1e-300 in f64; the inverse scale is finite
+    // A tiny but normal s: 1e-30 in f32 (hard-cases), 1e-300 in f64; the inverse scale is finite
     // and the translation of the inverse, −t/s ≈ 2e30 (2e300), is exactly representable range.
     let small = c::<S>(tol::<S>(1e-300, 1e-30));
     let ok = Similarity2::try_new(small, r, t)

@@ -1,5 +1,5 @@
 //! Shared checks: group `xform3` — the 3D transform hard cases XFORM-1 … XFORM-3 of
-//! HARD-CASES.md and a few cheap identities of the hierarchy (composition across classes,
+//! docs/hard-cases.md and a few cheap identities of the hierarchy (composition across classes,
 //! widening, planes), on deterministic inputs with exact or closed-form references.
 
 use crate::checks::{Checker, eps};

@@ -1,7 +1,7 @@
 //! [`homography2`]: the normalised direct linear transform (Hartley 1997).
 //!
 //! 1. Hartley normalisation of each set: T moves the centroid to the origin and scales the
-//!    mean distance from it to √2, so every entry of the design matrix is O(1) (HARD-CASES
+//!    mean distance from it to √2, so every entry of the design matrix is O(1) (hard-cases
 //!    HOMOG-1: cond(A) = σ₁/σ₈ drops from 3.5e6 to 3.5 for the reference board far from the
 //!    origin).
 //! 2. Each correspondence p ↦ q (normalised) contributes the two rows
@@ -13,7 +13,7 @@
 //!    four correspondences). σ₈/σ₁ measures how well it is determined.
 //! 4. H = T_dst⁻¹·Hₙ·T_src, with T_dst⁻¹ taken up to scale as [[1, 0, k·cₓ], [0, 1, k·c_y],
 //!    [0, 0, k]] (no reciprocal), then stored by [`Homography2::try_from_matrix`]: Frobenius
-//!    norm 1, det > 0, never divided by h₂₂ (HARD-CASES HOMOG-3).
+//!    norm 1, det > 0, never divided by h₂₂ (hard-cases HOMOG-3).
 
 use crate::error::{Error, Result};
 use crate::fit::HomographyFit;
@@ -177,7 +177,7 @@ pub fn homography2<S: Real>(src: &[Point2<S>], dst: &[Point2<S>]) -> Result<Homo
 /// let quad = [(0.0, 0.0), (2.0, 0.0), (1.5, 1.0), (0.5, 1.0)].map(|(x, y)| Point2::new(x, y));
 /// let fit = homography2_from_4(&square, &quad).unwrap();
 /// assert!(fit.residuals.max < 1e-14);
-/// // Three collinear source points: (0, 0), (1, 0), (2, 1e-10) (HARD-CASES HOMOG-2).
+/// // Three collinear source points: (0, 0), (1, 0), (2, 1e-10) (hard-cases HOMOG-2).
 /// let bad = [(0.0, 0.0), (1.0, 0.0), (2.0, 1e-10), (0.0, 1.0)].map(|(x, y)| Point2::new(x, y));
 /// assert_eq!(homography2_from_4(&bad, &quad).err(), Some(Error::Degenerate));
 /// ```

@@ -35,7 +35,7 @@
 //!
 //! Coordinates are centred on their centroids and scaled by their spread before any product is
 //! formed, so sets far from the origin (a 60 px patch at pixel (3900, 2950)) lose nothing beyond
-//! the quantisation of the inputs themselves (ulp(3900) = 2.4e-4 px in f32, HARD-CASES F32-4).
+//! the quantisation of the inputs themselves (ulp(3900) = 2.4e-4 px in f32, hard-cases F32-4).
 //!
 //! ```
 //! use obscura_core::fit::similarity2;
@@ -86,7 +86,7 @@ pub struct HomographyFit<S: Real> {
     /// ‖H(srcᵢ) − dstᵢ‖ over all correspondences.
     pub residuals: Residuals<S>,
     /// σ₈/σ₁: how well the null vector is determined (1/cond of the 8-dimensional problem;
-    /// HARD-CASES HOMOG-1 asks σ₁/σ₈ ≤ 100 for a well-spread board). Below
+    /// hard-cases HOMOG-1 asks σ₁/σ₈ ≤ 100 for a well-spread board). Below
     /// [`thresholds::DLT_MIN_INVERSE_CONDITION`] the fit is rejected as degenerate.
     pub inverse_condition: S,
     /// σ₉/σ₁: how far the data are from an exact homography (rounding level for noise-free

@@ -12,7 +12,7 @@ use crate::transform2::Transform2;
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Residuals<S: Real> {
     /// √(Σ dᵢ²/n), computed as m·√(Σ(dᵢ/m)²/n) with m the maximum (no overflow or underflow)
-    /// and a compensated sum (HARD-CASES F32-3).
+    /// and a compensated sum (hard-cases F32-3).
     pub rms: S,
     /// max dᵢ.
     pub max: S,

@@ -29,7 +29,7 @@ impl<T, S: Real> Conditioned<T, S> {
     /// √ε (1.5e-8 for f64, 3.5e-4 for f32). Below it, perturbing the inputs by their rounding
     /// error (ε) can change the result by more than √ε, i.e. at least half of the significant
     /// digits of the result are not determined by the inputs. For f64 it flags every pair with
-    /// ‖p × q‖ < 1e-8 ‖p‖ ‖q‖ (HARD-CASES HOMO-3).
+    /// ‖p × q‖ < 1e-8 ‖p‖ ‖q‖ (hard-cases HOMO-3).
     #[inline]
     #[must_use]
     pub fn ill_conditioned_below() -> S {

@@ -20,7 +20,7 @@
 //! - **Accurate by default.** Every minor is computed with Kahan's compensated 2×2 determinant
 //!   ([`crate::math::compensated::diff_of_products`]) and every 3-term sum with a compensated
 //!   dot product, so a minor is within ≈ 1.5 ulp of its exact value however much it cancels:
-//!   nearly parallel lines still meet at the right far point (HARD-CASES HOMO-1, -2).
+//!   nearly parallel lines still meet at the right far point (hard-cases HOMO-1, -2).
 //!   [`Line2::meet_plain`] is the uncompensated alternative, for comparison.
 //! - **Scale.** Homogeneous vectors are defined up to scale, so inputs whose largest entry is
 //!   outside [2^−E, 2^(E+1)) (E = 31 for f32, 255 for f64) are first multiplied by a power of two,
@@ -32,7 +32,7 @@
 //!   power of two towards the top of the safe range first, so that the result keeps its
 //!   relative accuracy and the degeneracy test below stays meaningful.
 //!   Normalisations scale by the power of two of the largest entry before squaring
-//!   (HARD-CASES HOMO-4).
+//!   (hard-cases HOMO-4).
 //! - **Degeneracy is decided relative to the inputs.** A join or meet returns
 //!   [`Error::Degenerate`](crate::Error::Degenerate) when every component of the result is
 //!   zero to working precision: at most 4ε times the sum of the magnitudes of the products it
@@ -40,7 +40,7 @@
 //!   each coordinate) and never forms 0/0; exactly coincident or collinear inputs always fail
 //!   it. The `*_conditioned` variants return the generalised sine between the inputs as well
 //!   ([`Conditioned`]), the reciprocal of the condition number, with a √ε flag for nearly
-//!   coincident inputs (HARD-CASES HOMO-3).
+//!   coincident inputs (hard-cases HOMO-3).
 //! - **Results stay homogeneous.** Meets return homogeneous points; parallel lines and planes
 //!   give points and lines at infinity rather than errors. Only `try_to_point` and the metric
 //!   operations (distances, normal forms) can fail at infinity, with

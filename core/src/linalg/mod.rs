@@ -22,7 +22,7 @@ pub use nalgebra::{
 
 /// Safety factor on machine epsilon for the singularity and conditioning tests: a matrix whose
 /// normalised determinant or reciprocal condition number is below `RCOND_FACTOR · ε` has lost
-/// all but ≈ 3 decimal digits of any solution computed from it (HARD-CASES XFORM-2/3).
+/// all but ≈ 3 decimal digits of any solution computed from it (hard-cases XFORM-2/3).
 pub const RCOND_FACTOR: f64 = 1.0e3;
 
 /// Largest absolute entry; NaN if any entry is NaN.

@@ -3,7 +3,7 @@
 //! Rows of an m×N matrix A are pushed one at a time; the accumulator keeps only the N×N upper
 //! triangular R with QᵀA = [R; 0]. R has the singular values and right singular vectors of A
 //! (RᵀR = AᵀA without ever forming AᵀA, whose condition number is the square of A's — the reason
-//! HARD-CASES HOMOG-1 forbids normal equations in f32). Memory is N² scalars whatever m is, so a
+//! hard-cases HOMOG-1 forbids normal equations in f32). Memory is N² scalars whatever m is, so a
 //! least-squares fit over any number of points runs in fixed-size arithmetic on a chip.
 
 use crate::linalg::SMatrix;

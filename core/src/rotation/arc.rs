@@ -29,7 +29,7 @@ impl<S: Real> UnitQuaternion<S> {
     /// quantities (â + b̂ is computed without cancellation error when â ≈ −b̂, by Sterbenz), so
     /// nearly antiparallel inputs keep an accurate axis. Exactly antiparallel inputs (h = 0)
     /// have no unique shortest rotation; the half-turn about an axis orthogonal to a is
-    /// returned (HARD-CASES ROT-7: glam's `from_rotation_arc`, Eigen's `setFromTwoVectors`).
+    /// returned (hard-cases ROT-7: glam's `from_rotation_arc`, Eigen's `setFromTwoVectors`).
     /// Equal directions give the identity exactly.
     ///
     /// # Errors

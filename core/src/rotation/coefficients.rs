@@ -9,7 +9,7 @@
 //! | [`jr_inv_coef`] | D(θ) = (1 − (θ/2)·cot(θ/2))/θ²   | 1/12     | inverse right Jacobian       |
 //!
 //! The naive quotients fail twice: 0/0 at θ = 0, and catastrophic cancellation for small θ
-//! (in f32, 1 − cos θ is 0 for θ < 3.5e-4, so the naive B is 0 instead of 1/2 — HARD-CASES
+//! (in f32, 1 − cos θ is 0 for θ < 3.5e-4, so the naive B is 0 instead of 1/2 — hard-cases
 //! F32-2). Here A uses a Taylor branch only where it is exact to rounding, B is the half-angle
 //! form ½·A(θ/2)², which never cancels, and C and D are power series up to
 //! [`SERIES_MAX_ANGLE`] and are only needed there (larger angles use unit-axis forms without

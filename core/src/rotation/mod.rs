@@ -13,7 +13,7 @@
 //! | `slerp.rs`, `arc.rs`    | interpolation; the rotation taking a to b                      |
 //! | [`coefficients`]        | sin θ/θ, (1 − cos θ)/θ², … evaluated without cancellation      |
 //!
-//! Every operation is accurate near θ = 0 and θ = π (HARD-CASES ROT-1 … ROT-9); the shared
+//! Every operation is accurate near θ = 0 and θ = π (hard-cases ROT-1 … ROT-9); the shared
 //! checks in `checks::rot` run the hard cases on the host and on the firmware.
 
 mod arc;

@@ -16,11 +16,11 @@ use crate::math::{Real, c};
 use crate::rotation::Rotation3;
 
 /// Default orthonormality tolerance of [`Rotation3::try_from_matrix_default`] for 53-bit
-/// scalars (f64): ‖mᵀm − I‖_F ≤ 1e-6 (HARD-CASES ROT-9). Matrices read from text files with
+/// scalars (f64): ‖mᵀm − I‖_F ≤ 1e-6 (hard-cases ROT-9). Matrices read from text files with
 /// 7–9 significant digits pass; anything that is not a rotation by intent fails.
 pub const ORTHONORMAL_TOL_F64: f64 = 1.0e-6;
 
-/// Default orthonormality tolerance for 24-bit scalars (f32): 1e-3 (HARD-CASES ROT-9), ≈ 8400 ε,
+/// Default orthonormality tolerance for 24-bit scalars (f32): 1e-3 (hard-cases ROT-9), ≈ 8400 ε,
 /// which leaves room for matrices composed or read in single precision.
 pub const ORTHONORMAL_TOL_F32: f64 = 1.0e-3;
 
@@ -104,7 +104,7 @@ impl<S: Real> Rotation3<S> {
     ///
     /// # Errors
     /// [`Error::NotFinite`] for a NaN or infinite entry; [`Error::NotARotation`] for a
-    /// reflection or singular matrix (det ≤ 0, HARD-CASES ROT-9), for a defect above `tol`,
+    /// reflection or singular matrix (det ≤ 0, hard-cases ROT-9), for a defect above `tol`,
     /// and for a negative or NaN `tol`; the errors of [`Rotation3::try_nearest_rotation`] if a
     /// large `tol` admitted an ill-conditioned matrix.
     ///
@@ -164,7 +164,7 @@ impl<S: Real> Rotation3<S> {
     /// # Errors
     /// [`Error::NotFinite`] for a non-finite entry; [`Error::NotARotation`] if det m < 0 (the
     /// nearest orthonormal matrix is a reflection: it is never silently turned into a
-    /// rotation, HARD-CASES ROT-9); [`Error::Singular`] if det m = 0 or m is singular to
+    /// rotation, hard-cases ROT-9); [`Error::Singular`] if det m = 0 or m is singular to
     /// working precision (scale-invariant test: |det(m/max|mᵢⱼ|)| ≤ 1e3·ε);
     /// [`Error::IllConditioned`] when an inverse in the iteration is too ill-conditioned;
     /// [`Error::NotConverged`] if the cap is reached.

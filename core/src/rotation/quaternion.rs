@@ -16,7 +16,7 @@ use crate::math::{Real, c};
 /// The components are private: every constructor normalises or states that its input must be
 /// unit. **Renormalisation policy:** the Hamilton product ([`UnitQuaternion::compose`], `*`)
 /// includes one Newton step q·(3 − ‖q‖²)/2 (eight multiplications, no square root), so ‖q‖
-/// stays within a few ε of 1 over chains of any length (HARD-CASES ROT-8).
+/// stays within a few ε of 1 over chains of any length (hard-cases ROT-8).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UnitQuaternion<S: Real> {
     w: S,
@@ -74,7 +74,7 @@ impl<S: Real> UnitQuaternion<S> {
     ///
     /// Precondition: ‖(w, x, y, z)‖ = 1 to a few ε. [`UnitQuaternion::angle`],
     /// [`UnitQuaternion::log`] and [`UnitQuaternion::axis_angle`] are scale-invariant and stay
-    /// finite for any finite q with ‖q‖ ∈ [0.5, 2] (HARD-CASES ROT-5); the other methods
+    /// finite for any finite q with ‖q‖ ∈ [0.5, 2] (hard-cases ROT-5); the other methods
     /// assume a unit q. Use [`UnitQuaternion::try_new`] for anything else.
     ///
     /// ```
@@ -243,7 +243,7 @@ impl<S: Real> UnitQuaternion<S> {
 
     /// The rotation angle θ = 2·atan2(‖v‖, |w|) ∈ [0, π] (radians).
     ///
-    /// Scale-invariant and finite for every finite non-zero q (HARD-CASES ROT-5: where
+    /// Scale-invariant and finite for every finite non-zero q (hard-cases ROT-5: where
     /// 2·acos(w) is NaN for w rounded above 1, this is exact). ‖v‖ is computed with scaling.
     ///
     /// ```

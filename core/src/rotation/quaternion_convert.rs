@@ -15,7 +15,7 @@ impl<S: Real> UnitQuaternion<S> {
     /// Of the four quantities 4w² = 1 + tr R, 4x² = 1 + R₀₀ − R₁₁ − R₂₂, 4y², 4z², the largest
     /// (≥ 1) gives its component by a square root; the other three come from sums and
     /// differences of off-diagonal pairs divided by that component (≥ ½). Nothing divides by a
-    /// small number, so half-turns and trace ≈ −1 are exact to a few ε (HARD-CASES ROT-4),
+    /// small number, so half-turns and trace ≈ −1 are exact to a few ε (hard-cases ROT-4),
     /// where the trace-only formula divides 0 by 0. The result is renormalised.
     ///
     /// ```
@@ -170,7 +170,7 @@ impl<S: Real> UnitQuaternion<S> {
     /// shorter of the two rotations q and −q represent (so log(q) = log(−q)).
     ///
     /// r = (θ/‖v‖)·sign(w)·v, with θ/‖v‖ → 2/|w| as v → 0; accurate to a few ulp relative to θ
-    /// for all angles (HARD-CASES ROT-2, ROT-3) and scale-invariant in q.
+    /// for all angles (hard-cases ROT-2, ROT-3) and scale-invariant in q.
     ///
     /// ```
     /// use obscura_core::UnitQuaternion;

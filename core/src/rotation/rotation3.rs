@@ -21,7 +21,7 @@ use crate::rotation::UnitQuaternion;
 /// adds a rounding-level error (≈ 1ε) to the defect. Code that chains many products calls
 /// [`Rotation3::renormalize`] at least every [`Rotation3::RENORMALIZE_INTERVAL`] products and
 /// before using the result: renormalize() leaves a defect ≤ 8ε (9.5e-7 in f32), so after 10⁶
-/// products the defect is ≤ 1e-6 in f32 and ≤ 1e-14 in f64 (HARD-CASES ROT-8), and the result
+/// products the defect is ≤ 1e-6 in f32 and ≤ 1e-14 in f64 (hard-cases ROT-8), and the result
 /// is the polar factor (nearest rotation) of the drifted product. Single products, inverses
 /// and conversions need no renormalisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -146,7 +146,7 @@ impl<S: Real> Rotation3<S> {
 
     /// The rotation angle θ ∈ [0, π] (radians), computed as 2·atan2(‖v‖, |w|) from the
     /// largest-pivot quaternion: accurate near 0 and near π, where acos((tr R − 1)/2) is not
-    /// (HARD-CASES ROT-2, ROT-5).
+    /// (hard-cases ROT-2, ROT-5).
     ///
     /// ```
     /// use obscura_core::Rotation3;

@@ -70,7 +70,7 @@ impl<S: Real> Rotation3<S> {
     ///
     /// with A and B evaluated stably (Taylor branch of A where it is exact, B = ½A(θ/2)²; see
     /// [`crate::rotation::coefficients`]), so the second-order term is kept even in f32 at
-    /// θ = 1e-4 (HARD-CASES ROT-1). exp(0) is the identity bit for bit; subnormal r gives
+    /// θ = 1e-4 (hard-cases ROT-1). exp(0) is the identity bit for bit; subnormal r gives
     /// I + \[r\]ₓ without NaN. For θ > [`SERIES_MAX_ANGLE`] the unit axis r/θ is used, so no
     /// product of components can overflow for any finite r.
     ///
@@ -122,7 +122,7 @@ impl<S: Real> Rotation3<S> {
     ///
     /// Computed through the largest-pivot (Shepperd) quaternion q = (w, v) with w ≥ 0 and
     /// r = 2·atan2(‖v‖, w)·v/‖v‖, which is accurate to a few ulp relative to θ near 0 (where
-    /// acos((tr − 1)/2) loses everything, HARD-CASES ROT-2) and near π, with the correct sign
+    /// acos((tr − 1)/2) loses everything, hard-cases ROT-2) and near π, with the correct sign
     /// just below π (ROT-3). At exactly θ = π either of the two opposite vectors may be
     /// returned. The identity gives the zero vector.
     ///

@@ -9,7 +9,7 @@ impl<S: Real> UnitQuaternion<S> {
     /// Spherical linear interpolation along the shorter arc: the rotation a fraction `t` of the
     /// way from `self` (t = 0) to `other` (t = 1), at constant angular speed.
     ///
-    /// Method (HARD-CASES ROT-6):
+    /// Method (hard-cases ROT-6):
     /// - **double cover**: `other` is negated when the 4D dot product is negative, so the path
     ///   is the shorter one and slerp(q, −q, t) = q;
     /// - the half-angle Ω between the two unit 4-vectors is 2·atan2(‖b − a‖, ‖b + a‖) (no

@@ -1,7 +1,7 @@
 //! The numerics of the specular term: mirror reflection and the Phong cosine lobe.
 //!
 //! The lobe is max(0, cos α)ᵏ for the angle α between the mirror direction and the viewer.
-//! Three hazards of the direct `pow(dot(r, v), k)` (HARD-CASES PHONG-2, PHONG-3):
+//! Three hazards of the direct `pow(dot(r, v), k)` (hard-cases PHONG-2, PHONG-3):
 //!
 //! - the dot of two unit vectors can overshoot ±1 by an ulp, and `pow` of a negative base with
 //!   a non-integer exponent is NaN: here the base never leaves [0, 1];
@@ -37,7 +37,7 @@ pub const LOBE_LOG_FLOOR: f64 = -80.0;
 /// s = (2n̂n̂ᵀ − I)v = 2·(n·v)/(n·n)·n − v. With v the direction towards a light, s is the
 /// direction of the reflected ray.
 ///
-/// A non-unit normal is handled exactly rather than normalised first (HARD-CASES PHONG-4: a
+/// A non-unit normal is handled exactly rather than normalised first (hard-cases PHONG-4: a
 /// normal of length 0.9 used as if unit turns (−0.995, 0, 0.0995) into (0.995, 0, 0.062)
 /// instead of (0.995, 0, 0.0995)): n is scaled by a power of two (exact) and both dot
 /// products are compensated, so the factor 2(n·v)/(n·n) carries ≈ 1 ulp and
@@ -131,7 +131,7 @@ pub fn specular_lobe<S: Real>(one_minus_cos: S, exponent: S) -> S {
 
 /// The Phong lobe max(0, x)ᵏ of a given cosine x: 1 for x ≥ 1 (a dot product that overshoots
 /// by an ulp), 0 for x ≤ 0, exp(k·ln x) in between — never `pow` of a negative base
-/// (HARD-CASES PHONG-2). For x ≥ ½, where the input x is the exact binary value of 1 − q,
+/// (hard-cases PHONG-2). For x ≥ ½, where the input x is the exact binary value of 1 − q,
 /// this is [`specular_lobe`] of q = 1 − x (exact by Sterbenz's lemma).
 ///
 /// Prefer [`specular_lobe`] when 1 − cos α is available directly: a cosine near 1 has already
@@ -168,7 +168,7 @@ pub fn specular_lobe_from_cos<S: Real>(cos: S, exponent: S) -> S {
 }
 
 /// The Phong lobe max(0, cos α)ᵏ of an angle α (radians, any finite value): [`specular_lobe`]
-/// of q = 1 − cos α = 2·sin²(α/2), accurate for small α and large k (HARD-CASES PHONG-3: cos(0.01)¹⁰⁰⁰⁰ to
+/// of q = 1 − cos α = 2·sin²(α/2), accurate for small α and large k (hard-cases PHONG-3: cos(0.01)¹⁰⁰⁰⁰ to
 /// ≈ 1e-6 relative in f32, where `powf(cos(0.01), 1e4)` is off by 8.7e-5).
 ///
 /// # Examples

@@ -8,7 +8,7 @@
 //! ```
 //!
 //! with unit n, v_i, v_r (the model normalises them); products of channel values are
-//! channel-wise. Rules that keep it physical and NaN-free (HARD-CASES PHONG-1…4):
+//! channel-wise. Rules that keep it physical and NaN-free (hard-cases PHONG-1…4):
 //!
 //! - a light below the surface (v_i·n ≤ 0) contributes **nothing**, neither diffuse nor
 //!   specular: the mirror direction of a light below the horizon can point at the viewer, which
@@ -281,7 +281,7 @@ impl<S: Real, C: Channels<S>, const N: usize> PhongModel<S, C, N> {
     ///
     /// Accuracy: the light and view directions are normalised once; 1 − cos α of the lobe is
     /// formed as ‖v_r − s_i‖²/2 (no cancellation), so the specular term keeps a relative
-    /// error of a few ε·(1 + k_e·α) even for large exponents (HARD-CASES PHONG-3).
+    /// error of a few ε·(1 + k_e·α) even for large exponents (hard-cases PHONG-3).
     ///
     /// # Errors
     /// - [`Error::NotFinite`] for a non-finite input.
@@ -329,7 +329,7 @@ impl<S: Real, C: Channels<S>, const N: usize> PhongModel<S, C, N> {
         let n = try_normalize(normal)?;
         let view = if self.active.specular {
             let v = try_normalize(to_viewer)?;
-            // One-sided surface: no highlight seen from below (HARD-CASES PHONG-4).
+            // One-sided surface: no highlight seen from below (hard-cases PHONG-4).
             if n.dot(&v) > S::ZERO { Some(v) } else { None }
         } else {
             None
@@ -341,7 +341,7 @@ impl<S: Real, C: Channels<S>, const N: usize> PhongModel<S, C, N> {
             }
             let l = light.direction_from(position)?;
             let cos_i = n.dot(&l);
-            // A light on or below the horizon lights nothing (HARD-CASES PHONG-1).
+            // A light on or below the horizon lights nothing (hard-cases PHONG-1).
             if !(cos_i > S::ZERO) {
                 continue;
             }

@@ -42,7 +42,7 @@ impl<S: Real> Affine2<S> {
     ///
     /// # Errors
     /// [`Error::NotFinite`] for a non-finite entry; [`Error::Singular`] if A is singular;
-    /// [`Error::IllConditioned`] if rcond₁(A) < [`crate::linalg::RCOND_FACTOR`]·ε (HARD-CASES
+    /// [`Error::IllConditioned`] if rcond₁(A) < [`crate::linalg::RCOND_FACTOR`]·ε (hard-cases
     /// XFORM-2: an inverse would have fewer than ≈ 3 correct digits).
     ///
     /// ```

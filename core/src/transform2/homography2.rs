@@ -5,7 +5,7 @@
 //! H and λH (λ ≠ 0) are the same map, so the matrix is stored in one canonical form: unit
 //! Frobenius norm and det H > 0 (the sign of λ fixed by the determinant, which for a 3×3
 //! matrix changes sign with λ). It is never normalised by dividing by h₂₂: h₂₂ = 0 is an
-//! ordinary homography that sends the origin to infinity (HARD-CASES HOMOG-3, opencv #4834).
+//! ordinary homography that sends the origin to infinity (hard-cases HOMOG-3, opencv #4834).
 //!
 //! ## Singularity test
 //!
@@ -20,7 +20,7 @@
 //! ## Inverse and lines
 //!
 //! H⁻¹ ∝ adj(H) and H⁻ᵀ ∝ cof(H) = adj(H)ᵀ: no division, so no scale can underflow or
-//! overflow a determinant (HARD-CASES XFORM-3). Minors are products of two entries of the
+//! overflow a determinant (hard-cases XFORM-3). Minors are products of two entries of the
 //! unit-norm matrix, so they stay normal numbers while every non-zero entry is above
 //! ≈ √MIN_POSITIVE (1e-19 in f32, 1e-154 in f64) relative to the largest.
 
@@ -162,7 +162,7 @@ impl<S: Real> Homography2<S> {
     /// ```
     /// use obscura_core::{Error, Homography2, Transform2};
     /// use obscura_core::linalg::{Matrix3, Point2};
-    /// // h22 = 0: the origin maps to infinity, every other point is fine (HARD-CASES HOMOG-3).
+    /// // h22 = 0: the origin maps to infinity, every other point is fine (hard-cases HOMOG-3).
     /// let h = Homography2::try_from_matrix(&Matrix3::new(
     ///     1.0_f64, 0.0, 0.0,
     ///     0.0, 1.0, 1.0,
@@ -254,7 +254,7 @@ impl<S: Real> Transform2<S> for Homography2<S> {
         self.compose(rhs)
     }
 
-    /// adj(H), renormalised: no division (HARD-CASES XFORM-3).
+    /// adj(H), renormalised: no division (hard-cases XFORM-3).
     ///
     /// # Errors
     /// [`Error::Singular`] if the stored matrix is singular by the equilibrated test (only for
@@ -296,7 +296,7 @@ impl<S: Real> Transform2<S> for Homography2<S> {
     ///
     /// # Errors
     /// [`Error::AtInfinity`] if w̃ = 0: the point lies on the line that H sends to infinity
-    /// (never ±∞ or NaN, HARD-CASES HOMOG-3); [`Error::NotFinite`] if a quotient overflows or
+    /// (never ±∞ or NaN, hard-cases HOMOG-3); [`Error::NotFinite`] if a quotient overflows or
     /// the point is not finite.
     fn try_apply_point(&self, p: &Point2<S>) -> Result<Point2<S>> {
         let x = [p.x, p.y, S::ONE];

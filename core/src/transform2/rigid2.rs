@@ -68,7 +68,7 @@ impl<S: Real> Rigid2<S> {
     }
 
     /// x ↦ Rᵀx − Rᵀt: the rotation of the inverse is exactly the conjugate of R (bitwise Rᵀ,
-    /// HARD-CASES XFORM-1), the translation is one rotation of t. ±∞ only if |t| is within a
+    /// hard-cases XFORM-1), the translation is one rotation of t. ±∞ only if |t| is within a
     /// factor √2 of the overflow threshold.
     ///
     /// ```

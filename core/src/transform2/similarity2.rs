@@ -45,7 +45,7 @@ fn check_scale<S: Real>(scale: S) -> Result<()> {
     if !scale.is_finite() {
         return Err(Error::NotFinite);
     }
-    // s = 0, s < 0, and tiny s whose reciprocal overflows (subnormal s, HARD-CASES XFORM-2).
+    // s = 0, s < 0, and tiny s whose reciprocal overflows (subnormal s, hard-cases XFORM-2).
     if !(scale > S::ZERO) || !scale.recip().is_finite() {
         return Err(Error::InvalidParameter);
     }

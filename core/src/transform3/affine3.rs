@@ -34,7 +34,7 @@ impl<S: Real> Affine3<S> {
     ///
     /// # Errors
     /// [`Error::NotFinite`] for a non-finite entry; [`Error::Singular`] if A is singular
-    /// (scale-invariant test); [`Error::IllConditioned`] if rcond₁(A) < 1e3·ε (HARD-CASES
+    /// (scale-invariant test); [`Error::IllConditioned`] if rcond₁(A) < 1e3·ε (hard-cases
     /// XFORM-2).
     ///
     /// ```

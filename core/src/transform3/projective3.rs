@@ -22,7 +22,7 @@ const AT_INFINITY_FACTOR: f64 = 8.0;
 /// **Normalisation.** The stored H has unit Frobenius norm and its entry of largest magnitude
 /// is positive (ties: the first in column-major order), so equal transforms compare equal and
 /// nothing is ever divided by h₃₃ (which may be 0). Singularity is decided scale-invariantly:
-/// |det(H/max|hᵢⱼ|)| ≤ 1e3·ε is singular (HARD-CASES XFORM-3), so 1e-14·I in f32 — whose
+/// |det(H/max|hᵢⱼ|)| ≤ 1e3·ε is singular (hard-cases XFORM-3), so 1e-14·I in f32 — whose
 /// determinant 1e-56 is below the smallest f32 — is a valid transform.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Projective3<S: Real> {

@@ -15,7 +15,7 @@ use crate::transform3::common::{affine_homog, affine_matrix, finite_point};
 /// (rvec, tvec) are exactly such a pose ([`Rigid3::from_rvec_tvec`]).
 ///
 /// **Large coordinates in f32.** ulp(1e6) = 0.0625 in f32, so world points at 1e6 m are
-/// quantised to centimetres before any geometry runs (HARD-CASES XFORM-1, F32-4). Keep f32
+/// quantised to centimetres before any geometry runs (hard-cases XFORM-1, F32-4). Keep f32
 /// coordinates local: subtract a reference point (in f64, on the host) and build the transform
 /// for the local frame, `local_from_world = Translation(−origin)`, applying the rest to the
 /// small local coordinates.
@@ -119,7 +119,7 @@ impl<S: Real> Rigid3<S> {
         self.translation
     }
 
-    /// The inverse [Rᵀ | −Rᵀt]. The rotation block is bitwise Rᵀ (HARD-CASES XFORM-1); never
+    /// The inverse [Rᵀ | −Rᵀt]. The rotation block is bitwise Rᵀ (hard-cases XFORM-1); never
     /// fails.
     ///
     /// ```

@@ -40,7 +40,7 @@ impl<S: Real> Similarity3<S> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if s ≤ 0, s is not finite, or 1/s is not finite (a
-    /// subnormal s such as 1e-40 in f32, HARD-CASES XFORM-2); [`Error::NotFinite`] for a
+    /// subnormal s such as 1e-40 in f32, hard-cases XFORM-2); [`Error::NotFinite`] for a
     /// non-finite translation.
     ///
     /// ```

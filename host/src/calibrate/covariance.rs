@@ -20,7 +20,7 @@
 //!
 //! Pose covariances are for the local step (δ, Δt); the standard deviations of OpenCV's rvec
 //! use d(rvec)/dδ = J_r(rvec)⁻¹ (rvec = log(R·exp(δ)) to first order). m ≤ p is an error
-//! (HARD-CASES LM-4; opencv #19803 divided by a negative number), as is a singular S.
+//! (hard-cases LM-4; opencv #19803 divided by a negative number), as is a singular S.
 
 use nalgebra::{Cholesky, DMatrix, Matrix3, Matrix6};
 use obscura_core::Rotation3;

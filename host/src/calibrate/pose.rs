@@ -1,6 +1,6 @@
 //! [`Pose`]: a board pose camera_from_board, stored as a rotation matrix (updated
 //! multiplicatively by the solver, R ← R·exp(δ), so no parametrisation singularity at θ = π —
-//! HARD-CASES LM-3) and a translation, with OpenCV's rvec/tvec view of it.
+//! hard-cases LM-3) and a translation, with OpenCV's rvec/tvec view of it.
 
 use obscura_core::Rotation3;
 use obscura_core::linalg::{Point3, Vector3};

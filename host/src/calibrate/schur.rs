@@ -4,7 +4,7 @@
 //! **Scaling.** With D = diag(d_j), d_j = √(max over iterations of (JᵀJ)_jj) (Marquardt's
 //! scaling, made monotone as in MINPACK so that a column cannot shrink the damping of its
 //! parameter away), the scaled system A_s = D⁻¹AD⁻¹ has a unit diagonal. This is what keeps a
-//! telephoto problem solvable in f64 (HARD-CASES LM-1: cond(JᵀJ) 5.6e15 raw, 3.2e9 scaled).
+//! telephoto problem solvable in f64 (hard-cases LM-1: cond(JᵀJ) 5.6e15 raw, 3.2e9 scaled).
 //! A parameter whose column is exactly zero gets d_j = 1 (its scaled diagonal stays 0; damping
 //! alone keeps the system regular and the covariance reports it as unobservable).
 //!
@@ -18,7 +18,7 @@
 //!
 //! Each Ṽ_k (6×6) and S (n×n) is factored by Cholesky; a failed factorisation (indefinite to
 //! working precision) is reported, and the solver raises λ — it never yields NaN
-//! (HARD-CASES LM-2).
+//! (hard-cases LM-2).
 
 use nalgebra::{Cholesky, DMatrix, DVector, Matrix6, MatrixXx6, Vector6};
 

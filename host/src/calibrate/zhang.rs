@@ -6,7 +6,7 @@
 //! homography H = [h₁ h₂ h₃] gives the two linear constraints h₁ᵀBh₂ = 0 and
 //! h₁ᵀBh₁ − h₂ᵀBh₂ = 0, rows v₁₂ᵀ and (v₁₁ − v₂₂)ᵀ of V·b = 0. Before that:
 //! * pixels are normalised, x ↦ (x − c)/s with c the image centre and s = max(w, h)/2, so the
-//!   entries of V are O(1) (HARD-CASES ZHANG-2: unnormalised, σ₅/σ₁ is only 2.8e-4 for good
+//!   entries of V are O(1) (hard-cases ZHANG-2: unnormalised, σ₅/σ₁ is only 2.8e-4 for good
 //!   views), and each H is scaled to unit Frobenius norm (the rows are quadratic in H, so its
 //!   sign and scale drop out: ZHANG-3);
 //! * known constraints reduce b to b = P·c: skew zero (B₁₂ = 0), a fixed aspect ratio
@@ -39,7 +39,7 @@ use super::observations::View;
 use super::pose::Pose;
 
 /// σ_{m−1}/σ₁ of the column-normalised system below which the null space of V·P is taken to
-/// be more than one-dimensional (HARD-CASES ZHANG-1). Noise-free parallel views give ≈ 1e-16;
+/// be more than one-dimensional (hard-cases ZHANG-1). Noise-free parallel views give ≈ 1e-16;
 /// a well-posed set ≥ 1e-3.
 pub const RANK_TOLERANCE: f64 = 1e-10;
 /// Relative size below which a Cholesky pivot of B counts as not positive: a pivot of

@@ -29,7 +29,7 @@
 //! aligned with the pixel grid, measured ≤ 0.015 px at σ = 1.5 with R ≥ 6 (it shrinks as R
 //! grows) and ≈ 0.005 px on rotated boards.
 //!
-//! # Window and safeguards (HARD-CASES CORNER-3, CORNER-4)
+//! # Window and safeguards (hard-cases CORNER-3, CORNER-4)
 //! The caller chooses `R ≤ 0.45 ×` the smallest distance to a neighbouring corner, so the
 //! window holds only the two edges through the corner, and a move limit `≤ 0.4 ×` that
 //! distance: a refined corner that would move further is reported [`RefineStatus::NotConverged`]
@@ -633,7 +633,7 @@ fn eval(
 /// `true` if more than [`SATURATED_FRACTION`] of the raw samples within `r` of `c` are at
 /// full scale while the fitted illumination gradient changes the brightness across the window
 /// by more than [`GRADIENT_FRACTION`] of the contrast. A clipped window without a gradient
-/// stays symmetric (HARD-CASES CORNER-2: accurate); with one (a highlight), the clipped part
+/// stays symmetric (hard-cases CORNER-2: accurate); with one (a highlight), the clipped part
 /// is lopsided and biases the centre.
 fn saturated_under_gradient(
     raw: &ImageF32,

@@ -9,7 +9,7 @@
 //!
 //! and the pixel is (fx·(x_d + α·y_d) + cx, fy·y_d + cy). OpenCV takes θ = atan(r) of the
 //! normalised point (X/Z, Y/Z), which cannot see rays at or beyond 90° and maps a point behind
-//! the camera onto its mirror image in front (HARD-CASES FISH-1); [`KannalaBrandt4::project_ray`]
+//! the camera onto its mirror image in front (hard-cases FISH-1); [`KannalaBrandt4::project_ray`]
 //! uses atan2 instead and reaches every angle the model is valid for. The [`Distortion`]
 //! implementation works on normalised points like `cv::fisheye::distortPoints` (θ = atan r).
 //!
@@ -200,7 +200,7 @@ impl<S: Real> KannalaBrandt4<S> {
     /// bisection on [0, θ_max] (never the second root beyond the fold).
     ///
     /// # Errors
-    /// [`Error::OutsideValidRegion`] if `theta_d` ≥ θ_d,max (no preimage, HARD-CASES FISH-2) or
+    /// [`Error::OutsideValidRegion`] if `theta_d` ≥ θ_d,max (no preimage, hard-cases FISH-2) or
     /// negative, [`Error::NotFinite`] if it is NaN, [`Error::NotConverged`] if the cap is hit.
     ///
     /// ```

@@ -30,7 +30,7 @@
 //! directions with [`Error::OutsideValidRegion`](crate::Error::OutsideValidRegion):
 //!
 //! - **OpenCV**: the open disc r < r_valid, where r_valid is the smallest of the first
-//!   positive root of d(r·radial(r))/dr (the radial map folds, HARD-CASES DIST-1), the first
+//!   positive root of d(r·radial(r))/dr (the radial map folds, hard-cases DIST-1), the first
 //!   pole of the rational denominator, the radius beyond which the tangential and thin-prism
 //!   terms could make det J vanish (DIST-5; a certified bound, so det J > 0 on the whole disc),
 //!   and [`MAX_RADIUS`]. Roots are isolated exactly (derivative sequence + bracketed Newton),
@@ -139,7 +139,7 @@ pub trait Distortion<S: Real, const N: usize> {
     ///
     /// ```
     /// use obscura_core::camera::distortion::{Distortion, OpenCv8};
-    /// // k4 = −1 puts a pole of the rational model at r = 1 (HARD-CASES DIST-1).
+    /// // k4 = −1 puts a pole of the rational model at r = 1 (hard-cases DIST-1).
     /// let d = OpenCv8::try_new([0.0_f64, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0]).unwrap();
     /// assert!((d.max_valid_radius() - 1.0).abs() < 1e-12);
     /// ```
@@ -153,7 +153,7 @@ pub trait Distortion<S: Real, const N: usize> {
     /// ```
     /// use obscura_core::camera::distortion::{Distortion, OpenCv4};
     /// use obscura_core::linalg::Point2;
-    /// // p1 = 0.3 folds the map at y = −1/(6 p1) (HARD-CASES DIST-5).
+    /// // p1 = 0.3 folds the map at y = −1/(6 p1) (hard-cases DIST-5).
     /// let d = OpenCv4::try_new([0.0_f64, 0.0, 0.3, 0.0]).unwrap();
     /// assert!(d.is_valid(&Point2::new(0.0, -0.4)));
     /// assert!(!d.is_valid(&Point2::new(0.0, -0.6)));
@@ -213,7 +213,7 @@ pub trait Distortion<S: Real, const N: usize> {
     /// // r_d = 0.1632 has two preimages, 0.1659 and 1.2: only the valid one comes back.
     /// let u = d.undistort(&Point2::new(0.1632, 0.0), &o).unwrap();
     /// assert!((u.point.x - 0.1659416862).abs() < 1e-9 && u.residual <= 1e-15);
-    /// // Beyond r_d,max = 0.4969 there is no preimage (HARD-CASES DIST-4).
+    /// // Beyond r_d,max = 0.4969 there is no preimage (hard-cases DIST-4).
     /// assert!(d.undistort(&Point2::new(0.6, 0.0), &o).is_err());
     /// ```
     fn undistort(

@@ -3,7 +3,7 @@
 //! safeguarded by bisection on a bracket (the fisheye's radial equation).
 //!
 //! Both stop on a *residual* test whose threshold never drops below the rounding floor of the
-//! model evaluation, so the test can be met in f32 as well as in f64 (HARD-CASES DIST-3), and
+//! model evaluation, so the test can be met in f32 as well as in f64 (hard-cases DIST-3), and
 //! both decrease their merit function monotonically, so they cannot cycle (DIST-2). A point is
 //! returned only when the test is met; otherwise the caller gets [`Error::NotConverged`] or,
 //! when the iteration was stopped by the boundary of the valid region,
@@ -247,7 +247,7 @@ pub(crate) struct Root1<S> {
 /// Solves f(θ) = `target` for θ in the bracket [lo, hi] on which f is increasing with
 /// f(lo) ≤ target ≤ f(hi): Newton steps from `start`, replaced by bisection whenever a step
 /// would leave the current bracket, so the iterate can never leave [lo, hi] (never the root on
-/// the far side of a fold, HARD-CASES FISH-2) and the bracket shrinks every step.
+/// the far side of a fold, hard-cases FISH-2) and the bracket shrinks every step.
 ///
 /// # Errors
 /// [`Error::NotConverged`] if the residual test is not met within the cap.

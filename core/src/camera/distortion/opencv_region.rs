@@ -6,7 +6,7 @@
 //! 1. **Pole.** The smallest positive root u_p of D (the rational model blows up there).
 //! 2. **Radial fold.** g′(r) = Q(u)/D(u)² with Q = N·D + 2u(N′D − N·D′), a polynomial of
 //!    degree ≤ 6 in u. The smallest positive root u_f of Q below u_p is where the radial map
-//!    stops being monotonic (HARD-CASES DIST-1). Both roots are isolated exactly by the
+//!    stops being monotonic (hard-cases DIST-1). Both roots are isolated exactly by the
 //!    derivative sequence of [`super::poly`] (no scan that could miss a close pair).
 //! 3. **Jacobian fold.** With tangential or thin-prism terms, J = J_rad + E where J_rad is the
 //!    symmetric Jacobian of the radial map, with eigenvalues N/D and g′ (> 0 below u_f), and E

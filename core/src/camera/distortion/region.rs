@@ -12,7 +12,7 @@ pub enum RegionLimit {
     /// models, the angle π for the fisheye (the backward ray).
     Cap,
     /// The radial map stops being monotonic: d(r·radial(r))/dr = 0 for OpenCV models,
-    /// dθ_d/dθ = 0 for the fisheye (HARD-CASES DIST-1, FISH-1).
+    /// dθ_d/dθ = 0 for the fisheye (hard-cases DIST-1, FISH-1).
     RadialFold,
     /// A root of the rational denominator 1 + k4r² + k5r⁴ + k6r⁶ (DIST-1).
     Pole,

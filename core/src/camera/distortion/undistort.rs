@@ -20,7 +20,7 @@ pub const DEFAULT_MAX_ITERATIONS: u32 = 32;
 /// (pixels divided by the focal length; [`UndistortOptions::from_pixels`] converts). The
 /// iteration also stops, successfully, at the resolution of the scalar type (see the module
 /// docs of [`crate::camera::distortion`]): a tolerance below it cannot be met, and a fixed
-/// threshold such as 1e-12 can never be met in f32 (HARD-CASES DIST-3), so the solver does not
+/// threshold such as 1e-12 can never be met in f32 (hard-cases DIST-3), so the solver does not
 /// insist. The default tolerance is 0, i.e. "as accurate as the precision allows".
 ///
 /// ```
@@ -121,7 +121,7 @@ impl<S: Real> UndistortOptions<S> {
 ///
 /// Only converged results are returned: a call that hits its iteration cap returns
 /// [`Error::NotConverged`], and one whose input has no preimage in the valid region returns
-/// [`Error::OutsideValidRegion`] (never the input unchanged, HARD-CASES DIST-4).
+/// [`Error::OutsideValidRegion`] (never the input unchanged, hard-cases DIST-4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Undistorted<S: Real> {
     /// The undistorted normalised point x with distort(x) = x_d.

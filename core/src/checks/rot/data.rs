@@ -10,7 +10,7 @@
 /// One `exp` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct ExpCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: max|R − R_ref|; 1: agrees with the quaternion exp; 2: ‖RᵀR − I‖_F; 3: off-diagonals (ulp); 4: exp(0) is I bit for bit.
     pub names: [&'static str; 5],
@@ -371,7 +371,7 @@ pub const EXP_F32: &[ExpCase] = &[
 /// One `log` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct LogCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: |r − r_ref|/θ.
     pub names: [&'static str; 1],
@@ -646,7 +646,7 @@ pub const LOG_F32: &[LogCase] = &[
 /// One `halfturn` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct HalfTurnCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: ||r| − π|; 1: max|exp(log R) − R|.
     pub names: [&'static str; 2],
@@ -713,7 +713,7 @@ pub const HALFTURN_F32: &[HalfTurnCase] = &[
 /// One `quat` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct QuatCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: |‖q‖ − 1|; 1: max|R(q) − R|; 2: min|q ∓ q_ref|.
     pub names: [&'static str; 3],
@@ -914,7 +914,7 @@ pub const QUAT_F32: &[QuatCase] = &[
 /// One `qangle` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct QuatAngleCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: angle, relative error; 1: axis error.
     pub names: [&'static str; 2],
@@ -1077,7 +1077,7 @@ pub const QANGLE_F32: &[QuatAngleCase] = &[
 /// One `slerp` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct SlerpCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: |‖q‖ − 1|; 1: max|q − q_ref|; 2: |angle(q0, q) − angle_ref|.
     pub names: [&'static str; 3],
@@ -1218,7 +1218,7 @@ pub const SLERP_F32: &[SlerpCase] = &[
 /// One `polar` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct PolarCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: nearest rotation (or refusal); 1: default tolerance decision; 2: orthonormality of the result.
     pub names: [&'static str; 3],
@@ -1339,7 +1339,7 @@ pub const POLAR_F32: &[PolarCase] = &[
 /// One `jacobian` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct JacobianCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: ∂(R(r)p)/∂r, relative error; 1: J_r, relative error; 2: J_r⁻¹, relative error.
     pub names: [&'static str; 3],
@@ -1574,7 +1574,7 @@ pub const JACOBIAN_F32: &[JacobianCase] = &[
 /// One `coef` reference case.
 #[derive(Clone, Copy, Debug)]
 pub struct CoefCase {
-    /// Name of the case (HARD-CASES id, case, precision).
+    /// Name of the case (hard-cases id, case, precision).
     pub name: &'static str,
     /// Names of the checks run on the case: 0: worst ulp error of the coefficients.
     pub names: [&'static str; 1],

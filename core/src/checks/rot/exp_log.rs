@@ -13,7 +13,7 @@ use crate::rotation::coefficients::{
 };
 use crate::rotation::{Rotation3, UnitQuaternion, orthonormality_defect};
 
-/// ROT-1: max|R − R_ref| ≤ 2ε for tiny |r| (HARD-CASES); 4ε for larger angles, times (1 + θ)
+/// ROT-1: max|R − R_ref| ≤ 2ε for tiny |r| (hard-cases); 4ε for larger angles, times (1 + θ)
 /// when θ = |r| is itself rounded (½ ulp of θ moves R by up to θ·ε).
 const EXP_TINY_LIMIT: f64 = 2.0;
 /// See [`EXP_TINY_LIMIT`].

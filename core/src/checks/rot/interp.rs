@@ -9,11 +9,11 @@ use crate::rotation::UnitQuaternion;
 
 /// ROT-6: the result is unit ± 4ε.
 const UNIT_LIMIT: f64 = 4.0;
-/// ROT-6: q = q_ref ± 1e-6 in f32 (HARD-CASES), ± 1e-14 in f64 (a few ε).
+/// ROT-6: q = q_ref ± 1e-6 in f32 (hard-cases), ± 1e-14 in f64 (a few ε).
 const SLERP_REF_F64: f64 = 1e-14;
 /// See [`SLERP_REF_F64`].
 const SLERP_REF_F32: f64 = 1e-6;
-/// ROT-6: the angle from q0 is t·angle(q0, q1) ± 1e-6 rad in f32 (HARD-CASES), ± 1e-13 in f64.
+/// ROT-6: the angle from q0 is t·angle(q0, q1) ± 1e-6 rad in f32 (hard-cases), ± 1e-13 in f64.
 const SLERP_ANGLE_F64: f64 = 1e-13;
 /// See [`SLERP_ANGLE_F64`].
 const SLERP_ANGLE_F32: f64 = 1e-6;

@@ -9,7 +9,7 @@ use crate::linalg::{Matrix3, Vector3};
 use crate::math::Real;
 use crate::rotation::{Rotation3, UnitQuaternion, default_orthonormal_tol, orthonormality_defect};
 
-/// ROT-8: the polar factor to 1e-6 in f32 (HARD-CASES), to 1e-14 in f64.
+/// ROT-8: the polar factor to 1e-6 in f32 (hard-cases), to 1e-14 in f64.
 const POLAR_F64_LIMIT: f64 = 1e-14;
 /// See [`POLAR_F64_LIMIT`].
 const POLAR_F32_LIMIT: f64 = 1e-6;

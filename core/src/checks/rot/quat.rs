@@ -16,7 +16,7 @@ const QUAT_NORM_LIMIT: f64 = 2.0;
 const QUAT_MATRIX_LIMIT: f64 = 8.0;
 /// See [`QUAT_NORM_LIMIT`].
 const QUAT_REF_LIMIT: f64 = 4.0;
-/// ROT-5: angle within 1e-6 relative in f32 (HARD-CASES); 1e-14 in f64 (a few ulp of
+/// ROT-5: angle within 1e-6 relative in f32 (hard-cases); 1e-14 in f64 (a few ulp of
 /// 2·atan2).
 const ANGLE_REL_F64: f64 = 1e-14;
 /// See [`ANGLE_REL_F64`].
