@@ -7,9 +7,9 @@
 
 mod support;
 
-use obscura_core::random::SplitMix64;
 use obscura_core::linalg::{Point2, Point3, Vector2, Vector3};
 use obscura_core::math::{FpuF32, MicromathF32};
+use obscura_core::random::SplitMix64;
 use obscura_core::{
     Homography2, Line2, Real, Rigid2, Rigid3, Rotation2, Rotation3, Transform2, fit,
 };

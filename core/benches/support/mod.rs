@@ -4,8 +4,9 @@
 //!
 //! Timings go through `iter_custom`: the closure runs the operation over a fixed input set
 //! (cycled), with `black_box` on input and output. The reported figure is the median over
-//! criterion's samples of ns per call. The table is printed as Markdown and written as JSON to
-//! `target/bench-results/<suite>.json` (read by `obscura report`).
+//! criterion's samples of ns per call. The table is printed and written to
+//! `target/bench-results/<suite>.{json,md}`; nothing reads these files back (the `.md` is
+//! copied by hand to `calib-data/bench/` for the README, and `obscura report` measures itself).
 #![allow(dead_code, unreachable_pub, missing_docs)]
 
 use criterion::Criterion;
