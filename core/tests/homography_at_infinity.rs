@@ -1,4 +1,4 @@
-//! Points at infinity after rounding (HARD-CASES HOMOG-3).
+//! Points at infinity after rounding (hard-cases HOMOG-3).
 //!
 //! A homography whose exact h₃₃ is 0 sends the origin (and its whole vanishing line) to infinity.
 //! Fitted to data, the same homography has h₃₃ ≈ 1e-16 of rounding noise instead of 0; mapping

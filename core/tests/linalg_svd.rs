@@ -1,4 +1,4 @@
-//! The Jacobi SVD against independent facts (HARD-CASES HOMOG-1 "SVD backend check"), including
+//! The Jacobi SVD against independent facts (hard-cases HOMOG-1 "SVD backend check"), including
 //! rank-deficient input, which must converge.
 
 use obscura_core::linalg::qr::GivensQr;

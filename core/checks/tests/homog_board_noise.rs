@@ -23,7 +23,7 @@ fn apply64(m: &Matrix3<f64>, p: &Point2<f64>) -> Point2<f64> {
 }
 
 /// HOMOG-1 with 0.1 px Gaussian noise on the 54 board images: the error of the estimate
-/// against the true map, RMS over the board, is ≈ σ·√(2·8/108) ≈ 0.038 px (HARD-CASES measured
+/// against the true map, RMS over the board, is ≈ σ·√(2·8/108) ≈ 0.038 px (hard-cases measured
 /// 0.037), the same in f32 and f64; the residual RMS is ≈ σ·√(2·100/108) ≈ 0.136 px.
 fn noisy_board<S: Real>() -> (f64, f64) {
     let h = Matrix3::from_row_slice(&data::BOARD_H_TRUE);

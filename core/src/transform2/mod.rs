@@ -134,7 +134,7 @@ pub(crate) fn cofactor3<S: Real>(m: &Matrix3<S>) -> Matrix3<S> {
 /// 64ε·`w_scale` (`homog::kernels::AT_INFINITY_FACTOR`, where the factor is measured) is
 /// rounding noise, and the point is reported at infinity rather than as coordinates of ~1/ε that
 /// carry no information: e.g. a homography fitted to data whose exact h₃₃ is 0 has h₃₃ ≈ 1e-16
-/// and gives w ≈ 1e-16 on its vanishing line (HARD-CASES HOMOG-3). The cost: a point within
+/// and gives w ≈ 1e-16 on its vanishing line (hard-cases HOMOG-3). The cost: a point within
 /// 64ε·‖x̃‖∞ of the vanishing line (for the unit-norm matrix) is reported at infinity even when
 /// the operands are exact.
 ///
