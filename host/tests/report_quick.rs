@@ -107,7 +107,7 @@ fn quick_report_files_and_structural_claims() {
     for expected in [
         "residuals.svg",
         "distortion-opencv5.svg",
-        "distortion-kb4.svg",
+        "distortion-kannala_brandt4.svg",
     ] {
         assert!(
             report.figures.iter().any(|f| f == expected),
@@ -180,7 +180,7 @@ fn quick_report_files_and_structural_claims() {
             );
             let project = of(f32_like, "project");
             eprintln!("{model} {f32_like}: projection max {project:.3e} px vs f64");
-            if f32_like == "f32/micromath" && model == "kb4" {
+            if f32_like == "f32/micromath" && model == "kannala_brandt4" {
                 continue;
             }
             assert!(

@@ -722,8 +722,10 @@ fn eval(
         fx * fy,
     );
     lattice.resize(side * side_y, 0.0);
-    let x0 = (nx - rx - 1 - view.ox) as usize + lo_x;
-    let y0 = (ny - ry - 1 - view.oy) as usize;
+    // The first column read and the row of lattice row 0, in view coordinates; signed, since a
+    // clipped window's lattice row 0 (never read) may lie one line outside the view.
+    let x0 = usize::try_from(nx - rx - 1 - view.ox + lo_x as i64).ok()?;
+    let row_of_lattice_0 = ny - ry - 1 - view.oy;
     let n_read = hi_x - lo_x;
     for (dy, out) in lattice
         .chunks_exact_mut(side)
@@ -731,7 +733,7 @@ fn eval(
         .take(hi_y)
         .skip(lo_y)
     {
-        let y = y0 + dy;
+        let y = usize::try_from(row_of_lattice_0 + dy as i64).ok()?;
         let (Some(row0), Some(row1), Some(out)) = (
             view.data
                 .get(y * view.stride + x0..y * view.stride + x0 + n_read + 1),
