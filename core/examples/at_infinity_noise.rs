@@ -2,7 +2,7 @@
 //! of ε·‖h₃‖₁‖x̃‖∞: the data behind `AT_INFINITY_FACTOR` (docs/hard-cases.md HOMOG-3).
 //! `cargo run --release -p obscura-core --example at_infinity_noise`
 use obscura_core::fit::homography2;
-use obscura_core::linalg::{Matrix3, Point2};
+use obscura_core::linalg::Point2;
 use obscura_core::random::SplitMix64;
 use obscura_core::{Real, Transform2};
 
@@ -17,7 +17,6 @@ fn ratios<S: Real>(rng: &mut SplitMix64, trials: usize) -> Vec<f64> {
         if m[6].hypot(m[7]) < 0.2 {
             continue; // a vanishing line nearly at infinity: few points with |w| ≥ 0.3 in view.
         }
-        let h = Matrix3::from_row_slice(&m);
         let n = 6 + (rng.next_u64() % 30) as usize;
         let (mut src, mut dst) = (Vec::new(), Vec::new());
         let mut attempts = 0;
@@ -35,7 +34,6 @@ fn ratios<S: Real>(rng: &mut SplitMix64, trials: usize) -> Vec<f64> {
             src.push(Point2::new(S::from_f64(x), S::from_f64(y)));
             dst.push(Point2::new(S::from_f64(u), S::from_f64(v)));
         }
-        let _ = h;
         if src.len() < n {
             continue;
         }

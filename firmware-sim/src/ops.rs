@@ -451,7 +451,11 @@ fn cameras<S: Real, V: Visitor>(v: &mut V) {
         camera_ops(v, ("project_opencv12", "undistort_opencv12"), d);
     }
     if let Ok(d) = KannalaBrandt4::try_new(KB4_K.map(input::<S>)) {
-        camera_ops(v, ("project_kb4", "undistort_kb4"), d);
+        camera_ops(
+            v,
+            ("project_kannala_brandt4", "undistort_kannala_brandt4"),
+            d,
+        );
     }
 }
 

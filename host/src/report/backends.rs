@@ -14,7 +14,6 @@
 
 use std::hint::black_box;
 
-use obscura_core::camera::distortion::LensModel;
 use obscura_core::camera::model::Camera;
 use obscura_core::linalg::{Point2, Point3};
 use obscura_core::math::{FpuF32, MicromathF32};
@@ -177,9 +176,7 @@ where
             black_box(cam.undistort_pixel(black_box(q), &options).ok());
         }
     });
-    let fw_model = firmware_op_suffix(model);
-    let fw =
-        |op: &str, chip: &str| firmware.instructions(&format!("{op}_{fw_model}"), chip, S::NAME);
+    let fw = |op: &str, chip: &str| firmware.instructions(&format!("{op}_{model}"), chip, S::NAME);
     BackendPoint {
         model: model.into(),
         scalar: S::NAME.into(),
@@ -191,16 +188,6 @@ where
         undistort_m4f: fw("undistort", "M4F"),
         project_m3: fw("project", "M3"),
         undistort_m3: fw("undistort", "M3"),
-    }
-}
-
-/// The suffix of the firmware's operation names for a lens model (`project_kb4`,
-/// `undistort_opencv5`: identifiers of the firmware's cost table, `firmware-sim/src/ops.rs`).
-fn firmware_op_suffix(model: &str) -> &str {
-    if model == LensModel::KannalaBrandt4.name() {
-        "kb4"
-    } else {
-        model
     }
 }
 
