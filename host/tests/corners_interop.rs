@@ -275,3 +275,28 @@ fn full_board_indices_are_optional_and_any_order_reads_in_board_order() {
     );
     assert!(!text.contains("\"partial\""), "{text}");
 }
+
+/// The list of images is capped while it is read (the limit of images per run), and a
+/// `null` where a field's value should be is the wrong type, not an absent field.
+#[test]
+fn oversized_image_lists_and_null_fields_are_refused() {
+    use obscura::formats::corners_json::MAX_ENTRIES;
+    let entry = r#"{"image": "a.png", "found": false, "image_size": [4, 4]}"#;
+    let many = |n: usize| {
+        format!(
+            r#"{{"board": [3, 2], "images": [{}]}}"#,
+            vec![entry; n].join(",")
+        )
+    };
+    let at_limit = parse_corners(&many(MAX_ENTRIES), "ok.json".as_ref()).unwrap();
+    assert_eq!(at_limit.images.len(), MAX_ENTRIES);
+    let (f, p) = field_error(&many(MAX_ENTRIES + 1));
+    assert_eq!(f, "images");
+    assert!(
+        p.contains(&format!("more than {MAX_ENTRIES} entries")),
+        "{p}"
+    );
+    let (f, p) = field_error(&PARTIAL.replace("\"image_size\"", "\"found\": null, \"image_size\""));
+    assert_eq!(f, "images[0].found");
+    assert!(p.contains("invalid type: null"), "{p}");
+}

@@ -186,7 +186,7 @@ fn reader_names_file_field_and_problem() {
         (
             GOOD.replace("[30, 20.5]]", "[30]]"),
             "images[0].corners[5]",
-            "expected 2 entries",
+            "invalid length 1, expected an array of length 2",
         ),
         (
             GOOD.replace("[30, 20.5]]", "[30, 80]]"),

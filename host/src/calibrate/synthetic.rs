@@ -2,14 +2,14 @@
 //! corners projected through the core and perturbed by seeded Gaussian noise. Used by the
 //! tests, the benchmark and the examples; reproducible bit for bit from the seed.
 //!
-//! Views are spread over the image: view k aims the board centre at a point of a grid over
-//! the central 60 % of the image ([`SceneOptions::aim_fraction`]), at a random distance, tilted by a random angle about a random
-//! axis in the image plane and spun slightly about its normal. A view whose corners would leave
-//! the image (or the lens model's valid region) is drawn again, a little further away.
+//! The views are placed by the [`grid`](crate::poses::grid) policy of the one pose generator
+//! ([`crate::poses`]): view k aims the board centre at a point of a grid over the central
+//! 60 % of the image ([`SceneOptions::aim_fraction`]), at a random distance, tilted by a random
+//! angle about a random axis in the image plane and spun slightly about its normal. A view
+//! whose corners would leave the image (or the lens model's valid region) is drawn again, a
+//! little further away.
 
-use obscura_core::Rotation3;
 use obscura_core::camera::distortion::{LensModel, UndistortOptions};
-use obscura_core::linalg::{Point2, Vector3};
 
 use super::error::CalibrateError;
 use super::lens::CalibrationLens;
@@ -17,7 +17,9 @@ use super::observations::{Observations, board_point};
 use super::pose::Pose;
 use super::problem::Problem;
 use crate::detect::BoardSize;
+use crate::poses::grid::{self, GridSpec};
 use crate::random::{SplitMix64, standard_normal};
+use crate::scene::views::inside_image;
 
 /// What to generate.
 #[derive(Clone, Debug, PartialEq)]
@@ -109,9 +111,6 @@ pub struct Scene {
     pub clean: Vec<Vec<[f64; 2]>>,
 }
 
-/// Attempts per view before giving up.
-const MAX_ATTEMPTS: usize = 200;
-
 impl Scene {
     /// Generates the scene (module docs).
     ///
@@ -165,7 +164,6 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
         .camera(&intrinsics)
         .map_err(|e| CalibrateError::InvalidOption(format!("camera: {e}")))?;
     let mut rng = SplitMix64::new(o.seed);
-    let [w, h] = o.image_size.map(|v| v as f64);
     let n_corners = board.corner_count();
     let centre_b = board_point(
         board,
@@ -174,20 +172,12 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
     )
     .coords
         * 0.5;
-    // Grid of aim points over the central 60 % of the image.
-    let cols = ((o.views as f64 * w / h).sqrt().ceil() as usize).max(1);
-    let rows = o.views.div_ceil(cols).max(1);
     let project_all = |pose: &Pose| -> Option<Vec<[f64; 2]>> {
         let mut pixels = Vec::with_capacity(n_corners);
         for i in 0..n_corners {
             let p = pose.transform(&board_point(board, o.square, i));
             match camera.project(&p) {
-                Ok(px)
-                    if px.x >= o.margin_px - 0.5
-                        && px.y >= o.margin_px - 0.5
-                        && px.x <= w - 0.5 - o.margin_px
-                        && px.y <= h - 0.5 - o.margin_px =>
-                {
+                Ok(px) if inside_image(&px, o.image_size[0], o.image_size[1], o.margin_px) => {
                     pixels.push([px.x, px.y]);
                 }
                 _ => return None,
@@ -207,57 +197,37 @@ fn generate<L: CalibrationLens<N>, const N: usize>(
             poses.push(*pose);
             clean.push(px);
         }
-    }
-    let n_random = if o.poses.is_some() { 0 } else { o.views };
-    let (lo, span) = (0.5 - 0.5 * o.aim_fraction, o.aim_fraction);
-    for k in 0..n_random {
-        let (gi, gj) = (k / cols, k % cols);
-        let fx = if cols > 1 {
-            gj as f64 / (cols - 1) as f64
-        } else {
-            0.5
+    } else {
+        let spec = GridSpec {
+            views: o.views,
+            image_size: o.image_size,
+            distance: o.distance,
+            tilt_deg: o.tilt_deg,
+            spin_deg: o.spin_deg,
+            aim_fraction: o.aim_fraction,
         };
-        let fy = if rows > 1 {
-            gi as f64 / (rows - 1) as f64
-        } else {
-            0.5
-        };
-        let mut placed = None;
-        let mut stretch = 1.0;
-        for _ in 0..MAX_ATTEMPTS {
-            let aim = Point2::new(
-                w * (lo + span * fx) + rng.uniform(-0.03, 0.03) * w * span - 0.5,
-                h * (lo + span * fy) + rng.uniform(-0.03, 0.03) * h * span - 0.5,
-            );
-            let dist = rng.uniform(o.distance[0], o.distance[1]) * stretch;
-            let phi = rng.uniform(0.0, std::f64::consts::TAU);
-            let tilt = rng.uniform(o.tilt_deg[0], o.tilt_deg[1]).to_radians();
-            let spin = rng.uniform(-o.spin_deg, o.spin_deg).to_radians();
-            let r_tilt = Rotation3::exp(&(Vector3::new(phi.cos(), phi.sin(), 0.0) * tilt));
-            let r_spin = Rotation3::exp(&Vector3::new(0.0, 0.0, spin));
-            let rotation = r_tilt.compose(&r_spin);
-            let Ok(ray) = camera.unproject(&aim, &UndistortOptions::default()) else {
-                stretch *= 1.05;
-                continue;
-            };
-            let translation = ray * (dist / ray.z) - rotation.rotate(&centre_b);
-            let pose = Pose {
-                rotation,
-                translation,
-            };
-            if let Some(pixels) = project_all(&pose) {
-                placed = Some((pose, pixels));
-                break;
-            }
-            stretch *= 1.05;
+        let placed = grid::place(
+            &spec,
+            &mut rng,
+            &centre_b,
+            |aim| camera.unproject(aim, &UndistortOptions::default()).ok(),
+            |rotation, translation| {
+                project_all(&Pose {
+                    rotation: *rotation,
+                    translation: *translation,
+                })
+            },
+        )
+        .map_err(|k| {
+            CalibrateError::InvalidOption(format!("view {k} cannot be placed inside the image"))
+        })?;
+        for p in placed {
+            poses.push(Pose {
+                rotation: p.rotation,
+                translation: p.translation,
+            });
+            clean.push(p.value);
         }
-        let Some((pose, pixels)) = placed else {
-            return Err(CalibrateError::InvalidOption(format!(
-                "view {k} cannot be placed inside the image"
-            )));
-        };
-        poses.push(pose);
-        clean.push(pixels);
     }
     for (k, px) in clean.iter().enumerate() {
         let noisy: Vec<[f64; 2]> = px

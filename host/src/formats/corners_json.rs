@@ -129,8 +129,7 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
-use serde_json::{Map, Value};
+use serde::{Deserialize, Serialize};
 
 use super::json_layout::{self, Floats, OneLine};
 use crate::detect::{BoardCorners, BoardIndex, BoardSize, Corner, NotFound, RefineStatus};
@@ -150,28 +149,6 @@ pub const ABSENT_RESIDUAL: f64 = 0.0;
 /// Status of a corner whose file has no `corner_status`: converged (`"ok"`), since another
 /// detector reports only the corners it accepted.
 pub const ABSENT_STATUS: RefineStatus = RefineStatus::Converged;
-
-/// Fields of every image entry.
-const COMMON_FIELDS: &[&str] = &["image", "found", "image_size"];
-/// Fields of a found board's entry only.
-const BOARD_FIELDS: &[&str] = &[
-    "partial",
-    "corners",
-    "indices",
-    "corner_sigma",
-    "corner_residual",
-    "corner_status",
-];
-/// Fields of an entry without a board only.
-const NOT_FOUND_FIELDS: &[&str] = &[
-    "reason",
-    "detail",
-    "message",
-    "found_corners",
-    "expected",
-    "grid",
-    "failed",
-];
 
 /// A whole `corners.json`.
 #[derive(Clone, Debug, PartialEq)]
@@ -367,23 +344,212 @@ pub fn read_corners(path: &Path) -> Result<CornersFile, CornersJsonError> {
 
 /// Parses and validates `corners.json` text; `file` names it in errors.
 ///
+/// Two passes, both typed: serde reads the text into [`FileSchema`] (which fixes the fields,
+/// their types and — for `images` — the count, [`MAX_ENTRIES`], while reading, so an oversized
+/// list is refused without being held), then [`Checker`] checks what types cannot say (ranges,
+/// counts against the board, the fields a found or missing board allows) and builds the
+/// [`CornersFile`].
+///
 /// # Errors
 /// [`CornersJsonError`] naming the file, the field and the problem.
 pub fn parse_corners(text: &str, file: &Path) -> Result<CornersFile, CornersJsonError> {
-    let root: Value = serde_json::from_str(text).map_err(|e| CornersJsonError::Syntax {
-        file: file.to_path_buf(),
-        message: e.to_string(),
+    let mut de = serde_json::Deserializer::from_str(text);
+    let schema: FileSchema = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let field = e.path().to_string();
+        let inner = e.into_inner();
+        if inner.is_syntax() || inner.is_eof() {
+            CornersJsonError::Syntax {
+                file: file.to_path_buf(),
+                message: inner.to_string(),
+            }
+        } else {
+            CornersJsonError::Field {
+                file: file.to_path_buf(),
+                field: if field == "." { String::new() } else { field },
+                problem: schema_problem(&inner),
+            }
+        }
     })?;
-    Reader { file }.file(&root)
+    de.end().map_err(|e| CornersJsonError::Syntax {
+        file: file.to_path_buf(),
+        message: format!("trailing characters: {e}"),
+    })?;
+    Checker { file }.file(schema)
 }
 
-struct Reader<'a> {
+/// The most image entries a file may hold: the tool's limit on images per run.
+pub const MAX_ENTRIES: usize = crate::cli::inputs::MAX_IMAGES;
+
+/// serde's message without its " at line L column C" suffix, which `serde_path_to_error`'s
+/// path replaces (the path names the field; the line of a one-line file says nothing).
+fn schema_problem(e: &serde_json::Error) -> String {
+    let m = e.to_string();
+    match m.rfind(" at line ") {
+        Some(i) => m[..i].to_owned(),
+        None => m,
+    }
+}
+
+/// The file as typed fields (the schema in the module docs). Numbers read as `f64` are finite
+/// by construction: JSON has no NaN or ∞, and a literal beyond the f64 range is an error.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileSchema {
+    #[serde(default, deserialize_with = "present")]
+    format: Option<String>,
+    #[serde(default, deserialize_with = "present")]
+    version: Option<Uint>,
+    /// `[W, H]`.
+    board: [Uint; 2],
+    #[serde(deserialize_with = "bounded_entries")]
+    images: Vec<EntrySchema>,
+}
+
+/// One image entry: every field of both kinds (found or not), checked against `found` by
+/// [`Checker::entry`].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EntrySchema {
+    image: String,
+    #[serde(default, deserialize_with = "present")]
+    found: Option<bool>,
+    /// Required; `null` allowed (an undecodable image): absent is `None`, null `Some(None)`.
+    #[serde(default, deserialize_with = "present")]
+    image_size: Option<Option<[Uint; 2]>>,
+    #[serde(default, deserialize_with = "present")]
+    partial: Option<bool>,
+    #[serde(default, deserialize_with = "present")]
+    corners: Option<Vec<[f64; 2]>>,
+    /// `[row, col]` of each corner.
+    #[serde(default, deserialize_with = "present")]
+    indices: Option<Vec<[Uint; 2]>>,
+    #[serde(default, deserialize_with = "present")]
+    corner_sigma: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "present")]
+    corner_residual: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "present")]
+    corner_status: Option<Vec<String>>,
+    #[serde(default, deserialize_with = "present")]
+    reason: Option<String>,
+    #[serde(default, deserialize_with = "present")]
+    detail: Option<String>,
+    #[serde(default, deserialize_with = "present")]
+    message: Option<String>,
+    #[serde(default, deserialize_with = "present")]
+    found_corners: Option<Uint>,
+    #[serde(default, deserialize_with = "present")]
+    expected: Option<Uint>,
+    #[serde(default, deserialize_with = "present")]
+    grid: Option<[Uint; 2]>,
+    #[serde(default, deserialize_with = "present")]
+    failed: Option<Uint>,
+}
+
+impl EntrySchema {
+    /// The names of the fields present that a found board's entry does not have.
+    fn not_found_fields(&self) -> impl Iterator<Item = &'static str> {
+        [
+            ("reason", self.reason.is_some()),
+            ("detail", self.detail.is_some()),
+            ("message", self.message.is_some()),
+            ("found_corners", self.found_corners.is_some()),
+            ("expected", self.expected.is_some()),
+            ("grid", self.grid.is_some()),
+            ("failed", self.failed.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(k, present)| present.then_some(k))
+    }
+
+    /// The names of the fields present that only a found board's entry has.
+    fn board_fields(&self) -> impl Iterator<Item = &'static str> {
+        [
+            ("partial", self.partial.is_some()),
+            ("corners", self.corners.is_some()),
+            ("indices", self.indices.is_some()),
+            ("corner_sigma", self.corner_sigma.is_some()),
+            ("corner_residual", self.corner_residual.is_some()),
+            ("corner_status", self.corner_status.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(k, present)| present.then_some(k))
+    }
+}
+
+/// An optional field that, when present, must hold a `T` (a `null` is refused as the wrong
+/// type rather than read as absent); with `T = Option<U>`, a required field that may be
+/// `null`: absent `None`, null `Some(None)`.
+fn present<'de, D, T>(de: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    T::deserialize(de).map(Some)
+}
+
+/// A JSON integer ≥ 0 (counts, sizes, indices); its serde error says so in those words.
+#[derive(Clone, Copy)]
+struct Uint(u64);
+
+impl<'de> Deserialize<'de> for Uint {
+    fn deserialize<D: serde::Deserializer<'de>>(de: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Uint;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a non-negative integer")
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Uint, E> {
+                Ok(Uint(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Uint, E> {
+                u64::try_from(v)
+                    .map(Uint)
+                    .map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+            }
+        }
+        de.deserialize_u64(V)
+    }
+}
+
+/// `images`, refused as soon as it holds more than [`MAX_ENTRIES`] entries.
+fn bounded_entries<'de, D>(de: D) -> Result<Vec<EntrySchema>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    struct Bounded;
+    impl<'de> serde::de::Visitor<'de> for Bounded {
+        type Value = Vec<EntrySchema>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "an array of at most {MAX_ENTRIES} image entries")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> Result<Self::Value, A::Error> {
+            let mut out = Vec::new();
+            while let Some(e) = seq.next_element()? {
+                if out.len() == MAX_ENTRIES {
+                    return Err(serde::de::Error::custom(format!(
+                        "more than {MAX_ENTRIES} entries (the limit of images per run)"
+                    )));
+                }
+                out.push(e);
+            }
+            Ok(out)
+        }
+    }
+    de.deserialize_seq(Bounded)
+}
+
+/// The checks that types cannot express, and the conversion to [`CornersFile`].
+struct Checker<'a> {
     file: &'a Path,
 }
 
 type R<T> = Result<T, CornersJsonError>;
 
-impl Reader<'_> {
+impl Checker<'_> {
     fn err<T>(&self, field: &str, problem: impl Into<String>) -> R<T> {
         Err(CornersJsonError::Field {
             file: self.file.to_path_buf(),
@@ -392,144 +558,52 @@ impl Reader<'_> {
         })
     }
 
-    fn object<'v>(&self, v: &'v Value, field: &str, allowed: &[&str]) -> R<&'v Map<String, Value>> {
-        let Some(m) = v.as_object() else {
-            return self.err(field, format!("expected an object, found {}", kind(v)));
-        };
-        if let Some(k) = m.keys().find(|k| !allowed.contains(&k.as_str())) {
-            let name = if field.is_empty() {
-                k.clone()
-            } else {
-                format!("{field}.{k}")
-            };
-            return self.err(&name, "unknown field");
+    /// A count or index read as `u64`, at least `min`.
+    fn uint(&self, Uint(n): Uint, field: &str, min: u64) -> R<usize> {
+        if n < min {
+            return self.err(field, format!("{n} is below the minimum {min}"));
         }
-        Ok(m)
+        usize::try_from(n).or_else(|_| self.err(field, "too large"))
     }
 
-    fn get<'v>(
-        &self,
-        m: &'v Map<String, Value>,
-        parent: &str,
-        key: &str,
-    ) -> R<(&'v Value, String)> {
-        let name = if parent.is_empty() {
-            key.to_owned()
-        } else {
-            format!("{parent}.{key}")
-        };
-        match m.get(key) {
-            Some(v) => Ok((v, name)),
-            None => self.err(&name, "missing"),
-        }
-    }
-
-    fn uint(&self, v: &Value, field: &str, min: u64) -> R<usize> {
-        match v.as_u64() {
-            Some(n) if n >= min => usize::try_from(n).or_else(|_| self.err(field, "too large")),
-            Some(n) => self.err(field, format!("{n} is below the minimum {min}")),
-            None => self.err(
-                field,
-                format!("expected a non-negative integer, found {}", kind(v)),
-            ),
-        }
-    }
-
-    fn finite(&self, v: &Value, field: &str) -> R<f64> {
-        match v.as_f64() {
-            Some(x) if x.is_finite() => Ok(x),
-            _ => self.err(
-                field,
-                format!("expected a finite number, found {}", kind(v)),
-            ),
-        }
-    }
-
-    fn array<'v>(&self, v: &'v Value, field: &str, len: Option<usize>) -> R<&'v Vec<Value>> {
-        let Some(a) = v.as_array() else {
-            return self.err(field, format!("expected an array, found {}", kind(v)));
-        };
-        if let Some(n) = len
-            && a.len() != n
-        {
-            return self.err(field, format!("expected {n} entries, found {}", a.len()));
-        }
-        Ok(a)
-    }
-
-    fn string<'v>(&self, v: &'v Value, field: &str) -> R<&'v str> {
-        v.as_str().map_or_else(
-            || self.err(field, format!("expected a string, found {}", kind(v))),
-            Ok,
-        )
-    }
-
-    fn pair(&self, v: &Value, field: &str, min: u64) -> R<[usize; 2]> {
-        let a = self.array(v, field, Some(2))?;
-        let (Some(x), Some(y)) = (a.first(), a.get(1)) else {
-            return self.err(field, "expected 2 entries");
-        };
+    fn pair(&self, [a, b]: [Uint; 2], field: &str, min: u64) -> R<[usize; 2]> {
         Ok([
-            self.uint(x, &format!("{field}[0]"), min)?,
-            self.uint(y, &format!("{field}[1]"), min)?,
+            self.uint(a, &format!("{field}[0]"), min)?,
+            self.uint(b, &format!("{field}[1]"), min)?,
         ])
     }
 
-    fn file(&self, root: &Value) -> R<CornersFile> {
-        let m = self.object(root, "", &["format", "version", "board", "images"])?;
-        if let Some(v) = m.get("format")
-            && self.string(v, "format")? != FORMAT
+    fn file(&self, root: FileSchema) -> R<CornersFile> {
+        if let Some(f) = &root.format
+            && f != FORMAT
         {
             return self.err("format", format!("expected {FORMAT:?}"));
         }
-        if let Some(v) = m.get("version") {
-            let version = self.uint(v, "version", 0)?;
-            if !(MIN_VERSION..=VERSION).contains(&(version as u64)) {
-                return self.err(
-                    "version",
-                    format!(
-                        "version {version} is not supported (expected {MIN_VERSION} to {VERSION})"
-                    ),
-                );
-            }
+        if let Some(Uint(version)) = root.version
+            && !(MIN_VERSION..=VERSION).contains(&version)
+        {
+            return self.err(
+                "version",
+                format!("version {version} is not supported (expected {MIN_VERSION} to {VERSION})"),
+            );
         }
-        let (v, f) = self.get(m, "", "board")?;
-        let [w, h] = self.pair(v, &f, 0)?;
+        let [w, h] = self.pair(root.board, "board", 0)?;
         let board = match BoardSize::new(w, h) {
             Ok(b) => b,
-            Err(e) => return self.err(&f, e.problem),
+            Err(e) => return self.err("board", e.problem),
         };
-        let (v, f) = self.get(m, "", "images")?;
-        let list = self.array(v, &f, None)?;
-        let mut images = Vec::with_capacity(list.len());
-        for (k, e) in list.iter().enumerate() {
+        let mut images = Vec::with_capacity(root.images.len());
+        for (k, e) in root.images.into_iter().enumerate() {
             images.push(self.entry(e, &format!("images[{k}]"), board)?);
         }
         Ok(CornersFile { board, images })
     }
 
-    fn entry(&self, v: &Value, field: &str, board: BoardSize) -> R<ImageEntry> {
-        let all: Vec<&str> = COMMON_FIELDS
-            .iter()
-            .chain(BOARD_FIELDS)
-            .chain(NOT_FOUND_FIELDS)
-            .copied()
-            .collect();
-        let m = self.object(v, field, &all)?;
-        let (iv, f) = self.get(m, field, "image")?;
-        let image = self.string(iv, &f)?.to_owned();
-        let found = match m.get("found") {
-            Some(fv) => match fv.as_bool() {
-                Some(b) => b,
-                None => {
-                    return self.err(
-                        &format!("{field}.found"),
-                        format!("expected true or false, found {}", kind(fv)),
-                    );
-                }
-            },
+    fn entry(&self, e: EntrySchema, field: &str, board: BoardSize) -> R<ImageEntry> {
+        let found = match e.found {
+            Some(b) => b,
             // A generic detector lists the boards it found: corners mean found.
-            None if m.contains_key("corners") => true,
+            None if e.corners.is_some() => true,
             None => {
                 return self.err(
                     &format!("{field}.found"),
@@ -537,65 +611,61 @@ impl Reader<'_> {
                 );
             }
         };
-        let (sv, sf) = self.get(m, field, "image_size")?;
-        let image_size = if sv.is_null() && !found {
-            None
-        } else {
-            Some(self.pair(sv, &sf, 1)?)
+        let sf = format!("{field}.image_size");
+        let image_size = match e.image_size {
+            None => return self.err(&sf, "missing"),
+            Some(None) if !found => None,
+            Some(None) => return self.err(&sf, "expected [w, h], found null"),
+            Some(Some(pair)) => Some(self.pair(pair, &sf, 1)?),
         };
         if found {
-            if let Some(k) = m.keys().find(|k| {
-                !COMMON_FIELDS.contains(&k.as_str()) && !BOARD_FIELDS.contains(&k.as_str())
-            }) {
+            if let Some(k) = e.not_found_fields().next() {
                 return self.err(&format!("{field}.{k}"), "not allowed when found is true");
             }
-            let board_corners = self.found_board(m, field, board, image_size.unwrap_or([0, 0]))?;
+            let board_corners = self.found_board(&e, field, board, image_size.unwrap_or([0, 0]))?;
             return Ok(ImageEntry {
-                image,
+                image: e.image,
                 image_size,
                 outcome: Ok(board_corners),
             });
         }
-        for &k in BOARD_FIELDS {
-            if m.contains_key(k) {
-                return self.err(&format!("{field}.{k}"), "not allowed when found is false");
-            }
+        if let Some(k) = e.board_fields().next() {
+            return self.err(&format!("{field}.{k}"), "not allowed when found is false");
         }
         let rf = format!("{field}.reason");
-        let reason = match m.get("reason") {
-            Some(rv) => self.string(rv, &rf)?,
-            None => "no_board",
-        };
-        if let Some(d) = m.get("detail") {
-            self.string(d, &format!("{field}.detail"))?;
-        }
-        let num_field = |key: &str| -> R<usize> {
-            let (v, f) = self.get(m, field, key)?;
-            self.uint(v, &f, 0)
-        };
-        let outcome = match reason {
-            "unreadable" => {
-                let (v, f) = self.get(m, field, "message")?;
-                NotFound::Unreadable(self.string(v, &f)?.to_owned())
+        let num_field = |key: &str, v: Option<Uint>| -> R<usize> {
+            let f = format!("{field}.{key}");
+            match v {
+                Some(n) => self.uint(n, &f, 0),
+                None => self.err(&f, "missing"),
             }
+        };
+        let outcome = match e.reason.as_deref().unwrap_or("no_board") {
+            "unreadable" => match e.message {
+                Some(m) => NotFound::Unreadable(m),
+                None => return self.err(&format!("{field}.message"), "missing"),
+            },
             "no_board" => NotFound::NoBoard,
             "partial_board" => NotFound::PartialBoard {
-                found: num_field("found_corners")?,
-                expected: num_field("expected")?,
+                found: num_field("found_corners", e.found_corners)?,
+                expected: num_field("expected", e.expected)?,
             },
             "wrong_board_size" => {
-                let (v, f) = self.get(m, field, "grid")?;
-                let [cols, rows] = self.pair(v, &f, 0)?;
+                let gf = format!("{field}.grid");
+                let Some(grid) = e.grid else {
+                    return self.err(&gf, "missing");
+                };
+                let [cols, rows] = self.pair(grid, &gf, 0)?;
                 NotFound::WrongBoardSize { cols, rows }
             }
             "low_quality" => NotFound::LowQuality {
-                failed: num_field("failed")?,
-                expected: num_field("expected")?,
+                failed: num_field("failed", e.failed)?,
+                expected: num_field("expected", e.expected)?,
             },
             other => return self.err(&rf, format!("unknown reason {other:?}")),
         };
         Ok(ImageEntry {
-            image,
+            image: e.image,
             image_size,
             outcome: Err(outcome),
         })
@@ -604,14 +674,16 @@ impl Reader<'_> {
     /// The corners of a found board (full or partial), in board order.
     fn found_board(
         &self,
-        m: &Map<String, Value>,
+        e: &EntrySchema,
         field: &str,
         board: BoardSize,
         [w, h]: [usize; 2],
     ) -> R<BoardCorners> {
         let full = board.corner_count();
-        let (cv, cf) = self.get(m, field, "corners")?;
-        let pts = self.array(cv, &cf, None)?;
+        let cf = format!("{field}.corners");
+        let Some(pts) = &e.corners else {
+            return self.err(&cf, "missing");
+        };
         let n = pts.len();
         if n == 0 {
             return self.err(
@@ -626,26 +698,21 @@ impl Reader<'_> {
             );
         }
         let partial = n < full;
-        if let Some(pv) = m.get("partial") {
-            let pf = format!("{field}.partial");
-            match pv.as_bool() {
-                None => {
-                    return self.err(&pf, format!("expected true or false, found {}", kind(pv)));
-                }
-                Some(true) if !partial => {
-                    return self.err(&pf, format!("true, but the board has all {full} corners"));
-                }
-                Some(false) if partial => {
-                    return self.err(
-                        &pf,
-                        format!("false, but the board has {n} of {full} corners"),
-                    );
-                }
-                Some(_) => {}
+        let pf = format!("{field}.partial");
+        match e.partial {
+            Some(true) if !partial => {
+                return self.err(&pf, format!("true, but the board has all {full} corners"));
             }
+            Some(false) if partial => {
+                return self.err(
+                    &pf,
+                    format!("false, but the board has {n} of {full} corners"),
+                );
+            }
+            _ => {}
         }
-        let indices = match m.get("indices") {
-            Some(iv) => self.indices(iv, &format!("{field}.indices"), board, n)?,
+        let indices = match &e.indices {
+            Some(list) => self.indices(list, &format!("{field}.indices"), board, n)?,
             None if partial => {
                 return self.err(
                     &format!("{field}.indices"),
@@ -659,94 +726,86 @@ impl Reader<'_> {
                 .flat_map(|row| (0..board.cols()).map(move |col| BoardIndex { row, col }))
                 .collect(),
         };
-        let optional = |key: &str| -> R<Option<(&Vec<Value>, String)>> {
-            match m.get(key) {
-                None => Ok(None),
-                Some(v) => {
-                    let f = format!("{field}.{key}");
-                    Ok(Some((self.array(v, &f, Some(n))?, f)))
-                }
+        let per_corner = |key: &str, list: Option<usize>| -> R<()> {
+            match list {
+                Some(len) if len != n => self.err(
+                    &format!("{field}.{key}"),
+                    format!("expected {n} entries, found {len}"),
+                ),
+                _ => Ok(()),
             }
         };
-        let sig = optional("corner_sigma")?;
-        let res = optional("corner_residual")?;
-        let st = optional("corner_status")?;
-        let nonneg = |v: &Value, name: String| -> R<f64> {
-            let x = self.finite(v, &name)?;
-            if x < 0.0 {
-                return self.err(&name, format!("{x} is negative"));
+        per_corner("corner_sigma", e.corner_sigma.as_ref().map(Vec::len))?;
+        per_corner("corner_residual", e.corner_residual.as_ref().map(Vec::len))?;
+        per_corner("corner_status", e.corner_status.as_ref().map(Vec::len))?;
+        let nonneg = |list: &Option<Vec<f64>>, key: &str, k: usize, absent: f64| -> R<f64> {
+            match list.as_ref().and_then(|l| l.get(k)) {
+                None => Ok(absent),
+                Some(&x) if x < 0.0 => {
+                    self.err(&format!("{field}.{key}[{k}]"), format!("{x} is negative"))
+                }
+                Some(&x) => Ok(x),
             }
-            Ok(x)
         };
         let mut labelled = Vec::with_capacity(n);
         for (k, (p, &index)) in pts.iter().zip(&indices).enumerate() {
-            let pf = format!("{cf}[{k}]");
-            let xy = self.array(p, &pf, Some(2))?;
-            let mut pos = [0.0; 2];
-            for (d, (c, lim)) in xy.iter().zip([w, h]).enumerate() {
-                let name = format!("{pf}[{d}]");
-                let val = self.finite(c, &name)?;
+            for (d, (&val, lim)) in p.iter().zip([w, h]).enumerate() {
                 if !(-0.5..=lim as f64 - 0.5).contains(&val) {
                     return self.err(
-                        &name,
+                        &format!("{cf}[{k}][{d}]"),
                         format!("{val} is outside the image [-0.5, {}]", lim as f64 - 0.5),
                     );
                 }
-                pos[d] = val;
             }
-            let sigma = match &sig {
-                Some((a, f)) => nonneg(&a[k], format!("{f}[{k}]"))?,
-                None => ABSENT_SIGMA_PX,
-            };
-            let residual = match &res {
-                Some((a, f)) => nonneg(&a[k], format!("{f}[{k}]"))?,
-                None => ABSENT_RESIDUAL,
-            };
-            let status = match &st {
-                Some((a, f)) => {
-                    let tn = format!("{f}[{k}]");
-                    let name = self.string(&a[k], &tn)?;
-                    match RefineStatus::from_name(name) {
-                        Some(s) => s,
-                        None => return self.err(&tn, format!("unknown status {name:?}")),
-                    }
-                }
+            let status = match e.corner_status.as_ref().and_then(|l| l.get(k)) {
                 None => ABSENT_STATUS,
+                Some(name) => match RefineStatus::from_name(name) {
+                    Some(s) => s,
+                    None => {
+                        return self.err(
+                            &format!("{field}.corner_status[{k}]"),
+                            format!("unknown status {name:?}"),
+                        );
+                    }
+                },
             };
             labelled.push((
                 index,
                 Corner {
-                    position: pos,
-                    sigma,
-                    residual,
+                    position: *p,
+                    sigma: nonneg(&e.corner_sigma, "corner_sigma", k, ABSENT_SIGMA_PX)?,
+                    residual: nonneg(&e.corner_residual, "corner_residual", k, ABSENT_RESIDUAL)?,
                     status,
                 },
             ));
         }
         // Checked above (count, inside the board, none twice): cannot fail; reported as the
         // field if it ever does.
-        BoardCorners::labelled(board, labelled).or_else(|e| self.err(&cf, e.to_string()))
+        BoardCorners::labelled(board, labelled).or_else(|err| self.err(&cf, err.to_string()))
     }
 
     /// `indices`: `n` pairs `[row, col]` inside `board`, none twice.
-    fn indices(&self, v: &Value, field: &str, board: BoardSize, n: usize) -> R<Vec<BoardIndex>> {
-        let Some(a) = v.as_array() else {
-            return self.err(field, format!("expected an array, found {}", kind(v)));
-        };
-        if a.len() != n {
+    fn indices(
+        &self,
+        list: &[[Uint; 2]],
+        field: &str,
+        board: BoardSize,
+        n: usize,
+    ) -> R<Vec<BoardIndex>> {
+        if list.len() != n {
             return self.err(
                 field,
                 format!(
                     "{} entries, expected {n} (one per corner of \"corners\")",
-                    a.len()
+                    list.len()
                 ),
             );
         }
         let mut first_at = std::collections::HashMap::with_capacity(n);
         let mut out = Vec::with_capacity(n);
-        for (k, e) in a.iter().enumerate() {
+        for (k, &pair) in list.iter().enumerate() {
             let f = format!("{field}[{k}]");
-            let [row, col] = self.pair(e, &f, 0)?;
+            let [row, col] = self.pair(pair, &f, 0)?;
             if row >= board.rows() || col >= board.cols() {
                 return self.err(
                     &f,
@@ -768,17 +827,5 @@ impl Reader<'_> {
             out.push(index);
         }
         Ok(out)
-    }
-}
-
-/// A JSON value's kind, for messages.
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
     }
 }

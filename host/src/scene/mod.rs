@@ -83,7 +83,6 @@
 pub mod board;
 pub mod camera;
 mod error;
-pub mod generator;
 pub mod limits;
 mod schema;
 mod validate;
@@ -93,10 +92,10 @@ use std::path::{Path, PathBuf};
 
 use obscura_core::{Rigid3, ThinLens};
 
+pub use crate::poses::cover::GeneratorSpec;
 pub use board::{Board, Material};
 pub use camera::SceneCamera;
 pub use error::{SceneError, SceneErrorKind};
-pub use generator::GeneratorSpec;
 pub use views::{ViewCorners, observe};
 
 /// Monochrome or RGB.

@@ -9,7 +9,6 @@ use obscura_core::{AnyDistortion, Error as CoreError, LensModel, Pinhole, Rigid3
 use super::board::{Board, Material};
 use super::camera::SceneCamera;
 use super::error::{SceneError, SceneErrorKind};
-use super::generator::{self, GeneratorSpec};
 use super::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MAX_LIGHTS, MAX_TOTAL_CORNERS, MAX_VIEWS};
 use super::schema::{
     ChannelValue, RawBoard, RawCamera, RawColour, RawFrame, RawGenerate, RawLights, RawMaterial,
@@ -21,6 +20,7 @@ use super::{
     LightPlace, LightSpec, Lights, Scene, Sensor, ViewSource, VignettingSpec,
 };
 use crate::detect::BoardSize;
+use crate::poses::cover::{self as generator, GeneratorSpec};
 
 /// Smallest image side accepted (pixels): a board needs a few squares of several pixels.
 const MIN_IMAGE_SIDE: i64 = 8;

@@ -1,5 +1,6 @@
-//! The view generator of `[views.generate]`: board poses that spread the board over the whole
-//! image, corners and edges included, as a good calibration capture does.
+//! The `cover` aim policy ([module docs](super)), the view generator of `[views.generate]`:
+//! board poses that spread the board over the whole image, corners and edges included, as a
+//! good calibration capture does.
 //!
 //! View k aims the board's centre at a target in the image. The first nine targets are the
 //! image's four corners, the four edge midpoints and the centre; later ones follow a Halton
@@ -23,9 +24,9 @@ use obscura_core::{Rigid3, Rotation3};
 
 use crate::random::SplitMix64;
 
-use super::board::Board;
-use super::camera::SceneCamera;
-use super::views::inside_image;
+use crate::scene::board::Board;
+use crate::scene::camera::SceneCamera;
+use crate::scene::views::{inside_image, is_front_facing};
 
 /// Draws per view before the generator gives up: each draw has a fresh distance, tilt and roll.
 pub const MAX_ATTEMPTS: u64 = 24;
@@ -138,8 +139,7 @@ fn pose_at(
     let roll = Rotation3::from_axis_angle(&Vector3::z(), d.roll).ok()?;
     let rotation = face.compose(&tilt).compose(&roll);
     let (cx, cy) = board.centre();
-    let centre_cam = ray * d.distance;
-    let translation = centre_cam - rotation.rotate(&Vector3::new(cx, cy, 0.0));
+    let translation = super::board_on_ray(ray * d.distance, &rotation, &Vector3::new(cx, cy, 0.0));
     Some(Rigid3::new(rotation, translation))
 }
 
@@ -152,7 +152,7 @@ fn fits(
     pose: &Rigid3<f64>,
     margin: f64,
 ) -> bool {
-    if !super::views::is_front_facing(pose) {
+    if !is_front_facing(pose) {
         return false;
     }
     board
