@@ -76,6 +76,7 @@ pub mod homog;
 pub mod linalg;
 pub mod math;
 pub mod random;
+pub mod remap;
 pub mod rotation;
 pub mod shading;
 pub mod transform2;

@@ -15,6 +15,7 @@
 //! | `checks`  | every shared check group of `obscura_checks`, f32 and f64               |
 //! | `cost`    | instructions per call of the hot operations of [`ops`], per backend           |
 //! | `stack`   | worst-case stack of the same operations and of the checks (stack painting)    |
+//! | `remap`   | lens correction of QVGA/VGA frames: compact maps and the exact path ([`lens_correction`]) |
 //! | `minimal` | project + undistort (OpenCV 5-coefficient lens, f32/libm), exit status only   |
 //! | `full`    | every operation of [`ops`] for the three f32 backends, exit status only       |
 //! | `nopanic` | the no-panic proof (feature `nopanic`): links only if no panic is reachable   |
@@ -30,6 +31,7 @@
 //! - `COST|operation|scalar|instructions|calls`
 //! - `STACK|entry|scalar|bytes` (`overflow` when the painted region was exhausted)
 //! - `CALIBRATION|milliticks_per_instruction|n` (the `cost` firmware's timer calibration)
+//! - `REMAP|…` and `REMAPMAP|…` (the `remap` firmware, see [`lens_correction`])
 //! - `SUMMARY|passed|failed`
 //!
 //! A run passes when it ends with `SUMMARY|n|0` and a successful semihosting exit. A panic or a
@@ -39,6 +41,7 @@
 #![cfg_attr(target_os = "none", no_std)]
 
 pub mod cost;
+pub mod lens_correction;
 pub mod ops;
 #[cfg(target_os = "none")]
 pub mod platform;
