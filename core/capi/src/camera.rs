@@ -7,8 +7,7 @@
 //! results are the Rust API's, bit for bit.
 
 use obscura_core::camera::distortion::{
-    Distortion, KannalaBrandt4, NoDistortion, OpenCv4, OpenCv5, OpenCv8, OpenCv12,
-    UndistortOptions,
+    Distortion, KannalaBrandt4, NoDistortion, OpenCv4, OpenCv5, OpenCv8, OpenCv12, UndistortOptions,
 };
 use obscura_core::linalg::{Point2, Point3};
 use obscura_core::{Camera, Error, Pinhole, Real};

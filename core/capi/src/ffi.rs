@@ -1,7 +1,9 @@
 //! The `extern "C"` functions of `obscura.h`: the only `unsafe` code of the crate.
 //!
 //! Each function first checks every pointer (NULL → `OBSCURA_ERR_NULL`, misaligned for its type
-//! → `OBSCURA_ERR_MISALIGNED`), then copies the inputs, computes with safe code
+//! → `OBSCURA_ERR_MISALIGNED`), then copies the inputs, rejects a non-finite point or pixel
+//! (`OBSCURA_ERR_NOT_FINITE`: the one place where the interface is stricter than the Rust API,
+//! which projects Z = +∞ to the principal point, the limit of X/Z, Y/Z), computes with safe code
 //! ([`crate::camera`]) and writes the outputs only on success. The inputs are read completely
 //! before anything is written, so an output may overlap an input (`obscura_project(&cam, p, p)`).
 //!
@@ -14,6 +16,8 @@
 #![allow(unsafe_code)] // the FFI boundary: raw pointers from C, checked here and nowhere else
 
 use core::ffi::c_char;
+
+use obscura_core::Real;
 
 use crate::camera::{CameraOp, CameraParams, Check, Project, Unproject, with_camera};
 use crate::status::{message, status_of};
@@ -104,7 +108,8 @@ pub unsafe extern "C" fn obscura_camera_check_f32(
 /// Returns `OBSCURA_OK` (and writes `uv`), `OBSCURA_ERR_NULL`, `OBSCURA_ERR_MISALIGNED`,
 /// `OBSCURA_ERR_INVALID_ARGUMENT` (the camera), `OBSCURA_ERR_BEHIND_CAMERA` (Z ≤ 0),
 /// `OBSCURA_ERR_OUTSIDE_VALID_REGION` (beyond the lens' valid region) or
-/// `OBSCURA_ERR_NOT_FINITE` (NaN or ±∞ in `xyz`, an overflowing pixel).
+/// `OBSCURA_ERR_NOT_FINITE` (NaN or ±∞ in `xyz` — Z = +∞ included, which the Rust API
+/// projects to the principal point —, an overflowing pixel).
 ///
 /// # Safety
 /// Each pointer is NULL or points to live memory: an `obscura_camera`, 3 doubles, 2 doubles.
@@ -193,7 +198,8 @@ where
     // SAFETY: `cam` and `xyz` are checked and, by the caller's contract, point to a camera and
     // three scalars.
     let point = match unsafe { read(xyz) } {
-        Ok(p) => p,
+        Ok(p) if p.iter().all(|v| v.is_finite()) => p,
+        Ok(_) => return failed(OBSCURA_ERR_NOT_FINITE),
         Err(s) => return failed(s),
     };
     // SAFETY: as above. The output write: `uv` is checked non-NULL and aligned and, by the
@@ -217,7 +223,8 @@ where
     // SAFETY: `cam` and `uv` are checked and, by the caller's contract, point to a camera and
     // two scalars.
     let pixel = match unsafe { read(uv) } {
-        Ok(p) => p,
+        Ok(p) if p.iter().all(|v| v.is_finite()) => p,
+        Ok(_) => return failed(OBSCURA_ERR_NOT_FINITE),
         Err(s) => return failed(s),
     };
     // SAFETY: as above; `ray` is checked non-NULL and aligned and points to three writable

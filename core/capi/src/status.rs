@@ -4,8 +4,8 @@ use core::ffi::CStr;
 
 use obscura_core::Error;
 
-use crate::types::obscura_status_code::{self, *};
 use crate::types::obscura_status;
+use crate::types::obscura_status_code::{self, *};
 
 /// The status code of a core error: one code per variant of [`Error`].
 #[must_use]
@@ -67,9 +67,7 @@ pub fn message(status: obscura_status) -> &'static CStr {
         OBSCURA_ERR_NULL => c"a pointer argument is NULL",
         OBSCURA_ERR_INVALID_ARGUMENT => c"parameter out of its valid range",
         OBSCURA_ERR_BEHIND_CAMERA => c"point is behind the camera",
-        OBSCURA_ERR_OUTSIDE_VALID_REGION => {
-            c"point is outside the valid region of the lens model"
-        }
+        OBSCURA_ERR_OUTSIDE_VALID_REGION => c"point is outside the valid region of the lens model",
         OBSCURA_ERR_NOT_CONVERGED => c"iteration did not converge",
         OBSCURA_ERR_NOT_FINITE => c"input or result is not finite",
         OBSCURA_ERR_AT_INFINITY => c"element at infinity has no finite representation",
@@ -117,8 +115,16 @@ mod tests {
         }
         let codes: HashSet<_> = ERRORS.iter().map(|&e| status_of(e)).collect();
         assert_eq!(codes.len(), ERRORS.len(), "two core errors share a code");
-        for code in [OBSCURA_OK, OBSCURA_ERR_NULL, OBSCURA_ERR_MISALIGNED, OBSCURA_ERR_UNKNOWN] {
-            assert!(!codes.contains(&code), "{code:?} is not a core error's code");
+        for code in [
+            OBSCURA_OK,
+            OBSCURA_ERR_NULL,
+            OBSCURA_ERR_MISALIGNED,
+            OBSCURA_ERR_UNKNOWN,
+        ] {
+            assert!(
+                !codes.contains(&code),
+                "{code:?} is not a core error's code"
+            );
         }
     }
 
@@ -135,7 +141,9 @@ mod tests {
         }
         // The core's own wording where the code is the core's error.
         for e in ERRORS {
-            let ours = message(status_of(e) as obscura_status).to_str().unwrap_or_default();
+            let ours = message(status_of(e) as obscura_status)
+                .to_str()
+                .unwrap_or_default();
             if e != Error::InvalidParameter {
                 assert_eq!(ours, std::format!("{e}"));
             }

@@ -34,8 +34,14 @@ fn the_committed_header_is_what_cbindgen_generates_from_the_source() {
              (first difference at line {}: committed {:?}, generated {:?}); regenerate it with \
              `OBSCURA_WRITE_HEADER=1 cargo test -p obscura-capi --test header_drift`",
             first_difference + 1,
-            committed.lines().nth(first_difference).unwrap_or("<end of file>"),
-            generated.lines().nth(first_difference).unwrap_or("<end of file>"),
+            committed
+                .lines()
+                .nth(first_difference)
+                .unwrap_or("<end of file>"),
+            generated
+                .lines()
+                .nth(first_difference)
+                .unwrap_or("<end of file>"),
         );
     }
 }
