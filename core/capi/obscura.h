@@ -189,7 +189,8 @@ obscura_status obscura_camera_check_f32(const obscura_camera_f32 *cam);
 // Returns `OBSCURA_OK` (and writes `uv`), `OBSCURA_ERR_NULL`, `OBSCURA_ERR_MISALIGNED`,
 // `OBSCURA_ERR_INVALID_ARGUMENT` (the camera), `OBSCURA_ERR_BEHIND_CAMERA` (Z ≤ 0),
 // `OBSCURA_ERR_OUTSIDE_VALID_REGION` (beyond the lens' valid region) or
-// `OBSCURA_ERR_NOT_FINITE` (NaN or ±∞ in `xyz`, an overflowing pixel).
+// `OBSCURA_ERR_NOT_FINITE` (NaN or ±∞ in `xyz` — Z = +∞ included, which the Rust API
+// projects to the principal point —, an overflowing pixel).
 //
 // # Safety
 // Each pointer is NULL or points to live memory: an `obscura_camera`, 3 doubles, 2 doubles.
@@ -225,6 +226,58 @@ obscura_status obscura_unproject_f32(const obscura_camera_f32 *cam,
 // The message of a status: a static NUL-terminated English string, never NULL
 // (`"unknown status code"` for a value that is no code).
 const char *obscura_status_str(obscura_status s);
+
+// The batch form of `obscura_project`: projects the `n` points `xyz[3i..3i+3]` into
+// `uv[2i..2i+2]`, validating and building the camera once (which is most of the cost of a
+// single call on a microcontroller: core/capi/README.md), and writes each point's status to
+// `statuses[i]` when `statuses` is not NULL. A point that fails leaves its pixel untouched.
+//
+// Returns the failure of the boundary or of the camera (nothing written), else `OBSCURA_OK`
+// if every point succeeded, else the status of the first point that failed.
+//
+// # Safety
+// `cam` is NULL or points to a live `obscura_camera`; `xyz` is NULL or points to 3·n doubles,
+// `uv` to 2·n doubles and `statuses` (may be NULL) to n statuses, the outputs not overlapping
+// the inputs.
+obscura_status obscura_project_n(const obscura_camera *cam,
+                                 size_t n,
+                                 const double *xyz,
+                                 double *uv,
+                                 obscura_status *statuses);
+
+// `obscura_project_n` in single precision.
+//
+// # Safety
+// As `obscura_project_n`, with an `obscura_camera_f32` and floats.
+obscura_status obscura_project_n_f32(const obscura_camera_f32 *cam,
+                                     size_t n,
+                                     const float *xyz,
+                                     float *uv,
+                                     obscura_status *statuses);
+
+// The batch form of `obscura_unproject`: the `n` pixels `uv[2i..2i+2]` to the unit rays
+// `ray[3i..3i+3]`, the camera validated once; statuses and return value as
+// `obscura_project_n`.
+//
+// # Safety
+// `cam` is NULL or points to a live `obscura_camera`; `uv` is NULL or points to 2·n doubles,
+// `ray` to 3·n doubles and `statuses` (may be NULL) to n statuses, the outputs not overlapping
+// the inputs.
+obscura_status obscura_unproject_n(const obscura_camera *cam,
+                                   size_t n,
+                                   const double *uv,
+                                   double *ray,
+                                   obscura_status *statuses);
+
+// `obscura_unproject_n` in single precision.
+//
+// # Safety
+// As `obscura_unproject_n`, with an `obscura_camera_f32` and floats.
+obscura_status obscura_unproject_n_f32(const obscura_camera_f32 *cam,
+                                       size_t n,
+                                       const float *uv,
+                                       float *ray,
+                                       obscura_status *statuses);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -415,6 +415,42 @@ fn expected_records(c: &Cases) -> Vec<String> {
             hex32(&r32.unwrap_or([0.0; 3]))
         ));
     }
+    // The batch functions: one batch per camera, each point's record as the single call's,
+    // and the first failure returned.
+    for (cam, camera) in c.cameras.iter().enumerate() {
+        let mut first = (0, 0);
+        for (i, &(_, p)) in c.points.iter().enumerate().filter(|(_, (k, _))| *k == cam) {
+            let (r64, r32) = (project64(camera, p), project32(camera, p));
+            first = (
+                if first.0 == 0 { status(&r64) } else { first.0 },
+                if first.1 == 0 { status(&r32) } else { first.1 },
+            );
+            out.push(format!(
+                "PROJECTN|{i}|{}{}|{}{}",
+                status(&r64),
+                hex64(&r64.unwrap_or([0.0; 2])),
+                status(&r32),
+                hex32(&r32.unwrap_or([0.0; 2]))
+            ));
+        }
+        out.push(format!("BATCH|project|{cam}|{}|{}", first.0, first.1));
+        let mut first = (0, 0);
+        for (i, &(_, p)) in c.pixels.iter().enumerate().filter(|(_, (k, _))| *k == cam) {
+            let (r64, r32) = (unproject64(camera, p), unproject32(camera, p));
+            first = (
+                if first.0 == 0 { status(&r64) } else { first.0 },
+                if first.1 == 0 { status(&r32) } else { first.1 },
+            );
+            out.push(format!(
+                "UNPROJECTN|{i}|{}{}|{}{}",
+                status(&r64),
+                hex64(&r64.unwrap_or([0.0; 3])),
+                status(&r32),
+                hex32(&r32.unwrap_or([0.0; 3]))
+            ));
+        }
+        out.push(format!("BATCH|unproject|{cam}|{}|{}", first.0, first.1));
+    }
     // The edge cases of conformance.c, in its order: (name, status, outputs untouched).
     let edges: &[(&str, u32, &str)] = &[
         ("check null camera", 1, "-"),
@@ -432,6 +468,12 @@ fn expected_records(c: &Cases) -> Vec<String> {
         ("unproject_f32 null uv", 1, "1"),
         ("unproject_f32 null ray", 1, "-"),
         ("project all null", 1, "-"),
+        ("project_n null camera", 1, "-"),
+        ("project_n null xyz", 1, "-"),
+        ("project_n_f32 null uv", 1, "-"),
+        ("unproject_n null ray", 1, "-"),
+        ("unproject_n_f32 null uv", 1, "-"),
+        ("project_n no points", 0, "-"),
         ("project behind", 3, "1"),
         ("project on plane", 3, "1"),
         ("project_f32 behind", 3, "1"),
@@ -498,7 +540,11 @@ fn expected_records(c: &Cases) -> Vec<String> {
 
 /// Compares the program's records with the Rust API's, naming every difference.
 fn compare(what: &str, stdout: &str, c: &Cases) {
-    let measured = |l: &&str| l.starts_with("COST|") || l.starts_with("CALIBRATION|");
+    let measured = |l: &&str| {
+        ["COST|", "COSTN|", "CALIBRATION|"]
+            .iter()
+            .any(|t| l.starts_with(t))
+    };
     let got: Vec<&str> = stdout.lines().filter(|l| !measured(l)).collect();
     let mut want = expected_records(c);
     // DONE counts every record before it, the instruction counts included.
@@ -877,8 +923,15 @@ fn the_c_firmware_gets_the_rust_numbers_on(chip: Chip) {
     // Instructions per call, beside the Rust firmware's (its `project_*` / `undistort_*` of the
     // same camera on the same inputs, f32/libm).
     let costs = firmware::records(&result.stdout, "COST");
+    let batch_costs = firmware::records(&result.stdout, "COSTN");
     assert_eq!(costs.len(), c.costs.len(), "{}: COST records", chip.name);
-    for record in &costs {
+    assert_eq!(
+        batch_costs.len(),
+        c.costs.len(),
+        "{}: COSTN records",
+        chip.name
+    );
+    for (record, batch) in costs.iter().zip(&batch_costs) {
         let (name, project, unproject) = (record[0], record[1], record[2]);
         let project: u64 = project.parse().expect("a count");
         let unproject: u64 = unproject.parse().expect("a count");
@@ -890,6 +943,10 @@ fn the_c_firmware_gets_the_rust_numbers_on(chip: Chip) {
             chip.name,
             rust_project.map_or("?".into(), |r| r.to_string()),
             rust_undistort.map_or("?".into(), |r| r.to_string()),
+        );
+        println!(
+            "{} {name}: in batches, per point obscura_project_n_f32 {} and obscura_unproject_n_f32 {} instructions, plus {} per batch (the camera's validation)",
+            chip.name, batch[1], batch[2], batch[3]
         );
         // The C call does the Rust call's work plus the camera's validation: never less.
         if let Some(r) = rust_project {

@@ -10,9 +10,12 @@
  *   CHECK|camera|status (f64)|status (f32)
  *   PROJECT|point|status|u|v|status32|u32|v32          (u, v: 16 hex digits; u32, v32: 8)
  *   UNPROJECT|pixel|status|x|y|z|status32|x32|y32|z32
+ *   PROJECTN|point|…, UNPROJECTN|pixel|…  as PROJECT, UNPROJECT, by the batch functions
+ *   BATCH|project or unproject|camera|returned status (f64)|returned status (f32)
  *   EDGE|name|status|outputs untouched (1, 0, or - for a function without outputs)
  *   STR|status value|message
  *   COST|case|project instructions|unproject instructions|calls  (with CONFORMANCE_COST)
+ *   COSTN|case|project per point|unproject per point|a 0-point batch (with CONFORMANCE_COST)
  *   CALIBRATION|timer ticks per 1024 instructions                 (with CONFORMANCE_COST)
  *   DONE|number of records before it */
 #include <stdint.h>
@@ -185,6 +188,95 @@ static void run_cases(void) {
     }
 }
 
+/* --- the batch functions on the same cases, one batch per camera ------------------------ */
+/* The most points or pixels of one camera in cases.h. */
+#define MAX_BATCH 64
+
+/* The range [first, first + n) of the entries of camera `camera` (contiguous in cases.h). */
+static uint32_t range_of(uint32_t camera, const uint32_t *cameras, uint32_t stride, uint32_t total,
+                         uint32_t *first) {
+    uint32_t n = 0;
+    *first = total;
+    for (uint32_t i = 0; i < total; ++i) {
+        if (*(const uint32_t *)((const char *)cameras + (size_t)i * stride) == camera) {
+            if (n == 0) *first = i;
+            ++n;
+        }
+    }
+    return n;
+}
+
+static void run_batches(void) {
+    static double in64[3 * MAX_BATCH], out64[3 * MAX_BATCH];
+    static float in32[3 * MAX_BATCH], out32[3 * MAX_BATCH];
+    static obscura_status st64[MAX_BATCH], st32[MAX_BATCH];
+    const uint32_t n_points = sizeof POINTS / sizeof POINTS[0];
+    const uint32_t n_pixels = sizeof PIXELS / sizeof PIXELS[0];
+    for (uint32_t c = 0; c < sizeof CAMERAS / sizeof CAMERAS[0]; ++c) {
+        obscura_camera c64 = camera64(&CAMERAS[c]);
+        obscura_camera_f32 c32 = camera32(&CAMERAS[c]);
+        uint32_t first;
+        uint32_t n = range_of(c, &POINTS[0].camera, sizeof POINTS[0], n_points, &first);
+        if (n > MAX_BATCH) n = MAX_BATCH;
+        for (uint32_t i = 0; i < 3 * n; ++i) {
+            in64[i] = f64_of(POINTS[first + i / 3].xyz64[i % 3]);
+            in32[i] = f32_of(POINTS[first + i / 3].xyz32[i % 3]);
+            out64[i] = 0;
+            out32[i] = 0;
+        }
+        obscura_status r64 = obscura_project_n(&c64, n, in64, out64, st64);
+        obscura_status r32 = obscura_project_n_f32(&c32, n, in32, out32, st32);
+        for (uint32_t i = 0; i < n; ++i) {
+            put("PROJECTN");
+            field_u32(first + i);
+            field_u32(st64[i]);
+            field_f64(out64[2 * i]);
+            field_f64(out64[2 * i + 1]);
+            field_u32(st32[i]);
+            field_f32(out32[2 * i]);
+            field_f32(out32[2 * i + 1]);
+            end_record();
+        }
+        put("BATCH|project");
+        field_u32(c);
+        field_u32(r64);
+        field_u32(r32);
+        end_record();
+
+        n = range_of(c, &PIXELS[0].camera, sizeof PIXELS[0], n_pixels, &first);
+        if (n > MAX_BATCH) n = MAX_BATCH;
+        for (uint32_t i = 0; i < 3 * n; ++i) {
+            if (i < 2 * n) {
+                in64[i] = f64_of(PIXELS[first + i / 2].uv64[i % 2]);
+                in32[i] = f32_of(PIXELS[first + i / 2].uv32[i % 2]);
+            }
+            out64[i] = 0;
+            out32[i] = 0;
+        }
+        r64 = obscura_unproject_n(&c64, n, in64, out64, st64);
+        r32 = obscura_unproject_n_f32(&c32, n, in32, out32, 0); /* statuses are optional */
+        obscura_unproject_n_f32(&c32, n, in32, out32, st32);
+        for (uint32_t i = 0; i < n; ++i) {
+            put("UNPROJECTN");
+            field_u32(first + i);
+            field_u32(st64[i]);
+            field_f64(out64[3 * i]);
+            field_f64(out64[3 * i + 1]);
+            field_f64(out64[3 * i + 2]);
+            field_u32(st32[i]);
+            field_f32(out32[3 * i]);
+            field_f32(out32[3 * i + 1]);
+            field_f32(out32[3 * i + 2]);
+            end_record();
+        }
+        put("BATCH|unproject");
+        field_u32(c);
+        field_u32(r64);
+        field_u32(r32);
+        end_record();
+    }
+}
+
 /* --- edge cases: NULL, NaN, ±∞, behind the camera, invalid cameras --------------------- */
 #define SENTINEL 12345.0
 
@@ -245,6 +337,12 @@ static void run_edges(void) {
     edge_unproject_f32("unproject_f32 null uv", &good32, 0);
     edge("unproject_f32 null ray", obscura_unproject_f32(&good32, uv32, 0), -1);
     edge("project all null", obscura_project(0, 0, 0), -1);
+    edge("project_n null camera", obscura_project_n(0, 1, xyz, out64, 0), -1);
+    edge("project_n null xyz", obscura_project_n(&good, 1, 0, out64, 0), -1);
+    edge("project_n_f32 null uv", obscura_project_n_f32(&good32, 1, xyz32, 0, 0), -1);
+    edge("unproject_n null ray", obscura_unproject_n(&good, 1, uv, 0, 0), -1);
+    edge("unproject_n_f32 null uv", obscura_unproject_n_f32(&good32, 1, 0, out32, 0), -1);
+    edge("project_n no points", obscura_project_n(&good, 0, xyz, out64, 0), -1);
 
     /* Points behind the camera or on its plane. */
     const double behind[3] = {0.1, 0.2, -1.0}, on_plane[3] = {0.1, 0.2, 0.0};
@@ -365,8 +463,8 @@ static void run_edges(void) {
 /* Fewest calls per measured operation (the inputs are cycled). */
 #define MIN_CALLS 8u
 
-static void nops_1024(void) { __asm__ volatile(".rept 1024\n\tnop\n\t.endr"); }
-static void nops_2048(void) { __asm__ volatile(".rept 2048\n\tnop\n\t.endr"); }
+__attribute__((noinline)) static void nops_1024(void) { __asm__ volatile(".rept 1024\n\tnop\n\t.endr"); }
+__attribute__((noinline)) static void nops_2048(void) { __asm__ volatile(".rept 2048\n\tnop\n\t.endr"); }
 static uint32_t ticks_of(void (*f)(void)) {
     uint32_t t0 = TIMER_VALUE;
     f();
@@ -399,6 +497,27 @@ static uint32_t unproject_ticks(const struct cost_case *c, uint32_t calls, int c
     }
     return t0 - TIMER_VALUE;
 }
+/* Ticks of one batch call of `n` points or pixels of the cost case. */
+static uint32_t batch_ticks(const struct cost_case *c, uint32_t n, int unproject) {
+    static float in[3 * MAX_BATCH], out[3 * MAX_BATCH];
+    obscura_camera_f32 cam = camera32(&CAMERAS[c->camera]);
+    for (uint32_t i = 0; i < n; ++i) {
+        const struct point_case *p = &POINTS[c->first_point + i % c->n_points];
+        const struct pixel_case *q = &PIXELS[c->first_pixel + i % c->n_pixels];
+        for (int k = 0; k < 3; ++k) in[3 * i + k] = unproject ? (k < 2 ? f32_of(q->uv32[k]) : 0)
+                                                             : f32_of(p->xyz32[k]);
+    }
+    if (unproject) {
+        for (uint32_t i = 0; i < n; ++i) in[2 * i] = in[3 * i], in[2 * i + 1] = in[3 * i + 1];
+    }
+    uint32_t t0 = TIMER_VALUE;
+    obscura_status s = unproject ? obscura_unproject_n_f32(&cam, n, in, out, 0)
+                                 : obscura_project_n_f32(&cam, n, in, out, 0);
+    uint32_t t = t0 - TIMER_VALUE;
+    sink = s;
+    return t;
+}
+
 static uint32_t per_call(uint32_t full, uint32_t empty, uint32_t calls, uint32_t ticks_per_block) {
     uint64_t net = (uint64_t)(full > empty ? full - empty : 0) * CALIBRATION_NOPS;
     uint64_t instructions = net / ticks_per_block;
@@ -428,12 +547,23 @@ static void run_costs(void) {
         field_u32(unproject);
         field_u32(calls);
         end_record();
+        /* Batches: the cost of a point beyond the camera's validation (one batch of `calls`
+         * points minus one of none), and the validation itself (a batch of none). */
+        uint32_t empty = ticks_of(nops_1024) - ticks_per_block; /* the timing's own overhead */
+        uint32_t none = batch_ticks(c, 0, 0), none_u = batch_ticks(c, 0, 1);
+        put("COSTN|");
+        put(c->name);
+        field_u32(per_call(batch_ticks(c, calls, 0), none, calls, ticks_per_block));
+        field_u32(per_call(batch_ticks(c, calls, 1), none_u, calls, ticks_per_block));
+        field_u32(per_call(none, empty < none ? empty : 0, 1, ticks_per_block));
+        end_record();
     }
 }
 #endif
 
 int main(void) {
     run_cases();
+    run_batches();
     run_edges();
 #ifdef CONFORMANCE_COST
     run_costs();

@@ -154,3 +154,66 @@ impl<S: Real> CameraOp<S> for Unproject<S> {
         Ok([ray.x, ray.y, ray.z])
     }
 }
+
+/// Projects points `0..n` of `input` with one camera, handing each result to `output`: the
+/// batch form, which validates and builds the camera once for all the points.
+pub struct ProjectEach<I, O> {
+    /// Number of points.
+    pub n: usize,
+    /// The i-th camera-frame point.
+    pub input: I,
+    /// Receives the i-th result.
+    pub output: O,
+}
+
+impl<S: Real, I: FnMut(usize) -> [S; 3], O: FnMut(usize, Result<[S; 2], Error>)> CameraOp<S>
+    for ProjectEach<I, O>
+{
+    type Output = ();
+    fn apply<D: Distortion<S, N>, const N: usize>(
+        mut self,
+        camera: &Camera<S, D>,
+    ) -> Result<(), Error> {
+        for i in 0..self.n {
+            let p = (self.input)(i);
+            let r = if p.iter().all(|v| v.is_finite()) {
+                Project(p).apply(camera)
+            } else {
+                Err(Error::NotFinite)
+            };
+            (self.output)(i, r);
+        }
+        Ok(())
+    }
+}
+
+/// Unprojects pixels `0..n` of `input` with one camera (the batch form of [`Unproject`]).
+pub struct UnprojectEach<I, O> {
+    /// Number of pixels.
+    pub n: usize,
+    /// The i-th pixel.
+    pub input: I,
+    /// Receives the i-th result.
+    pub output: O,
+}
+
+impl<S: Real, I: FnMut(usize) -> [S; 2], O: FnMut(usize, Result<[S; 3], Error>)> CameraOp<S>
+    for UnprojectEach<I, O>
+{
+    type Output = ();
+    fn apply<D: Distortion<S, N>, const N: usize>(
+        mut self,
+        camera: &Camera<S, D>,
+    ) -> Result<(), Error> {
+        for i in 0..self.n {
+            let p = (self.input)(i);
+            let r = if p.iter().all(|v| v.is_finite()) {
+                Unproject(p).apply(camera)
+            } else {
+                Err(Error::NotFinite)
+            };
+            (self.output)(i, r);
+        }
+        Ok(())
+    }
+}

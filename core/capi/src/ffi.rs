@@ -19,7 +19,9 @@ use core::ffi::c_char;
 
 use obscura_core::Real;
 
-use crate::camera::{CameraOp, CameraParams, Check, Project, Unproject, with_camera};
+use crate::camera::{
+    CameraOp, CameraParams, Check, Project, ProjectEach, Unproject, UnprojectEach, with_camera,
+};
 use crate::status::{message, status_of};
 use crate::types::obscura_status_code::{self, *};
 use crate::types::{obscura_camera, obscura_camera_f32, obscura_status};
@@ -230,4 +232,199 @@ where
     // SAFETY: as above; `ray` is checked non-NULL and aligned and points to three writable
     // scalars by the contract; the inputs are copies already.
     unsafe { run(cam, Unproject(pixel), |r| ray.write(r)) }
+}
+
+/// The batch form of `obscura_project`: projects the `n` points `xyz[3i..3i+3]` into
+/// `uv[2i..2i+2]`, validating and building the camera once (which is most of the cost of a
+/// single call on a microcontroller: core/capi/README.md), and writes each point's status to
+/// `statuses[i]` when `statuses` is not NULL. A point that fails leaves its pixel untouched.
+///
+/// Returns the failure of the boundary or of the camera (nothing written), else `OBSCURA_OK`
+/// if every point succeeded, else the status of the first point that failed.
+///
+/// # Safety
+/// `cam` is NULL or points to a live `obscura_camera`; `xyz` is NULL or points to 3·n doubles,
+/// `uv` to 2·n doubles and `statuses` (may be NULL) to n statuses, the outputs not overlapping
+/// the inputs.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn obscura_project_n(
+    cam: *const obscura_camera,
+    n: usize,
+    xyz: *const f64,
+    uv: *mut f64,
+    statuses: *mut obscura_status,
+) -> obscura_status {
+    // SAFETY: the caller's contract above.
+    unsafe { project_each(cam, n, xyz, uv, statuses) }
+}
+
+/// `obscura_project_n` in single precision.
+///
+/// # Safety
+/// As `obscura_project_n`, with an `obscura_camera_f32` and floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn obscura_project_n_f32(
+    cam: *const obscura_camera_f32,
+    n: usize,
+    xyz: *const f32,
+    uv: *mut f32,
+    statuses: *mut obscura_status,
+) -> obscura_status {
+    // SAFETY: the caller's contract above.
+    unsafe { project_each(cam, n, xyz, uv, statuses) }
+}
+
+/// The batch form of `obscura_unproject`: the `n` pixels `uv[2i..2i+2]` to the unit rays
+/// `ray[3i..3i+3]`, the camera validated once; statuses and return value as
+/// `obscura_project_n`.
+///
+/// # Safety
+/// `cam` is NULL or points to a live `obscura_camera`; `uv` is NULL or points to 2·n doubles,
+/// `ray` to 3·n doubles and `statuses` (may be NULL) to n statuses, the outputs not overlapping
+/// the inputs.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn obscura_unproject_n(
+    cam: *const obscura_camera,
+    n: usize,
+    uv: *const f64,
+    ray: *mut f64,
+    statuses: *mut obscura_status,
+) -> obscura_status {
+    // SAFETY: the caller's contract above.
+    unsafe { unproject_each(cam, n, uv, ray, statuses) }
+}
+
+/// `obscura_unproject_n` in single precision.
+///
+/// # Safety
+/// As `obscura_unproject_n`, with an `obscura_camera_f32` and floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn obscura_unproject_n_f32(
+    cam: *const obscura_camera_f32,
+    n: usize,
+    uv: *const f32,
+    ray: *mut f32,
+    statuses: *mut obscura_status,
+) -> obscura_status {
+    // SAFETY: the caller's contract above.
+    unsafe { unproject_each(cam, n, uv, ray, statuses) }
+}
+
+/// Whether `n` elements of `T` fit the address space (a requirement of pointer offsets).
+fn fits<T>(n: usize) -> bool {
+    n.checked_mul(size_of::<T>())
+        .is_some_and(|bytes| bytes <= isize::MAX as usize)
+}
+
+/// The statuses pointer: NULL (not wanted) or checked.
+fn check_optional<T>(ptr: *const T) -> Result<(), obscura_status_code> {
+    if ptr.is_null() { Ok(()) } else { check(ptr) }
+}
+
+/// Batch project for either scalar.
+///
+/// # Safety
+/// As [`obscura_project_n`].
+unsafe fn project_each<C: CameraParams + Copy>(
+    cam: *const C,
+    n: usize,
+    xyz: *const C::Scalar,
+    uv: *mut C::Scalar,
+    statuses: *mut obscura_status,
+) -> obscura_status {
+    let (xyz, uv) = (xyz.cast::<[C::Scalar; 3]>(), uv.cast::<[C::Scalar; 2]>());
+    if let Err(s) = check(cam)
+        .and(check(xyz))
+        .and(check(uv.cast_const()))
+        .and(check_optional(statuses.cast_const()))
+    {
+        return failed(s);
+    }
+    if !fits::<[C::Scalar; 3]>(n) {
+        return failed(OBSCURA_ERR_INVALID_ARGUMENT);
+    }
+    let mut first_failure = OBSCURA_OK as obscura_status;
+    let op = ProjectEach {
+        n,
+        // SAFETY: i < n, and `xyz` points to n checked, aligned points (the contract).
+        input: |i: usize| unsafe { xyz.add(i).read() },
+        output: |i: usize, r: Result<[C::Scalar; 2], obscura_core::Error>| {
+            let s = match r {
+                Ok(p) => {
+                    // SAFETY: i < n; `uv` points to n writable pixels that overlap no input.
+                    unsafe { uv.add(i).write(p) };
+                    OBSCURA_OK as obscura_status
+                }
+                Err(e) => status_of(e) as obscura_status,
+            };
+            if first_failure == OBSCURA_OK as obscura_status {
+                first_failure = s;
+            }
+            if !statuses.is_null() {
+                // SAFETY: i < n; `statuses` is non-NULL, checked, and points to n statuses.
+                unsafe { statuses.add(i).write(s) };
+            }
+        },
+    };
+    // SAFETY: `cam` checked; the caller's contract.
+    let s = unsafe { run(cam, op, |()| {}) };
+    if s == OBSCURA_OK as obscura_status {
+        first_failure
+    } else {
+        s
+    }
+}
+
+/// Batch unproject for either scalar.
+///
+/// # Safety
+/// As [`obscura_unproject_n`].
+unsafe fn unproject_each<C: CameraParams + Copy>(
+    cam: *const C,
+    n: usize,
+    uv: *const C::Scalar,
+    ray: *mut C::Scalar,
+    statuses: *mut obscura_status,
+) -> obscura_status {
+    let (uv, ray) = (uv.cast::<[C::Scalar; 2]>(), ray.cast::<[C::Scalar; 3]>());
+    if let Err(s) = check(cam)
+        .and(check(uv))
+        .and(check(ray.cast_const()))
+        .and(check_optional(statuses.cast_const()))
+    {
+        return failed(s);
+    }
+    if !fits::<[C::Scalar; 3]>(n) {
+        return failed(OBSCURA_ERR_INVALID_ARGUMENT);
+    }
+    let mut first_failure = OBSCURA_OK as obscura_status;
+    let op = UnprojectEach {
+        n,
+        // SAFETY: i < n, and `uv` points to n checked, aligned pixels (the contract).
+        input: |i: usize| unsafe { uv.add(i).read() },
+        output: |i: usize, r: Result<[C::Scalar; 3], obscura_core::Error>| {
+            let s = match r {
+                Ok(p) => {
+                    // SAFETY: i < n; `ray` points to n writable rays that overlap no input.
+                    unsafe { ray.add(i).write(p) };
+                    OBSCURA_OK as obscura_status
+                }
+                Err(e) => status_of(e) as obscura_status,
+            };
+            if first_failure == OBSCURA_OK as obscura_status {
+                first_failure = s;
+            }
+            if !statuses.is_null() {
+                // SAFETY: i < n; `statuses` is non-NULL, checked, and points to n statuses.
+                unsafe { statuses.add(i).write(s) };
+            }
+        },
+    };
+    // SAFETY: `cam` checked; the caller's contract.
+    let s = unsafe { run(cam, op, |()| {}) };
+    if s == OBSCURA_OK as obscura_status {
+        first_failure
+    } else {
+        s
+    }
 }
