@@ -619,7 +619,7 @@ fn compare_with_opencv(what: &str, stdout: &str, c: &Cases) {
         worst = (worst.0.max(e64 / F64_TOL_PX), worst.1.max(e32 / f32_tol));
     }
     println!(
-        "{what}: {} golden projections within the core's tolerances of OpenCV (worst error/tolerance: f64 {:.3}, f32 {:.3})",
+        "{what}: {} golden projections within the core's tolerances of OpenCV (worst error/tolerance: f64 {:.1e}, f32 {:.1e})",
         c.golden_pixels.len(),
         worst.0,
         worst.1
@@ -983,6 +983,42 @@ fn the_c_firmware_gets_the_rust_numbers_on(chip: Chip) {
     let result = firmware::run(chip, &exe).expect("qemu-system-arm runs");
     assert_eq!(result.status, Some(0), "{}: nopanic C firmware", chip.name);
     compare(&format!("{} nopanic", chip.name), &result.stdout, &c);
+
+    // ... and the proof can fail: a program calling a function with a reachable panic
+    // (feature `deliberate-panic`) does not link, for want of the handler's undefined symbol.
+    let library = firmware_static_library(chip, &["--features", "deliberate-panic"], &dir);
+    std::fs::write(
+        dir.join("deliberate.c"),
+        "#include <stdint.h>\n#include <stddef.h>\nuint32_t obscura_capi_deliberate_panic(size_t);\n\
+         volatile size_t index_ = 3;\nint main(void) { return (int)obscura_capi_deliberate_panic(index_); }\n",
+    )
+    .expect("deliberate.c is writable");
+    let out = Command::new("arm-none-eabi-gcc")
+        .args(gcc_flags(chip))
+        .args([
+            "-O2",
+            "-ffunction-sections",
+            "-fdata-sections",
+            "-nostdlib",
+            "-T",
+        ])
+        .arg(capi_dir().join("examples/cortex_m/link.ld"))
+        .arg(dir.join("deliberate.c"))
+        .arg(capi_dir().join("examples/cortex_m/startup.c"))
+        .arg(capi_dir().join("examples/cortex_m/semihosting.c"))
+        .args(["-Wl,--gc-sections", "-Wl,--no-warn-execstack"])
+        .arg(&library)
+        .arg("-lgcc")
+        .arg("-o")
+        .arg(dir.join("deliberate.elf"))
+        .output()
+        .expect("arm-none-eabi-gcc runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("obscura_capi_reachable_panic"),
+        "{}: a reachable panic must fail the link, naming the handler's symbol:\n{stderr}",
+        chip.name
+    );
 }
 
 #[test]

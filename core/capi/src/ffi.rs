@@ -428,3 +428,15 @@ unsafe fn unproject_each<C: CameraParams + Copy>(
         s
     }
 }
+
+/// A reachable panic, for the test that the `nopanic` proof catches one (feature
+/// `deliberate-panic`, never in a product): indexes a table of three out of bounds for
+/// `index` ≥ 3.
+///
+/// cbindgen:ignore
+#[cfg(feature = "deliberate-panic")]
+#[unsafe(no_mangle)]
+pub extern "C" fn obscura_capi_deliberate_panic(index: usize) -> u32 {
+    const TABLE: [u32; 3] = [1, 2, 3];
+    TABLE[index]
+}
