@@ -60,6 +60,9 @@ APT_PACKAGES=(
   pkg-config
   mrcal                # mrcal-calibrate-cameras and friends (xcheck --mrcal)
   python3-mrcal
+  gcc                  # cc and c++: the C interface's host program and header (tests/tests/capi_c.rs)
+  g++
+  gcc-arm-none-eabi    # arm-none-eabi-gcc: the C firmware linking obscura-capi, run under QEMU
 )
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
