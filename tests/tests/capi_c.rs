@@ -817,8 +817,10 @@ fn firmware_static_library(chip: Chip, extra: &[&str], dir: &Path) -> PathBuf {
     run(
         Command::new(cargo)
             .current_dir(workspace())
+            // `rustc --crate-type staticlib`: without the rlib the dependencies need only the
+            // bitcode for LTO, as for the Rust firmware, so its compiled core is reused.
             .args([
-                "build",
+                "rustc",
                 "--release",
                 "-p",
                 "obscura-capi",
@@ -826,10 +828,11 @@ fn firmware_static_library(chip: Chip, extra: &[&str], dir: &Path) -> PathBuf {
                 chip.target,
             ])
             .args(extra)
+            .args(["--crate-type", "staticlib"])
             .env("CARGO_TARGET_DIR", firmware::firmware_target_dir())
             .env_remove("RUSTFLAGS")
             .env_remove("CARGO_ENCODED_RUSTFLAGS"),
-        "cargo build -p obscura-capi",
+        "cargo rustc -p obscura-capi --crate-type staticlib",
     );
     let built = firmware::firmware_target_dir()
         .join(chip.target)

@@ -5,7 +5,9 @@
 //! (`OBSCURA_ERR_NOT_FINITE`: the one place where the interface is stricter than the Rust API,
 //! which projects Z = +∞ to the principal point, the limit of X/Z, Y/Z), computes with safe code
 //! ([`crate::camera`]) and writes the outputs only on success. The inputs are read completely
-//! before anything is written, so an output may overlap an input (`obscura_project(&cam, p, p)`).
+//! before anything is written, so an output may overlap an input (`obscura_project(&cam, p, p)`);
+//! the batch forms (`obscura_project_n`, …) read and write point by point, and their outputs
+//! must not overlap their inputs.
 //!
 //! What the checks cannot see is the caller's part of the contract, stated in each function's
 //! `# Safety`: a non-NULL pointer points to live memory of the documented size (three doubles
@@ -37,7 +39,8 @@ fn check<T>(ptr: *const T) -> Result<(), obscura_status_code> {
     }
 }
 
-/// `*ptr`, after [`check`].
+/// `*ptr`, after [`check`]. Used only with the interface's plain-number types (the camera
+/// structs, arrays of `f64` or `f32`), whose every bit pattern is a valid value.
 ///
 /// # Safety
 /// If `ptr` is non-NULL and aligned it must point to a live, initialised `T` that no one writes
