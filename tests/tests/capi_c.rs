@@ -992,6 +992,10 @@ fn the_c_firmware_gets_the_rust_numbers_on(chip: Chip) {
 
     // ... and the proof can fail: a program calling a function with a reachable panic
     // (feature `deliberate-panic`) does not link, for want of the handler's undefined symbol.
+    // (One chip shows the method; the other would cost one more build for the same fact.)
+    if chip != CHIPS[0] {
+        return;
+    }
     let library = firmware_static_library(chip, &["--features", "deliberate-panic"], &dir);
     std::fs::write(
         dir.join("deliberate.c"),

@@ -17,6 +17,9 @@
 //!   number of threads or interrupt handlers at once (on distinct output buffers).
 //! - **One status per call**, [`obscura_status`]: `OBSCURA_OK` (0) or the reason there is no
 //!   answer; outputs are written only on `OBSCURA_OK` and left untouched otherwise.
+//! - **Batches.** `obscura_project_n` / `obscura_unproject_n` (and their `_f32` forms) validate
+//!   the camera once for `n` points: on a microcontroller the validation (the lens' valid region)
+//!   costs far more than a projection (`core/capi/README.md` has the instruction counts).
 //! - **The Rust API's numbers.** Each function builds the core's [`Camera`](obscura_core::Camera)
 //!   with the concrete lens model and calls its `project` / `unproject`: same code, same bits.
 //!
