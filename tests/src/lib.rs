@@ -2,6 +2,7 @@
 
 pub mod firmware;
 pub mod json;
+pub mod remap_table;
 pub mod report;
 
 /// Stands in for a suite that needs something outside Rust (QEMU): one test named after the

@@ -14,3 +14,8 @@ obscura_tests::suite_needs!(
     features = ["qemu"],
     "needs qemu-system-arm: tests/run-all.sh installs it and runs this suite (feature qemu)"
 );
+obscura_tests::suite_needs!(
+    firmware_remap,
+    features = ["qemu"],
+    "needs qemu-system-arm: tests/run-all.sh installs it and runs this suite (feature qemu)"
+);

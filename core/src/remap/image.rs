@@ -55,6 +55,23 @@ impl<'a, P: Copy> Image<'a, P> {
         self.height
     }
 
+    /// The 2×2 block `[(x, y), (x+1, y), (x, y+1), (x+1, y+1)]` when all four are inside the
+    /// frame (the common case of an interpolation, read with one bounds check).
+    #[inline]
+    #[must_use]
+    pub fn block(&self, x: i32, y: i32) -> Option<[P; 4]> {
+        let (x, y) = (u32::try_from(x).ok()?, u32::try_from(y).ok()?);
+        if x + 1 >= self.width || y + 1 >= self.height {
+            return None;
+        }
+        let start = y as usize * self.stride as usize + x as usize;
+        let s = self.stride as usize;
+        match self.data.get(start..start + s + 2)? {
+            [p00, p10, .., p01, p11] => Some([*p00, *p10, *p01, *p11]),
+            _ => None,
+        }
+    }
+
     /// The pixel at (x, y), or `None` outside the frame.
     #[inline]
     #[must_use]

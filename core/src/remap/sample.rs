@@ -62,6 +62,9 @@ pub fn bilinear<P: Sample>(src: &Image<'_, P>, u: i32, v: i32, fill: P) -> Optio
     // The masks keep 0 ≤ a, b < 256.
     #[allow(clippy::cast_sign_loss)]
     let (a, b) = ((u & mask) as u32, (v & mask) as u32);
+    if let Some(block) = src.block(i, j) {
+        return Some(P::blend(block, a, b));
+    }
     let taps = [
         src.get(i, j),
         src.get(i + 1, j),
