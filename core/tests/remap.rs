@@ -362,3 +362,42 @@ fn a_frame_done_in_strips_equals_the_frame_done_at_once() {
     }
     assert_eq!(exact_strips, exact_whole);
 }
+
+#[test]
+fn sixteen_bit_and_multichannel_pixels_blend_per_channel() {
+    let half = Affine([0.0, 0.0, 0.5, 0.0, 0.0, 0.0]);
+    let (w, h) = (2, 1);
+    let src = [0u16, u16::MAX];
+    let mut out = [0u16; 2];
+    remap::remap_exact(
+        &half,
+        &Image::try_new(&src, w, h, w).unwrap(),
+        &mut ImageMut::try_new(&mut out, w, h, w).unwrap(),
+        0,
+        0..1,
+    )
+    .unwrap();
+    // (0 + 65535) / 2 = 32767.5 → 32768; and full weight of the maximum does not overflow.
+    assert_eq!(out[0], 32768);
+    let full = Affine([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    remap::remap_exact(
+        &full,
+        &Image::try_new(&src, w, h, w).unwrap(),
+        &mut ImageMut::try_new(&mut out, w, h, w).unwrap(),
+        0,
+        0..1,
+    )
+    .unwrap();
+    assert_eq!(out[0], u16::MAX);
+    let rgb = [[10u8, 200, 0], [20, 100, 255]];
+    let mut out = [[0u8; 3]; 2];
+    remap::remap_exact(
+        &half,
+        &Image::try_new(&rgb, w, h, w).unwrap(),
+        &mut ImageMut::try_new(&mut out, w, h, w).unwrap(),
+        [0; 3],
+        0..1,
+    )
+    .unwrap();
+    assert_eq!(out[0], [15, 150, 128]);
+}

@@ -51,6 +51,7 @@ pub mod render;
 pub mod report;
 pub mod scene;
 pub mod stats;
+pub mod undistort;
 pub mod xcheck;
 
 // The formats' paths before they moved to `formats/`, for callers not yet updated (hidden:

@@ -31,6 +31,12 @@ enum Command {
     /// undistortion, distortion model, corner refinement, views and noise, LM stopping, render
     /// effects); write report.md, report.json and SVG plots.
     Report(obscura::cli::report::ReportArgs),
+    /// Undistort images with a calibrated camera: a pinhole (or equidistant) view without lens
+    /// distortion, written beside the output camera (undistorted_camera.json).
+    Undistort(obscura::cli::undistort::UndistortArgs),
+    /// Write the compact undistortion map of a camera for the chip's remap (C header, Rust
+    /// source or binary), with its size and interpolation error.
+    Map(obscura::cli::map::MapArgs),
     /// Cross-check a calibration with OpenCV (--opencv, a build with the `opencv` feature)
     /// and mrcal (--mrcal) on the same corners: parameters, differences in σ, projections.
     Xcheck(obscura::cli::xcheck::XcheckArgs),
@@ -75,6 +81,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Report(args) => {
             obscura::cli::report::run(&args).context("obscura report")?;
+        }
+        Command::Undistort(args) => {
+            obscura::cli::undistort::run(&args).context("obscura undistort")?;
+        }
+        Command::Map(args) => {
+            obscura::cli::map::run(&args).context("obscura map")?;
         }
         Command::Xcheck(args) => {
             obscura::cli::xcheck::run(&args).context("obscura xcheck")?;

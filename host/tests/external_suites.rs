@@ -33,3 +33,8 @@ suite_needs!(
     features = ["opencv"],
     "needs libopencv-dev, clang, libclang-dev: tests/run-all.sh installs them and runs this suite (feature opencv)"
 );
+suite_needs!(
+    undistort_opencv,
+    features = ["python-opencv"],
+    "needs /usr/bin/python3 with cv2 (python3-opencv): tests/run-all.sh installs it and runs this suite (feature python-opencv)"
+);

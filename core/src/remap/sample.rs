@@ -33,6 +33,24 @@ impl Sample for u8 {
     }
 }
 
+impl Sample for u16 {
+    /// 16-bit grey: the same formula; the largest intermediate, (2¹⁶−1)·2¹⁶ + 2¹⁵, fits u32.
+    #[inline]
+    fn blend(taps: [u16; 4], a: u32, b: u32) -> u16 {
+        #[allow(clippy::cast_possible_truncation)]
+        let v = blend_channel(taps.map(u32::from), a, b) as u16;
+        v
+    }
+}
+
+/// Multi-channel pixels (RGB, RGBA, 8 or 16 bits per channel): each channel on its own.
+impl<T: Sample, const C: usize> Sample for [T; C] {
+    #[inline]
+    fn blend(taps: [[T; C]; 4], a: u32, b: u32) -> [T; C] {
+        core::array::from_fn(|c| T::blend(taps.map(|t| t[c]), a, b))
+    }
+}
+
 /// A 16-bit RGB565 pixel (red in bits 15–11, green 10–5, blue 4–0), as camera interfaces and
 /// small displays deliver it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -6,7 +6,8 @@
 //! {
 //!   "format": "obscura-camera",       required, exactly this string
 //!   "version": 1,                     required, exactly 1
-//!   "model": "opencv5",               a lens model name of the core (LensModel::name), or kb4
+//!   "model": "opencv5",               a lens model name of the core (LensModel::name), or kb4;
+//!                                     "pinhole" (no distortion) for an ideal camera
 //!   "image_size": [w, h],             pixels, integers ≥ 1
 //!   "fx": …, "fy": …,                 pixels, positive
 //!   "cx": …, "cy": …,                 pixels ((0, 0) = centre of the top-left pixel)
@@ -226,10 +227,16 @@ pub fn parse_camera(text: &str) -> Result<CameraFile, CameraJsonError> {
     if schema.version != VERSION {
         return err("version", format!("expected {VERSION}"));
     }
-    let model = parse_model(&schema.model).map_err(|e| CameraJsonError {
-        field: "model".into(),
-        problem: e.to_string(),
-    })?;
+    // A camera file may also hold an ideal pinhole (`obscura undistort`'s output camera),
+    // which is not a model to calibrate.
+    let model = if schema.model == LensModel::Pinhole.name() {
+        LensModel::Pinhole
+    } else {
+        parse_model(&schema.model).map_err(|e| CameraJsonError {
+            field: "model".into(),
+            problem: e.to_string(),
+        })?
+    };
     let [w, h] = schema.image_size;
     if !(w >= 1 && h >= 1) {
         return err("image_size", "expected [w, h] with integers ≥ 1");

@@ -9,6 +9,7 @@
 //! | [`camera_json`] | Obscura's camera file (`--out camera.json`) | `obscura calibrate` | `xcheck`, `demo` |
 //! | [`opencv_yaml`] | OpenCV `FileStorage` YAML camera (`--opencv-yaml`) | `obscura calibrate` | the camera readers |
 //! | [`cameramodel`] | mrcal's `.cameramodel` (`--mrcal`) | `obscura calibrate` | the camera readers |
+//! | [`ros_yaml`] | ROS `camera_info` YAML (`--ros-yaml`) | `obscura calibrate` | the camera readers |
 //!
 //! [`camera_file`] holds what the readers of the three camera files share (the error type, the
 //! size limit, the checks of a camera). The JSON formats are written with `serde_json` (with
@@ -24,6 +25,7 @@
 //! `scene/validate.rs`; images are [`crate::imageio`]; the report's `report.json` belongs to
 //! [`crate::report`].
 
+pub mod any_camera;
 pub mod camera_file;
 pub mod camera_json;
 pub mod cameramodel;
@@ -31,6 +33,7 @@ pub mod corners_json;
 pub mod corners_vnl;
 pub mod json_layout;
 pub mod opencv_yaml;
+pub mod ros_yaml;
 pub mod truth_json;
 
 use std::fmt;
