@@ -39,7 +39,16 @@ fn f32_within_the_stated_bound() {
 
 #[test]
 fn special_values() {
-    let x = [0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1.0, -1.0, 1e-310];
+    let x = [
+        0.0,
+        -0.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        1.0,
+        -1.0,
+        1e-310,
+    ];
     let a = atan_lanes(&x);
     assert_eq!(a[0].to_bits(), 0.0f64.to_bits());
     assert_eq!(a[1].to_bits(), (-0.0f64).to_bits());

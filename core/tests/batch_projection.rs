@@ -10,8 +10,8 @@ use obscura_core::camera::distortion::{Distortion, UndistortOptions};
 use obscura_core::linalg::{Point2, Point3, Vector3};
 use obscura_core::random::SplitMix64;
 use obscura_core::{
-    Camera, Error, KannalaBrandt4, NoDistortion, OpenCv4, OpenCv5, OpenCv8, OpenCv12, Pinhole, Real,
-    Rigid3, WorldProjectionJacobians,
+    Camera, Error, KannalaBrandt4, NoDistortion, OpenCv4, OpenCv5, OpenCv8, OpenCv12, Pinhole,
+    Real, Rigid3, WorldProjectionJacobians,
 };
 use proptest::prelude::*;
 
@@ -77,7 +77,10 @@ fn fisheye_bound<S: Real>(cam: &Camera<S, KannalaBrandt4<S>>, a: &Point2<S>) -> 
     let e = S::EPSILON.to_f64();
     let xd = k.normalized_from_pixel(a).unwrap();
     let theta_d = xd.x.hypot(xd.y);
-    let kappa = match cam.distortion.undistort_angle(theta_d, &UndistortOptions::default()) {
+    let kappa = match cam
+        .distortion
+        .undistort_angle(theta_d, &UndistortOptions::default())
+    {
         Ok(theta) if theta_d > S::ZERO => {
             let [k1, k2, k3, k4] = cam.distortion.coefficients().map(|v| v.to_f64());
             let t = theta.to_f64().powi(2);
@@ -110,12 +113,18 @@ fn check_projection<S: Real, D: BatchDistortion<S, N>, const N: usize>(
     let pose = pose::<S>();
     let mut px = vec![Point2::origin(); pts.len()];
     let mut st = vec![PointStatus::Valid; pts.len()];
-    let sum = cam.project_world_points(&pose, pts, &mut px, &mut st).unwrap();
+    let sum = cam
+        .project_world_points(&pose, pts, &mut px, &mut st)
+        .unwrap();
     for (i, p) in pts.iter().enumerate() {
         let r = cam.project_world(&pose, p);
         assert_eq!(st[i], PointStatus::of(&r), "world point {i} {p:?}");
         match r {
-            Ok(u) => assert!(close(&px[i], &u), "world point {i} {p:?}: {:?} vs {u:?}", px[i]),
+            Ok(u) => assert!(
+                close(&px[i], &u),
+                "world point {i} {p:?}: {:?} vs {u:?}",
+                px[i]
+            ),
             Err(_) => assert!(px[i].x.is_nan() && px[i].y.is_nan()),
         }
     }
@@ -158,13 +167,25 @@ fn check_jacobians<S: Real, D: Distortion<S, N>, const N: usize>(
         assert_eq!(st[i], PointStatus::of(&one), "point {i}");
         if let Ok(j) = one {
             let b = &out[i];
-            assert_eq!(bits(j.pixel.coords.as_slice()), bits(b.pixel.coords.as_slice()));
+            assert_eq!(
+                bits(j.pixel.coords.as_slice()),
+                bits(b.pixel.coords.as_slice())
+            );
             assert_eq!(bits(j.d_rvec.as_slice()), bits(b.d_rvec.as_slice()));
             assert_eq!(bits(j.d_tvec.as_slice()), bits(b.d_tvec.as_slice()));
-            assert_eq!(bits(j.d_local_rotation.as_slice()), bits(b.d_local_rotation.as_slice()));
-            assert_eq!(bits(j.d_world_point.as_slice()), bits(b.d_world_point.as_slice()));
+            assert_eq!(
+                bits(j.d_local_rotation.as_slice()),
+                bits(b.d_local_rotation.as_slice())
+            );
+            assert_eq!(
+                bits(j.d_world_point.as_slice()),
+                bits(b.d_world_point.as_slice())
+            );
             assert_eq!(bits(j.d_pinhole.as_slice()), bits(b.d_pinhole.as_slice()));
-            assert_eq!(bits(j.d_distortion.as_slice()), bits(b.d_distortion.as_slice()));
+            assert_eq!(
+                bits(j.d_distortion.as_slice()),
+                bits(b.d_distortion.as_slice())
+            );
         }
     }
 }
@@ -187,25 +208,35 @@ fn check_undistortion<S: Real, D: BatchDistortion<S, N>, const N: usize>(
         Point2::new(f(1.0), S::INFINITY),
         Point2::new(f(1e7), f(-1e7)),
         Point2::new(f(-3e4), f(2e4)),
-        cam.pinhole.pixel_from_normalized(&Point2::origin()).unwrap(),
+        cam.pinhole
+            .pixel_from_normalized(&Point2::origin())
+            .unwrap(),
     ]);
     let focal = cam.pinhole.fx().max(cam.pinhole.fy());
     let opts = UndistortOptions::from_pixels(f(tolerance_px), focal).unwrap();
     let mut und = vec![Point2::origin(); px.len()];
     let mut ust = vec![PointStatus::Valid; px.len()];
-    let sum = cam.undistort_pixels(&px, &mut und, &mut ust, &opts).unwrap();
+    let sum = cam
+        .undistort_pixels(&px, &mut und, &mut ust, &opts)
+        .unwrap();
     let eps = S::EPSILON.to_f64();
     let mut rescues = 0;
     for (i, u) in px.iter().enumerate() {
         let r = cam.undistort_pixel(u, &opts);
-        let rescued = matches!(
-            r,
-            Err(Error::OutsideValidRegion | Error::NotConverged)
-        ) && ust[i].is_valid();
+        let rescued =
+            matches!(r, Err(Error::OutsideValidRegion | Error::NotConverged)) && ust[i].is_valid();
         if !rescued {
-            assert_eq!(ust[i], PointStatus::of(&r), "pixel {i} {u:?} N = {N} {:?}", cam.distortion.coefficients());
+            assert_eq!(
+                ust[i],
+                PointStatus::of(&r),
+                "pixel {i} {u:?} N = {N} {:?}",
+                cam.distortion.coefficients()
+            );
         }
-        let xd = cam.pinhole.normalized_from_pixel(u).unwrap_or(Point2::origin());
+        let xd = cam
+            .pinhole
+            .normalized_from_pixel(u)
+            .unwrap_or(Point2::origin());
         let x = und[i];
         let exact = match r {
             Ok(e) => e.point,
@@ -214,7 +245,10 @@ fn check_undistortion<S: Real, D: BatchDistortion<S, N>, const N: usize>(
             // tolerance (checked below).
             Err(_) if rescued => {
                 rescues += 1;
-                assert!(cam.distortion.is_valid(&x), "pixel {i}: rescued point outside");
+                assert!(
+                    cam.distortion.is_valid(&x),
+                    "pixel {i}: rescued point outside"
+                );
                 x
             }
             Err(_) => {
@@ -231,9 +265,17 @@ fn check_undistortion<S: Real, D: BatchDistortion<S, N>, const N: usize>(
         let back = cam.distortion.distort(&x).unwrap();
         let res = (back.x - xd.x).abs().max((back.y - xd.y).abs()).to_f64();
         let allowed = opts.tolerance.to_f64().max(64.0 * eps * scale) + 8.0 * eps * scale;
-        assert!(res <= allowed, "pixel {i} {u:?} (N = {N}, {:?}): residual {res:e} > {allowed:e}, status {:?}", cam.distortion.coefficients(), ust[i]);
+        assert!(
+            res <= allowed,
+            "pixel {i} {u:?} (N = {N}, {:?}): residual {res:e} > {allowed:e}, status {:?}",
+            cam.distortion.coefficients(),
+            ust[i]
+        );
         let d = (x.x - exact.x).to_f64().hypot((x.y - exact.y).to_f64());
-        assert!(d <= 100.0 * allowed, "pixel {i}: {d:e} from the per-point point");
+        assert!(
+            d <= 100.0 * allowed,
+            "pixel {i}: {d:e} from the per-point point"
+        );
     }
     assert!(rescues <= 16, "{rescues} pixels solved only by the batch");
     (sum.valid, sum.per_point)
@@ -254,7 +296,11 @@ fn f<S: Real, const N: usize>(v: [f64; N]) -> [S; N] {
 fn run_all<S: Real>(seed: u64) {
     let n = 5000;
     let bits = |a: &Point2<S>, b: &Point2<S>| same_bits(a, b);
-    let tol = if S::EPSILON.to_f64() < 1e-10 { 1e-6 } else { 1e-3 };
+    let tol = if S::EPSILON.to_f64() < 1e-10 {
+        1e-6
+    } else {
+        1e-3
+    };
 
     let c = cam::<S, _>(NoDistortion::<S>::new());
     let pts = points::<S>(n, seed, 3.0);
@@ -271,7 +317,10 @@ fn run_all<S: Real>(seed: u64) {
         check_jacobians(&c, &pts);
         check_undistortion(&c, &pts, tol);
     }
-    let lenses5: [[f64; 5]; 2] = [[-0.42, 0.18, 1e-3, -8e-4, -0.03], [-0.6, 0.0, 0.0, 0.0, 0.0]];
+    let lenses5: [[f64; 5]; 2] = [
+        [-0.42, 0.18, 1e-3, -8e-4, -0.03],
+        [-0.6, 0.0, 0.0, 0.0, 0.0],
+    ];
     for k in lenses5 {
         let d = OpenCv5::try_new(f::<S, 5>(k)).unwrap();
         let c = cam::<S, _>(d);

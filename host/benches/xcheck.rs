@@ -4,10 +4,21 @@
 //! | case | Obscura | reference |
 //! |------|---------|-----------|
 //! | projection, 10⁶ points | `Camera<OpenCv5>::project_world` | `cv::projectPoints` (one call) |
+//! | batch projection, 10⁶ points, opencv5 / kb4 | `Camera::project_world_points` (portable, and AVX2 when the CPU has it) | `cv::projectPoints` / `cv::fisheye::projectPoints` |
+//! | batch projection with Jacobians, 10⁶ points | `Camera::project_world_points_with_jacobians` | `cv::projectPoints` with its `jacobian` output |
+//! | batch undistortion, 10⁵ pixels, opencv5 / kb4 | `Camera::undistort_pixels` at [`UNDISTORT_TOL_PX`] | `cv::undistortPoints` / `cv::fisheye::undistortPoints` |
+//! | throughput, 10⁷ points on every core | `project_world_points` over rayon chunks | `cv::projectPoints`, one thread |
 //! | undistortion, 10⁵ pixels | the core's Newton, tolerance [`UNDISTORT_TOL_PX`] | `cv::undistortPoints`, EPS [`UNDISTORT_TOL_PX`] px |
 //! | calibration solve, 20 views 9×6 / 100 views 10×10 | plain least squares (σ included) | `calibrateCamera`, default termination |
 //! | corner detection, the 13 photos | `Detector::detect` | `findChessboardCorners` + `cornerSubPix` |
 //! | whole tool, the photos' corners | `obscura calibrate --corners` | `mrcal-calibrate-cameras` like-for-like |
+//!
+//! **AVX2.** The core is portable (x86_64 baseline: SSE2, 2 f64 per instruction). The batch
+//! rows also run the same generic batch code compiled for AVX2 (4 f64 per instruction): a
+//! `#[target_feature(enable = "avx2")]` wrapper in this file, entered after
+//! `is_x86_feature_detected!("avx2")` — the one `unsafe` call, here in the host bench, never in
+//! the core. Rust never contracts a·b + c into an FMA, so the AVX2 results are the portable
+//! ones bit for bit; the bench asserts it on every run.
 //!
 //! Times are medians over `OBSCURA_BENCH_REPS` (default 5) repetitions of wall-clock time,
 //! in ms; the undistortion row also reports the accuracy each reached (largest distance to a
@@ -27,10 +38,14 @@ use obscura::stats::{ErrorStats, median};
 use obscura::xcheck::mrcal::{MrcalMode, run_mrcal};
 use obscura::xcheck::opencv as cv;
 use obscura::xcheck::run::{plain_options, round_to_f32};
-use obscura_core::camera::distortion::{LensModel, OpenCv5, UndistortOptions};
+use obscura_core::camera::batch::{BatchDistortion, BatchSummary, PointStatus};
+use obscura_core::camera::distortion::{KannalaBrandt4, LensModel, OpenCv5, UndistortOptions};
 use obscura_core::linalg::{Point2, Point3, Vector3};
-use obscura_core::{Camera, Pinhole, Rigid3};
-use opencv::core::{Point2d, Vector};
+use obscura_core::{Camera, Pinhole, Rigid3, WorldProjectionJacobians};
+use opencv::calib3d;
+use opencv::core::{Mat, Point2d, Vector};
+use opencv::prelude::MatTraitConst;
+use rayon::prelude::*;
 
 /// Points projected.
 const N_PROJECT: usize = 1_000_000;
@@ -40,6 +55,122 @@ const N_UNDISTORT: usize = 100_000;
 const UNDISTORT_TOL_PX: f64 = 1e-6;
 /// OpenCV's undistortion iteration cap (enough to reach the tolerance everywhere here).
 const UNDISTORT_MAX_ITERATIONS: i32 = 1000;
+
+/// Points of the multi-threaded throughput row.
+const N_THROUGHPUT: usize = 10_000_000;
+/// Points per rayon task of the throughput row (a few hundred KiB of input and output).
+const THROUGHPUT_CHUNK: usize = 1 << 14;
+
+/// The batch entry points compiled for AVX2 (see the module docs): the generic core code
+/// inlined into functions with the `avx2` target feature.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::*;
+
+    #[target_feature(enable = "avx2")]
+    pub(crate) fn project_world_points<D: BatchDistortion<f64, N>, const N: usize>(
+        cam: &Camera<f64, D>,
+        pose: &Rigid3<f64>,
+        pts: &[Point3<f64>],
+        px: &mut [Point2<f64>],
+        st: &mut [PointStatus],
+    ) -> BatchSummary {
+        cam.project_world_points(pose, pts, px, st)
+            .expect("lengths")
+    }
+
+    #[target_feature(enable = "avx2")]
+    pub(crate) fn undistort_pixels<D: BatchDistortion<f64, N>, const N: usize>(
+        cam: &Camera<f64, D>,
+        pixels: &[Point2<f64>],
+        out: &mut [Point2<f64>],
+        st: &mut [PointStatus],
+        o: &UndistortOptions<f64>,
+    ) -> BatchSummary {
+        cam.undistort_pixels(pixels, out, st, o).expect("lengths")
+    }
+
+    /// Whether this CPU runs the functions above.
+    pub(crate) fn available() -> bool {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+}
+
+/// Batch world projection, through the AVX2 build when `use_avx2` (and the CPU has it).
+fn batch_project<D: BatchDistortion<f64, N>, const N: usize>(
+    use_avx2: bool,
+    cam: &Camera<f64, D>,
+    pose: &Rigid3<f64>,
+    pts: &[Point3<f64>],
+    px: &mut [Point2<f64>],
+    st: &mut [PointStatus],
+) -> BatchSummary {
+    #[cfg(target_arch = "x86_64")]
+    if use_avx2 && avx2::available() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of a
+        // `#[target_feature(enable = "avx2")]` function.
+        #[allow(unsafe_code)]
+        return unsafe { avx2::project_world_points(cam, pose, pts, px, st) };
+    }
+    let _ = use_avx2;
+    cam.project_world_points(pose, pts, px, st)
+        .expect("lengths")
+}
+
+/// Batch undistortion, through the AVX2 build when `use_avx2` (and the CPU has it).
+fn batch_undistort<D: BatchDistortion<f64, N>, const N: usize>(
+    use_avx2: bool,
+    cam: &Camera<f64, D>,
+    pixels: &[Point2<f64>],
+    out: &mut [Point2<f64>],
+    st: &mut [PointStatus],
+    o: &UndistortOptions<f64>,
+) -> BatchSummary {
+    #[cfg(target_arch = "x86_64")]
+    if use_avx2 && avx2::available() {
+        // SAFETY: as in `batch_project`.
+        #[allow(unsafe_code)]
+        return unsafe { avx2::undistort_pixels(cam, pixels, out, st, o) };
+    }
+    let _ = use_avx2;
+    cam.undistort_pixels(pixels, out, st, o).expect("lengths")
+}
+
+/// What the "AVX2" rows ran.
+fn avx2_note() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    if avx2::available() {
+        return "AVX2";
+    }
+    "portable (no AVX2 on this CPU)"
+}
+
+/// Whether two pixel slices are the same bits.
+fn same_bits(a: &[Point2<f64>], b: &[Point2<f64>]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits())
+}
+
+/// Largest pixel distance between our pixels and OpenCV's.
+fn max_gap(ours: &[Point2<f64>], theirs: &Vector<Point2d>) -> f64 {
+    ErrorStats::of(
+        ours.iter()
+            .zip(theirs.iter())
+            .map(|(a, b)| (a.x - b.x).hypot(a.y - b.y)),
+    )
+    .max
+}
+
+/// Largest error (px, at focal `f`) of normalised points against the true ones.
+fn max_error_px(f: f64, ours: impl Iterator<Item = [f64; 2]>, truth: &[[f64; 2]]) -> f64 {
+    ErrorStats::of(
+        ours.zip(truth)
+            .map(|(a, b)| f * (a[0] - b[0]).hypot(a[1] - b[1])),
+    )
+    .max
+}
 
 /// Median wall time of `f` in ms.
 fn time_ms(reps: usize, mut f: impl FnMut()) -> f64 {
@@ -69,6 +200,24 @@ fn camera() -> (Camera<f64, OpenCv5<f64>>, CameraFile) {
     );
     let file = CameraFile {
         model: LensModel::OpenCv5,
+        image_size: [1280, 960],
+        pinhole: [i[0], i[1], i[2], i[3], i[4]],
+        distortion: i[5..].to_vec(),
+        stddev: None,
+        rms_px: None,
+    };
+    (cam, file)
+}
+
+/// The default synthetic fisheye camera (kb4) as the core's typed camera and a camera file.
+fn fisheye_camera() -> (Camera<f64, KannalaBrandt4<f64>>, CameraFile) {
+    let i = default_intrinsics(LensModel::KannalaBrandt4);
+    let cam = Camera::new(
+        Pinhole::try_new(i[0], i[1], i[2], i[3], i[4]).expect("pinhole"),
+        KannalaBrandt4::try_new([i[5], i[6], i[7], i[8]]).expect("lens"),
+    );
+    let file = CameraFile {
+        model: LensModel::KannalaBrandt4,
         image_size: [1280, 960],
         pinhole: [i[0], i[1], i[2], i[3], i[4]],
         distortion: i[5..].to_vec(),
@@ -126,6 +275,7 @@ fn main() {
             .project_into(&cv_pts, r, t, &mut theirs)
             .expect("projectPoints");
     });
+    let reference_ms_projection = reference_ms;
     let gap = ErrorStats::of(
         ours.iter()
             .zip(theirs.iter())
@@ -190,6 +340,7 @@ fn main() {
             .map(|(a, b)| fx * (a.x - b[0]).hypot(a.y - b[1])),
     )
     .max;
+    let undistort_reference_ms = reference_ms;
     rows.push(Row {
         case: format!("undistortion, {N_UNDISTORT} pixels, tolerance {UNDISTORT_TOL_PX:e} px"),
         obscura_ms,
@@ -197,6 +348,268 @@ fn main() {
         reference_ms,
         note: format!("error vs the true rays: Obscura {err_ours:.1e} px, OpenCV {err_cv:.1e} px"),
     });
+
+    // Batch undistortion, opencv5 and kb4, against OpenCV at the same tolerance.
+    {
+        let px_in: Vec<Point2<f64>> = pixels.iter().map(|u| Point2::new(u[0], u[1])).collect();
+        let mut out = vec![Point2::origin(); px_in.len()];
+        let mut sts = vec![PointStatus::Valid; px_in.len()];
+        for use_avx2 in [false, true] {
+            let mut summary = BatchSummary::default();
+            let ms = time_ms(reps, || {
+                summary = batch_undistort(
+                    use_avx2,
+                    &cam,
+                    std::hint::black_box(&px_in),
+                    &mut out,
+                    &mut sts,
+                    &opts,
+                );
+            });
+            assert_eq!(summary.invalid, 0);
+            let err = max_error_px(fx, out.iter().map(|p| [p.x, p.y]), &truth);
+            rows.push(Row {
+                case: format!(
+                    "batch undistortion, {N_UNDISTORT} pixels (opencv5, {}), tolerance {UNDISTORT_TOL_PX:e} px",
+                    if use_avx2 { avx2_note() } else { "portable" }
+                ),
+                obscura_ms: ms,
+                reference: "cv::undistortPoints",
+                reference_ms: undistort_reference_ms,
+                note: format!(
+                    "error vs the true rays: Obscura {err:.1e} px, OpenCV {err_cv:.1e} px; {} of {} pixels took the per-point solver",
+                    summary.per_point,
+                    px_in.len()
+                ),
+            });
+        }
+        // The fisheye: pixels of the same points through the kb4 camera.
+        let (fcam, ffile) = fisheye_camera();
+        let fcv = cv::CvCamera::new(&ffile).expect("OpenCV fisheye camera");
+        let sample: Vec<Point3<f64>> = core_pts
+            .iter()
+            .step_by(N_PROJECT / N_UNDISTORT)
+            .take(N_UNDISTORT)
+            .copied()
+            .collect();
+        let fpx: Vec<Point2<f64>> = sample
+            .iter()
+            .map(|p| fcam.project_world(&pose, p).expect("fisheye pixel"))
+            .collect();
+        let ffx = ffile.pinhole[0];
+        let fopts = UndistortOptions::from_pixels(UNDISTORT_TOL_PX, ffx.max(ffile.pinhole[1]))
+            .expect("options");
+        let mut summary = BatchSummary::default();
+        for use_avx2 in [false, true] {
+            let ms = time_ms(reps, || {
+                summary = batch_undistort(
+                    use_avx2,
+                    &fcam,
+                    std::hint::black_box(&fpx),
+                    &mut out,
+                    &mut sts,
+                    &fopts,
+                );
+            });
+            assert_eq!(summary.invalid, 0);
+            let err = max_error_px(ffx, out.iter().map(|p| [p.x, p.y]), &truth);
+            // OpenCV's fisheye EPS is on the Newton step in θ (normalised units): the same
+            // tolerance divided by the focal length.
+            let fcrit =
+                cv::criteria(UNDISTORT_MAX_ITERATIONS, UNDISTORT_TOL_PX / ffx).expect("criteria");
+            let cv_in = cv::points2(&fpx.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>());
+            let mut cv_out = Vector::<Point2d>::new();
+            let cv_ms = time_ms(reps, || {
+                fcv.undistort_into(&cv_in, fcrit, &mut cv_out)
+                    .expect("fisheye::undistortPoints");
+            });
+            let err_fcv = max_error_px(ffx, cv_out.iter().map(|p| [p.x, p.y]), &truth);
+            rows.push(Row {
+                case: format!(
+                    "batch undistortion, {N_UNDISTORT} pixels (kb4, {}), tolerance {UNDISTORT_TOL_PX:e} px",
+                    if use_avx2 { avx2_note() } else { "portable" }
+                ),
+                obscura_ms: ms,
+                reference: "cv::fisheye::undistortPoints",
+                reference_ms: cv_ms,
+                note: format!(
+                    "error vs the true rays: Obscura {err:.1e} px, OpenCV {err_fcv:.1e} px; {} of {} pixels took the per-point solver",
+                    summary.per_point,
+                    fpx.len()
+                ),
+            });
+        }
+    }
+
+    // Batch projection, both lens families, portable and AVX2, against OpenCV.
+    let mut st = vec![PointStatus::Valid; N_PROJECT];
+    let mut batch_px = vec![Point2::origin(); N_PROJECT];
+    let mut batch_px_avx2 = vec![Point2::origin(); N_PROJECT];
+    let (fcam, ffile) = fisheye_camera();
+    let fcv = cv::CvCamera::new(&ffile).expect("OpenCV fisheye camera");
+    let per_point_px: Vec<Point2<f64>> = ours.iter().map(|o| Point2::new(o[0], o[1])).collect();
+    let mut cv_fish = Vector::<Point2d>::new();
+    let fish_ms = time_ms(reps, || {
+        fcv.project_into(&cv_pts, r, t, &mut cv_fish)
+            .expect("fisheye::projectPoints");
+    });
+    for (name, fisheye) in [("opencv5", false), ("kb4", true)] {
+        let (reference, reference_ms, theirs) = if fisheye {
+            ("cv::fisheye::projectPoints", fish_ms, &cv_fish)
+        } else {
+            ("cv::projectPoints", reference_ms_projection, &theirs)
+        };
+        for use_avx2 in [false, true] {
+            let out = if use_avx2 {
+                &mut batch_px_avx2
+            } else {
+                &mut batch_px
+            };
+            let mut summary = BatchSummary::default();
+            let ms = time_ms(reps, || {
+                summary = if fisheye {
+                    batch_project(
+                        use_avx2,
+                        &fcam,
+                        &pose,
+                        std::hint::black_box(&core_pts),
+                        out,
+                        &mut st,
+                    )
+                } else {
+                    batch_project(
+                        use_avx2,
+                        &cam,
+                        &pose,
+                        std::hint::black_box(&core_pts),
+                        out,
+                        &mut st,
+                    )
+                };
+            });
+            assert_eq!(summary.invalid, 0);
+            let gap = max_gap(out, theirs);
+            let mut note = format!("max difference {gap:.1e} px");
+            if !fisheye && !use_avx2 {
+                assert!(same_bits(out, &per_point_px), "batch != per-point");
+                note.push_str("; bit-identical to the per-point API");
+            }
+            if use_avx2 {
+                assert!(same_bits(&batch_px_avx2, &batch_px), "AVX2 != portable");
+                note.push_str("; bit-identical to the portable batch");
+            }
+            rows.push(Row {
+                case: format!(
+                    "batch projection, {N_PROJECT} points ({name}, {})",
+                    if use_avx2 { avx2_note() } else { "portable" }
+                ),
+                obscura_ms: ms,
+                reference,
+                reference_ms,
+                note,
+            });
+        }
+    }
+
+    // Batch projection with Jacobians against projectPoints with its jacobian output.
+    {
+        let rv = Vector3::new(r[0], r[1], r[2]);
+        let tv = Vector3::new(t[0], t[1], t[2]);
+        let first: WorldProjectionJacobians<f64, 5> = cam
+            .project_world_with_jacobians(&rv, &tv, &core_pts[0])
+            .expect("jacobians");
+        let mut jac = vec![first; N_PROJECT];
+        let ms = time_ms(reps, || {
+            let s = cam
+                .project_world_points_with_jacobians(
+                    &rv,
+                    &tv,
+                    std::hint::black_box(&core_pts),
+                    &mut jac,
+                    &mut st,
+                )
+                .expect("lengths");
+            assert_eq!(s.invalid, 0);
+        });
+        let rcv = Vector::<f64>::from_slice(&r);
+        let tcv = Vector::<f64>::from_slice(&t);
+        let mut cv_out = Vector::<Point2d>::new();
+        let mut cv_jac = Mat::default();
+        let cv_ms = time_ms(reps, || {
+            calib3d::project_points(
+                &cv_pts,
+                &rcv,
+                &tcv,
+                &cvcam.k,
+                &cvcam.d,
+                &mut cv_out,
+                &mut cv_jac,
+                0.0,
+            )
+            .expect("projectPoints with jacobian");
+        });
+        // Compare ∂u/∂fx of the first point (OpenCV's column 6: rvec 3, tvec 3, then fx).
+        let d_fx_cv = *cv_jac.at_2d::<f64>(0, 6).expect("jacobian entry");
+        rows.push(Row {
+            case: format!("batch projection with Jacobians, {N_PROJECT} points (opencv5)"),
+            obscura_ms: ms,
+            reference: "cv::projectPoints + jacobian",
+            reference_ms: cv_ms,
+            note: format!(
+                "∂u/∂fx of point 0: Obscura {:.12}, OpenCV {:.12}; Obscura also gives ∂u/∂P_w and ∂u/∂δ",
+                jac[0].d_pinhole[(0, 0)],
+                d_fx_cv
+            ),
+        });
+    }
+
+    // Multi-threaded throughput: 10⁷ points over rayon chunks on every core.
+    {
+        let big: Vec<Point3<f64>> = core_pts
+            .iter()
+            .cycle()
+            .take(N_THROUGHPUT)
+            .copied()
+            .collect();
+        let mut out = vec![Point2::origin(); N_THROUGHPUT];
+        let mut sts = vec![PointStatus::Valid; N_THROUGHPUT];
+        let one_ms = time_ms(reps, || {
+            batch_project(true, &cam, &pose, &big, &mut out, &mut sts);
+        });
+        let one = out.clone();
+        let par_ms = time_ms(reps, || {
+            big.par_chunks(THROUGHPUT_CHUNK)
+                .zip(out.par_chunks_mut(THROUGHPUT_CHUNK))
+                .zip(sts.par_chunks_mut(THROUGHPUT_CHUNK))
+                .for_each(|((p, o), s)| {
+                    batch_project(true, &cam, &pose, p, o, s);
+                });
+        });
+        assert!(same_bits(&out, &one), "threaded != one thread");
+        let big_cv = cv::points3(&big.iter().map(|p| [p.x, p.y, p.z]).collect::<Vec<_>>());
+        let mut big_theirs = Vector::<Point2d>::new();
+        let cv_ms = time_ms(reps, || {
+            cvcam
+                .project_into(&big_cv, r, t, &mut big_theirs)
+                .expect("projectPoints");
+        });
+        let threads = rayon::current_num_threads();
+        rows.push(Row {
+            case: format!(
+                "throughput, {N_THROUGHPUT} points (opencv5, {}), {threads} threads",
+                avx2_note()
+            ),
+            obscura_ms: par_ms,
+            reference: "cv::projectPoints, 1 thread",
+            reference_ms: cv_ms,
+            note: format!(
+                "{:.0} Mpoints/s on {threads} threads, {:.0} Mpoints/s on one ({:.2}× from threads)",
+                N_THROUGHPUT as f64 / par_ms / 1e3,
+                N_THROUGHPUT as f64 / one_ms / 1e3,
+                one_ms / par_ms
+            ),
+        });
+    }
 
     // Calibration solves.
     for (views, board) in [(20, [9, 6]), (100, [10, 10])] {

@@ -15,12 +15,12 @@
 //! branch-free. Measured against the libm backend over 10⁶ arguments spread on 40 decades
 //! (`core/tests/batch_atan.rs`): at most [`ATAN_MAX_ULPS`] ulp in f64 and in f32.
 
-use super::lanes::{Lane, LANES};
+use super::lanes::{LANES, Lane};
 use crate::math::{Real, c};
 
 /// The largest difference from the scalar backend's `atan`, in ulps of the result, asserted by
-/// the tests (measured: 1 in f64 and in f32; the bound leaves one for rounding paths the
-/// sampled arguments missed).
+/// the tests (measured over 10⁶ arguments: 2 in f64, 3 in f32 — the two reductions each add
+/// the rounding of a constant and of a quotient to the polynomial's).
 pub const ATAN_MAX_ULPS: f64 = 3.0;
 
 /// tan(π/8) = √2 − 1, the threshold of the second reduction.

@@ -453,7 +453,11 @@ impl<S: Real> DistortionKernel<S> for FisheyeKernel<S> {
         let mut x = *xd;
         let mut y = *yd;
         for i in 0..LANES {
-            let ratio = if rd[i] > S::ZERO { r[i] / rd[i] } else { S::ONE };
+            let ratio = if rd[i] > S::ZERO {
+                r[i] / rd[i]
+            } else {
+                S::ONE
+            };
             x[i] = ratio * xd[i];
             y[i] = ratio * yd[i];
             done[i] = done[i] && x[i].both_finite(y[i]);

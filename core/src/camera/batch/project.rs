@@ -148,7 +148,12 @@ fn store<S: Real>(
     status: &mut [PointStatus],
 ) -> usize {
     let mut flagged = 0;
-    for (i, (o, s)) in out.iter_mut().zip(status.iter_mut()).take(LANES).enumerate() {
+    for (i, (o, s)) in out
+        .iter_mut()
+        .zip(status.iter_mut())
+        .take(LANES)
+        .enumerate()
+    {
         o.x = u[i];
         o.y = v[i];
         *s = if ok[i] {
@@ -161,7 +166,44 @@ fn store<S: Real>(
     flagged
 }
 
-/// Runs `lanes` over every chunk (the tail padded), then `per_point` on every flagged point.
+/// The lanes of a full chunk (fixed indices: the loads unroll).
+#[inline(always)]
+fn load3_exact<S: Real>(points: &[Point3<S>; LANES]) -> [Lane<S>; 3] {
+    let mut p = [[S::ZERO; LANES]; 3];
+    for i in 0..LANES {
+        p[0][i] = points[i].x;
+        p[1][i] = points[i].y;
+        p[2][i] = points[i].z;
+    }
+    p
+}
+
+/// Stores a full chunk; returns the number of flagged lanes.
+#[inline(always)]
+pub(crate) fn store_exact<S: Real>(
+    u: &Lane<S>,
+    v: &Lane<S>,
+    ok: &Mask,
+    out: &mut [Point2<S>; LANES],
+    status: &mut [PointStatus; LANES],
+) -> usize {
+    let mut flagged = 0;
+    for i in 0..LANES {
+        out[i].x = u[i];
+        out[i].y = v[i];
+        status[i] = if ok[i] {
+            PointStatus::Valid
+        } else {
+            PointStatus::Other
+        };
+        flagged += usize::from(!ok[i]);
+    }
+    flagged
+}
+
+/// Runs `lanes` over every chunk (full chunks with fixed indices, the tail padded), then
+/// `per_point` on every flagged point.
+#[inline(always)]
 fn run<S: Real>(
     points: &[Point3<S>],
     pixels: &mut [Point2<S>],
@@ -173,13 +215,16 @@ fn run<S: Real>(
         return Err(Error::LengthMismatch);
     }
     let mut flagged = 0;
-    for ((p, o), s) in points
-        .chunks(LANES)
-        .zip(pixels.chunks_mut(LANES))
-        .zip(status.chunks_mut(LANES))
-    {
-        let (u, v, ok) = lanes(&load3(p));
-        flagged += store(&u, &v, &ok, o, s);
+    let (pc, pt) = points.as_chunks::<LANES>();
+    let (oc, ot) = pixels.as_chunks_mut::<LANES>();
+    let (sc, st) = status.as_chunks_mut::<LANES>();
+    for ((p, o), s) in pc.iter().zip(oc.iter_mut()).zip(sc.iter_mut()) {
+        let (u, v, ok) = lanes(&load3_exact(p));
+        flagged += store_exact(&u, &v, &ok, o, s);
+    }
+    if !pt.is_empty() {
+        let (u, v, ok) = lanes(&load3(pt));
+        flagged += store(&u, &v, &ok, ot, st);
     }
     if flagged > 0 {
         for ((p, o), s) in points.iter().zip(pixels.iter_mut()).zip(status.iter_mut()) {
@@ -218,6 +263,7 @@ impl<S: Real, D> Camera<S, D> {
     /// assert_eq!(status[1], PointStatus::BehindCamera);
     /// assert_eq!((summary.valid, summary.first_invalid), (1, Some(1)));
     /// ```
+    #[inline(always)]
     pub fn project_points<const N: usize>(
         &self,
         points: &[Point3<S>],
@@ -233,6 +279,7 @@ impl<S: Real, D> Camera<S, D> {
             points,
             pixels,
             status,
+            #[inline(always)]
             |p| camera_lanes(&kernel, &pin, p),
             |p| self.project(p),
         )
@@ -244,6 +291,7 @@ impl<S: Real, D> Camera<S, D> {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`] if the three slices differ in length.
+    #[inline(always)]
     pub fn project_world_points<const N: usize>(
         &self,
         camera_from_world: &Rigid3<S>,
@@ -261,6 +309,7 @@ impl<S: Real, D> Camera<S, D> {
             points,
             pixels,
             status,
+            #[inline(always)]
             |p| camera_lanes(&kernel, &pin, &pose.apply(p)),
             |p| self.project_world(camera_from_world, p),
         )

@@ -20,7 +20,7 @@ use crate::math::Real;
 use super::inverse_start::InverseStart;
 use super::kernel::{BatchDistortion, DistortionKernel, batch_tolerance};
 use super::lanes::{LANES, Lane};
-use super::project::PinholeLanes;
+use super::project::{PinholeLanes, store_exact};
 use super::status::{BatchSummary, PointStatus};
 
 /// The lanes of a chunk of pixels, padded with the principal point (the image centre of the
@@ -115,6 +115,7 @@ impl<S: Real, D> Camera<S, D> {
     /// assert!((points[0] - exact).norm() < 1e-8);
     /// assert_eq!(status[1], PointStatus::NotFinite);
     /// ```
+    #[inline(always)]
     pub fn undistort_pixels<const N: usize>(
         &self,
         pixels: &[Point2<S>],
@@ -140,6 +141,7 @@ impl<S: Real, D> Camera<S, D> {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`] if the slices differ in length.
+    #[inline(always)]
     pub fn undistort_pixels_with<const N: usize>(
         &self,
         undistorter: &BatchUndistorter<S, D::Kernel>,
@@ -156,13 +158,21 @@ impl<S: Real, D> Camera<S, D> {
         }
         let pad = (self.pinhole.cx(), self.pinhole.cy());
         let mut flagged = 0;
-        for ((p, o), s) in pixels
-            .chunks(LANES)
-            .zip(points.chunks_mut(LANES))
-            .zip(status.chunks_mut(LANES))
-        {
-            let (x, y, ok) = undistorter.chunk(&load2(p, pad));
-            for (i, (o, s)) in o.iter_mut().zip(s.iter_mut()).take(LANES).enumerate() {
+        let (pc, pt) = pixels.as_chunks::<LANES>();
+        let (oc, ot) = points.as_chunks_mut::<LANES>();
+        let (sc, st) = status.as_chunks_mut::<LANES>();
+        for ((p, o), s) in pc.iter().zip(oc.iter_mut()).zip(sc.iter_mut()) {
+            let mut lanes = [[S::ZERO; LANES]; 2];
+            for i in 0..LANES {
+                lanes[0][i] = p[i].x;
+                lanes[1][i] = p[i].y;
+            }
+            let (x, y, ok) = undistorter.chunk(&lanes);
+            flagged += store_exact(&x, &y, &ok, o, s);
+        }
+        if !pt.is_empty() {
+            let (x, y, ok) = undistorter.chunk(&load2(pt, pad));
+            for (i, (o, s)) in ot.iter_mut().zip(st.iter_mut()).take(LANES).enumerate() {
                 o.x = x[i];
                 o.y = y[i];
                 *s = if ok[i] {
