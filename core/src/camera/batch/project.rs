@@ -18,7 +18,7 @@ use super::lanes::{LANES, Lane, Mask};
 use super::status::{BatchSummary, PointStatus};
 
 /// K as lane constants.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct PinholeLanes<S> {
     fx: S,
     fy: S,

@@ -41,19 +41,9 @@ fn load2<S: Real>(pixels: &[Point2<S>], pad: (S, S)) -> [Lane<S>; 2] {
 #[derive(Clone, Copy, Debug)]
 pub struct BatchUndistorter<S: Real, K> {
     kernel: K,
-    pin: PinholeLanesDebug<S>,
+    pin: PinholeLanes<S>,
     start: InverseStart<S>,
     tolerance: S,
-}
-
-/// [`PinholeLanes`] with a `Debug` impl (the undistorter is `Debug`).
-#[derive(Clone, Copy)]
-struct PinholeLanesDebug<S>(PinholeLanes<S>);
-
-impl<S> core::fmt::Debug for PinholeLanesDebug<S> {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str("PinholeLanes")
-    }
 }
 
 impl<S: Real, K: DistortionKernel<S>> BatchUndistorter<S, K> {
@@ -61,7 +51,7 @@ impl<S: Real, K: DistortionKernel<S>> BatchUndistorter<S, K> {
     /// mask, for one chunk.
     #[inline(always)]
     fn chunk(&self, p: &[Lane<S>; 2]) -> (Lane<S>, Lane<S>, [bool; LANES]) {
-        let (xd, yd) = self.pin.0.normalized(&p[0], &p[1]);
+        let (xd, yd) = self.pin.normalized(&p[0], &p[1]);
         self.kernel.undistort(&self.start, &xd, &yd, self.tolerance)
     }
 }
@@ -84,7 +74,7 @@ impl<S: Real, D> Camera<S, D> {
         let start = InverseStart::fit(|r| kernel.radial(r), kernel.radial_limit(), rd_max);
         BatchUndistorter {
             kernel,
-            pin: PinholeLanesDebug(PinholeLanes::of(&self.pinhole)),
+            pin: PinholeLanes::of(&self.pinhole),
             start,
             tolerance: batch_tolerance(options),
         }
