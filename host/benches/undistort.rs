@@ -5,7 +5,7 @@
 //!
 //! | case | Obscura | OpenCV |
 //! |------|---------|--------|
-//! | map build, every pixel | `OutputToSource::source_pixel` (f64) into an f32 map | `initUndistortRectifyMap` (CV_32FC1) |
+//! | map build, every pixel | `OutputToSource::source_row` (the core's batch projection, f64) into an f32 map | `initUndistortRectifyMap` (CV_32FC1) |
 //! | remap with that map | `remap::remap_exact` reading the map (bilinear, 1/256 px) | `remap` INTER_LINEAR, float maps |
 //! | remap, compact map S = 16 | `remap::remap_with_map` (integer) | `remap` INTER_LINEAR, CV_16SC2 maps (`convertMaps`) |
 //! | whole undistortion | `undistort::resample` (lens per pixel, bilinear) | `undistort` |
@@ -20,6 +20,7 @@ use obscura::scene::SceneCamera;
 use obscura::stats::median;
 use obscura::undistort::{Interpolation, OutputToSource, Projection, Target, resample};
 use obscura_core::Pinhole;
+use obscura_core::camera::batch::PointStatus;
 use obscura_core::camera::distortion::{AnyDistortion, LensModel};
 use obscura_core::linalg::Point2;
 use obscura_core::remap::{
@@ -105,13 +106,21 @@ fn main() {
 
     // 1. Map build.
     let mut xy = vec![[0f32; 2]; W * H];
+    let mut rays = vec![obscura_core::linalg::Point3::origin(); W];
+    let mut row = vec![Point2::origin(); W];
+    let mut status = vec![PointStatus::Valid; W];
     let ours = time_ms(reps, || {
-        for (i, v) in xy.iter_mut().enumerate() {
-            let q = mapping
-                .source_pixel((i % W) as f64, (i / W) as f64)
-                .map_or([f32::NAN; 2], |q| [q.x as f32, q.y as f32]);
-            *v = q;
+        for (y, out_row) in xy.chunks_mut(W).enumerate() {
+            mapping.source_row(y, &mut rays, &mut row, &mut status);
+            for ((v, q), st) in out_row.iter_mut().zip(&row).zip(&status) {
+                *v = if *st == PointStatus::Valid {
+                    [q.x as f32, q.y as f32]
+                } else {
+                    [f32::NAN; 2]
+                };
+            }
         }
+        std::hint::black_box(&mut xy);
     });
     let (mut mapx, mut mapy) = (Mat::default(), Mat::default());
     let theirs = time_ms(reps, || {
@@ -147,6 +156,7 @@ fn main() {
     let ours = time_ms(reps, || {
         let mut dst = ImageMut::try_new(&mut out, W as u32, H as u32, W as u32).unwrap();
         remap::remap_exact(&dense, &image, &mut dst, 0, 0..H as u32).unwrap();
+        std::hint::black_box(&mut out);
     });
     let mut dst_mat = Mat::default();
     let theirs = time_ms(reps, || {
@@ -171,6 +181,7 @@ fn main() {
     let ours = time_ms(reps, || {
         let mut dst = ImageMut::try_new(&mut out, W as u32, H as u32, W as u32).unwrap();
         remap::remap_with_map(&map, &image, &mut dst, 0, 0..H as u32).unwrap();
+        std::hint::black_box(&mut out);
     });
     let (mut m1, mut m2) = (Mat::default(), Mat::default());
     opencv::imgproc::convert_maps(

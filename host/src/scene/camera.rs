@@ -7,6 +7,7 @@
 //! normalised point cannot represent. Unprojection is [`Camera::unproject`], or
 //! [`KannalaBrandt4::unproject_ray`] for the fisheye (rays beyond 90° included).
 
+use obscura_core::camera::batch::PointStatus;
 use obscura_core::camera::distortion::UndistortOptions;
 use obscura_core::linalg::{Point2, Point3, Vector3};
 use obscura_core::{AnyDistortion, Camera, Error, KannalaBrandt4, LensModel, Pinhole, Rigid3};
@@ -129,6 +130,34 @@ impl SceneCamera {
     ) -> Result<Point2<f64>, Error> {
         let xd = kb.project_ray(ray)?;
         self.pinhole.pixel_from_normalized(&xd)
+    }
+
+    /// [`SceneCamera::project`] of every point, through the core's batch projection
+    /// (`obscura_core::camera::batch`, bit-identical to the per-point projection); fisheye
+    /// points at or beyond 90° off-axis, which the batch reports behind the camera, are
+    /// projected one by one as [`SceneCamera::project`] does. `status[i]` is `Valid` exactly
+    /// when `pixels[i]` holds the projection.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] if the slices differ in length.
+    pub fn project_points(
+        &self,
+        points: &[Point3<f64>],
+        pixels: &mut [Point2<f64>],
+        status: &mut [PointStatus],
+    ) -> Result<(), Error> {
+        with_camera!(self, cam => cam.project_points(points, pixels, status))?;
+        if matches!(self.distortion, AnyDistortion::KannalaBrandt4(_)) {
+            for ((p, px), st) in points.iter().zip(pixels.iter_mut()).zip(status.iter_mut()) {
+                if *st == PointStatus::BehindCamera
+                    && let Ok(q) = self.project(p)
+                {
+                    *px = q;
+                    *st = PointStatus::Valid;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The unit ray (camera frame) of `pixel`: [`Camera::unproject`] with the default

@@ -10,7 +10,9 @@
 //!   `INTER_CUBIC`, in f64, rounded and clamped to the channel's range.
 
 use image::DynamicImage;
-use obscura_core::remap::{self, Image, ImageMut, Sample, SourceMapping};
+use obscura_core::camera::batch::PointStatus;
+use obscura_core::linalg::{Point2, Point3};
+use obscura_core::remap::{Image, Sample, fixed, sample};
 use rayon::prelude::*;
 
 use super::mapping::OutputToSource;
@@ -133,39 +135,38 @@ where
     let (w, h) = (mapping.target.width, mapping.target.height);
     let mut out = vec![[T::default(); C]; w * h];
     let fill = [T::default(); C];
+    // Sizes are checked by the callers (≤ 2¹⁵ per side), so the u32 views always exist.
+    let (Ok(swu), Ok(shu)) = (u32::try_from(sw), u32::try_from(sh)) else {
+        return out;
+    };
+    let Ok(image) = Image::try_new(src, swu, shu, swu) else {
+        return out;
+    };
     out.par_chunks_mut(w * STRIP_ROWS)
         .enumerate()
         .for_each(|(k, strip)| {
-            let rows = strip.len() / w;
             let strip_mapping = OutputToSource {
                 row_offset: (k * STRIP_ROWS) as f64,
                 ..*mapping
             };
-            if interpolation == Interpolation::Bilinear {
-                // Sizes are checked by the callers (≤ 2¹⁵ per side): the conversions hold.
-                let (Ok(swu), Ok(shu), Ok(wu), Ok(ru)) = (
-                    u32::try_from(sw),
-                    u32::try_from(sh),
-                    u32::try_from(w),
-                    u32::try_from(rows),
-                ) else {
-                    return;
-                };
-                if let (Ok(image), Ok(mut dst)) = (
-                    Image::try_new(src, swu, shu, swu),
-                    ImageMut::try_new(strip, wu, ru, wu),
-                ) {
-                    let _ = remap::remap_exact(&strip_mapping, &image, &mut dst, fill, 0..ru);
-                }
-                return;
-            }
-            for (i, px) in strip.iter_mut().enumerate() {
-                let (x, y) = ((i % w) as f64, (i / w) as f64);
-                *px = strip_mapping
-                    .source_pixel(x, y)
-                    .ok()
-                    .and_then(|p| sample_f64(src, (sw, sh), p.x, p.y, interpolation))
+            let mut rays = vec![Point3::origin(); w];
+            let mut positions = vec![Point2::origin(); w];
+            let mut status = vec![PointStatus::Valid; w];
+            for (y, row) in strip.chunks_mut(w).enumerate() {
+                strip_mapping.source_row(y, &mut rays, &mut positions, &mut status);
+                for ((px, p), st) in row.iter_mut().zip(&positions).zip(&status) {
+                    if *st != PointStatus::Valid {
+                        *px = fill;
+                        continue;
+                    }
+                    *px = match interpolation {
+                        Interpolation::Bilinear => fixed::from_real(p.x)
+                            .zip(fixed::from_real(p.y))
+                            .and_then(|(u, v)| sample::bilinear(&image, u, v, fill)),
+                        _ => sample_f64(src, (sw, sh), p.x, p.y, interpolation),
+                    }
                     .unwrap_or(fill);
+                }
             }
         });
     out
