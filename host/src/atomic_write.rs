@@ -23,10 +23,12 @@
 //! assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1); // no temporary left behind
 //! ```
 
+use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// Whether an existing destination may be replaced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +71,110 @@ pub enum WriteError {
 /// Distinguishes temporary files of one process (several threads write PNGs at once).
 static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
+/// What to undo for one file if the run is interrupted or its output set fails.
+#[derive(Debug)]
+enum Undo {
+    /// A temporary file (or one this run published): delete it.
+    Remove(PathBuf),
+    /// A staging directory of files written by another module: delete it with its contents.
+    RemoveDir(PathBuf),
+    /// A destination replaced by this run: put the previous file (kept as `backup`) back.
+    Restore {
+        /// The saved previous file.
+        backup: PathBuf,
+        /// The destination.
+        path: PathBuf,
+    },
+}
+
+impl Undo {
+    fn run(&self) {
+        match self {
+            Self::Remove(p) => {
+                let _ = std::fs::remove_file(p);
+            }
+            Self::RemoveDir(p) => {
+                let _ = std::fs::remove_dir_all(p);
+            }
+            Self::Restore { backup, path } => {
+                let _ = std::fs::rename(backup, path);
+            }
+        }
+    }
+}
+
+/// The undo actions of every file in flight, by id. Every file-system step that changes what
+/// must be undone (creating a temporary, publishing) happens while this lock is held, so the
+/// signal handler, which takes the lock and never releases it, always sees the truth.
+static IN_FLIGHT: Mutex<Option<HashMap<u64, Undo>>> = Mutex::new(None);
+
+fn in_flight() -> MutexGuard<'static, Option<HashMap<u64, Undo>>> {
+    IN_FLIGHT.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Runs `op` under the lock and records its undo (if it succeeded) under a new id.
+fn register<T>(op: impl FnOnce() -> std::io::Result<(T, Undo)>) -> std::io::Result<(T, u64)> {
+    let mut guard = in_flight();
+    let (value, undo) = op()?;
+    let id = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+    guard.get_or_insert_with(HashMap::new).insert(id, undo);
+    Ok((value, id))
+}
+
+/// Forgets `id` (its file was published for good or already removed).
+fn forget(id: u64) {
+    if let Some(map) = in_flight().as_mut() {
+        map.remove(&id);
+    }
+}
+
+/// Undoes `id` now (error paths) and forgets it.
+fn undo(id: u64) {
+    let taken = in_flight().as_mut().and_then(|m| m.remove(&id));
+    if let Some(u) = taken {
+        u.run();
+    }
+}
+
+/// Signals after which the temporary files are removed: Ctrl-C, `kill`, a closed terminal.
+const CLEANUP_SIGNALS: [i32; 3] = [
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGHUP,
+];
+
+/// Exit status after a signal: 128 + the signal number (the shell's convention).
+const SIGNAL_EXIT_BASE: i32 = 128;
+
+/// Installs the interrupt handler (called once by `main`): on Ctrl-C, `SIGTERM` or `SIGHUP` a
+/// thread removes every temporary file in flight, rolls back a multi-file output that was being
+/// published, and exits with 128 + the signal number. Without it (a library user) the
+/// temporary files of an interrupted process stay behind, named `.NAME.tmp-PID-N`.
+///
+/// # Errors
+/// The operating system's error if the handler cannot be installed.
+pub fn install_interrupt_cleanup() -> std::io::Result<()> {
+    let mut signals = signal_hook::iterator::Signals::new(CLEANUP_SIGNALS)?;
+    std::thread::Builder::new()
+        .name("interrupt-cleanup".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                let mut guard = in_flight();
+                if let Some(map) = guard.take() {
+                    // Replaced files are put back before their backups' names are removed.
+                    let mut undos: Vec<&Undo> = map.values().collect();
+                    undos.sort_by_key(|u| !matches!(u, Undo::Restore { .. }));
+                    for u in undos {
+                        u.run();
+                    }
+                }
+                // The lock stays held: no writer creates or publishes anything after this.
+                std::process::exit(SIGNAL_EXIT_BASE + sig);
+            }
+        })?;
+    Ok(())
+}
+
 /// Refuses early when `path` exists and `overwrite` is [`Overwrite::Refuse`], so a command can
 /// check all its outputs before doing any work.
 ///
@@ -83,32 +189,246 @@ pub fn check_writable(path: &Path, overwrite: Overwrite) -> Result<(), WriteErro
     Ok(())
 }
 
-/// Writes `bytes` to `path` atomically (module docs).
+/// Two outputs of one command that name the same file (after resolving the directory: `a.json`
+/// and `./a.json` are one file), as the two option names, for a usage error before anything
+/// runs. `outputs` pairs each option name with its path.
+///
+/// ```
+/// use obscura::atomic_write::same_output;
+/// let a = std::path::Path::new("cam.json");
+/// let b = std::path::Path::new("./cam.json");
+/// let c = std::path::Path::new("cam.yaml");
+/// assert_eq!(same_output(&[("--out", a), ("--opencv-yaml", c)]), None);
+/// assert_eq!(same_output(&[("--out", a), ("--opencv-yaml", b)]), Some(("--out", "--opencv-yaml")));
+/// ```
+#[must_use]
+pub fn same_output<'a>(outputs: &[(&'a str, &Path)]) -> Option<(&'a str, &'a str)> {
+    let key = |p: &Path| {
+        let dir = parent_dir(p);
+        let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+        dir.join(p.file_name().unwrap_or_default())
+    };
+    for (i, (a, pa)) in outputs.iter().enumerate() {
+        for (b, pb) in &outputs[i + 1..] {
+            if key(pa) == key(pb) {
+                return Some((a, b));
+            }
+        }
+    }
+    None
+}
+
+/// Writes `bytes` to `path` atomically (module docs): an [`OutputSet`] of one file.
 ///
 /// # Errors
 /// [`WriteError::Exists`] if `path` exists and `overwrite` is [`Overwrite::Refuse`];
 /// [`WriteError::Io`] if the directory is not writable or the disk is full.
 pub fn write_atomic(path: &Path, bytes: &[u8], overwrite: Overwrite) -> Result<(), WriteError> {
-    check_writable(path, overwrite)?;
-    let io = |source| WriteError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let (temp_path, mut temp) = create_temp(path).map_err(io)?;
-    let result = temp
-        .write_all(bytes)
-        .and_then(|()| temp.sync_all())
-        .map_err(io)
-        .and_then(|()| {
-            drop(temp);
-            publish(&temp_path, path, overwrite)
-        });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp_path);
+    let set = OutputSet::new(overwrite);
+    set.stage(path, bytes)?;
+    set.commit()
+}
+
+/// A file written to its temporary and waiting to be published.
+#[derive(Debug)]
+struct Staged {
+    /// The temporary file's undo id.
+    id: u64,
+    temp: PathBuf,
+    dest: PathBuf,
+}
+
+/// The outputs of one command, all or nothing: each is written to its temporary file
+/// ([`stage`](Self::stage), from any thread), and [`commit`](Self::commit) publishes them all
+/// only once every one is on disk. A failure while staging, or dropping the set without
+/// committing, removes every temporary; a failure while publishing (rare: the data is already
+/// on disk) removes the files this set published and puts back the files it replaced, so the
+/// directory is as before the run. An interrupt does the same ([`install_interrupt_cleanup`]).
+///
+/// ```
+/// use obscura::atomic_write::{OutputSet, Overwrite};
+/// let dir = tempfile::tempdir().unwrap();
+/// let set = OutputSet::new(Overwrite::Refuse);
+/// set.stage(&dir.path().join("a.json"), b"a").unwrap();
+/// set.stage(&dir.path().join("b.json"), b"b").unwrap();
+/// drop(set); // not committed: nothing is left
+/// assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+/// let set = OutputSet::new(Overwrite::Refuse);
+/// set.stage(&dir.path().join("a.json"), b"a").unwrap();
+/// set.commit().unwrap();
+/// assert_eq!(std::fs::read(dir.path().join("a.json")).unwrap(), b"a");
+/// ```
+#[derive(Debug)]
+pub struct OutputSet {
+    overwrite: Overwrite,
+    staged: Mutex<Vec<Staged>>,
+}
+
+impl OutputSet {
+    /// An empty set whose files replace existing ones only with [`Overwrite::Replace`].
+    #[must_use]
+    pub const fn new(overwrite: Overwrite) -> Self {
+        Self {
+            overwrite,
+            staged: Mutex::new(Vec::new()),
+        }
     }
-    result?;
-    sync_parent(path);
-    Ok(())
+
+    fn staged(&self) -> MutexGuard<'_, Vec<Staged>> {
+        self.staged.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Writes `bytes` to a temporary file next to `path` (flushed to disk) for [`commit`](Self::commit).
+    ///
+    /// # Errors
+    /// [`WriteError::Exists`] as [`check_writable`]; [`WriteError::Io`] (the temporary is
+    /// removed).
+    pub fn stage(&self, path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+        check_writable(path, self.overwrite)?;
+        let io = |source| WriteError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let ((temp_path, mut temp), id) = register(|| {
+            let (p, f) = create_temp(path)?;
+            let undo = Undo::Remove(p.clone());
+            Ok(((p, f), undo))
+        })
+        .map_err(io)?;
+        if let Err(e) = temp.write_all(bytes).and_then(|()| temp.sync_all()) {
+            drop(temp);
+            undo(id);
+            return Err(io(e));
+        }
+        self.staged().push(Staged {
+            id,
+            temp: temp_path,
+            dest: path.to_path_buf(),
+        });
+        Ok(())
+    }
+
+    /// Takes a file that another module has written completely (in a directory on the same file
+    /// system as `dest`, e.g. a [`StagingDir`]) as the content of `dest`.
+    ///
+    /// # Errors
+    /// [`WriteError::Exists`] as [`check_writable`].
+    pub fn adopt(&self, written: &Path, dest: &Path) -> Result<(), WriteError> {
+        check_writable(dest, self.overwrite)?;
+        let ((), id) =
+            register(|| Ok(((), Undo::Remove(written.to_path_buf())))).map_err(|source| {
+                WriteError::Io {
+                    path: dest.to_path_buf(),
+                    source,
+                }
+            })?;
+        self.staged().push(Staged {
+            id,
+            temp: written.to_path_buf(),
+            dest: dest.to_path_buf(),
+        });
+        Ok(())
+    }
+
+    /// Publishes every staged file (module docs); on failure the directory is left as it was.
+    ///
+    /// # Errors
+    /// [`WriteError::Exists`] if a destination appeared meanwhile ([`Overwrite::Refuse`]),
+    /// [`WriteError::Io`] if a rename fails.
+    pub fn commit(self) -> Result<(), WriteError> {
+        let staged = std::mem::take(&mut *self.staged());
+        let mut published: Vec<u64> = Vec::new();
+        let mut backups: Vec<u64> = Vec::new();
+        let mut result = Ok(());
+        for s in &staged {
+            match publish(s, self.overwrite) {
+                Ok((undo_id, backup_id)) => {
+                    published.push(undo_id);
+                    backups.extend(backup_id);
+                }
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
+        }
+        if result.is_err() {
+            for id in published.into_iter().rev() {
+                undo(id);
+            }
+            for s in &staged {
+                undo(s.id);
+            }
+            for id in backups {
+                undo(id);
+            }
+            return result;
+        }
+        for s in &staged {
+            forget(s.id);
+            sync_parent(&s.dest);
+        }
+        for id in published {
+            forget(id);
+        }
+        for id in backups {
+            // The previous files are no longer needed: delete them.
+            let taken = in_flight().as_mut().and_then(|m| m.remove(&id));
+            if let Some(Undo::Remove(p)) = taken {
+                let _ = std::fs::remove_file(p);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        for s in std::mem::take(&mut *self.staged()) {
+            undo(s.id);
+        }
+    }
+}
+
+/// A directory for files that other modules write by path (the report's plots): created as
+/// `.NAME.staging-PID-N` inside `parent`, removed on drop and on an interrupt; its files are
+/// published with [`OutputSet::adopt`].
+#[derive(Debug)]
+pub struct StagingDir {
+    path: PathBuf,
+    id: u64,
+}
+
+impl StagingDir {
+    /// Creates the directory inside `parent` (which must exist).
+    ///
+    /// # Errors
+    /// [`WriteError::Io`] naming `parent`.
+    pub fn new(parent: &Path, name: &str) -> Result<Self, WriteError> {
+        let (path, id) = register(|| {
+            let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+            let p = parent.join(format!(".{name}.staging-{}-{n}", std::process::id()));
+            std::fs::create_dir(&p)?;
+            Ok((p.clone(), Undo::RemoveDir(p)))
+        })
+        .map_err(|source| WriteError::Io {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+        Ok(Self { path, id })
+    }
+
+    /// The directory.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for StagingDir {
+    fn drop(&mut self) {
+        undo(self.id);
+    }
 }
 
 /// Creates `.NAME.tmp-PID-N` next to `path`, exclusively.
@@ -128,25 +448,78 @@ fn create_temp(path: &Path) -> std::io::Result<(PathBuf, File)> {
     }
 }
 
-/// Moves the finished temporary file onto the destination.
-fn publish(temp: &Path, path: &Path, overwrite: Overwrite) -> Result<(), WriteError> {
+/// Moves one finished temporary file onto its destination; returns the undo id of the
+/// published file and, for a replaced file, the id of its backup (deleted after the commit).
+fn publish(s: &Staged, overwrite: Overwrite) -> Result<(u64, Option<u64>), WriteError> {
     let io = |source| WriteError::Io {
-        path: path.to_path_buf(),
+        path: s.dest.clone(),
         source,
     };
     match overwrite {
-        Overwrite::Replace => std::fs::rename(temp, path).map_err(io),
-        Overwrite::Refuse => match std::fs::hard_link(temp, path) {
-            Ok(()) => {
-                let _ = std::fs::remove_file(temp);
-                Ok(())
+        Overwrite::Replace => {
+            // The previous file, if any, is kept as a backup until the whole set is published.
+            let backup = match std::fs::symlink_metadata(&s.dest) {
+                Ok(_) => {
+                    let (b, id) = register(|| {
+                        let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+                        let name = s.dest.file_name().unwrap_or_default().to_string_lossy();
+                        let b = parent_dir(&s.dest)
+                            .join(format!(".{name}.old-{}-{n}", std::process::id()));
+                        std::fs::hard_link(&s.dest, &b)?;
+                        Ok((b.clone(), Undo::Remove(b)))
+                    })
+                    .map_err(io)?;
+                    Some((b, id))
+                }
+                Err(_) => None,
+            };
+            let renamed = register(|| {
+                std::fs::rename(&s.temp, &s.dest)?;
+                let undo = match &backup {
+                    Some((b, _)) => Undo::Restore {
+                        backup: b.clone(),
+                        path: s.dest.clone(),
+                    },
+                    None => Undo::Remove(s.dest.clone()),
+                };
+                Ok(((), undo))
+            });
+            match renamed {
+                Ok(((), id)) => {
+                    forget(s.id);
+                    Ok((id, backup.map(|(_, id)| id)))
+                }
+                Err(e) => {
+                    if let Some((_, id)) = backup {
+                        undo(id);
+                    }
+                    Err(io(e))
+                }
             }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(WriteError::Exists {
-                path: path.to_path_buf(),
-            }),
-            // A file system without hard links: the existence check above is all there is.
-            Err(_) => std::fs::rename(temp, path).map_err(io),
-        },
+        }
+        Overwrite::Refuse => {
+            let linked = register(|| match std::fs::hard_link(&s.temp, &s.dest) {
+                Ok(()) => Ok(((), Undo::Remove(s.dest.clone()))),
+                // A file system without hard links: the existence check is all there is.
+                Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
+                    std::fs::rename(&s.temp, &s.dest)?;
+                    Ok(((), Undo::Remove(s.dest.clone())))
+                }
+                Err(e) => Err(e),
+            });
+            match linked {
+                Ok(((), id)) => {
+                    undo(s.id); // the temporary's name
+                    Ok((id, None))
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    Err(WriteError::Exists {
+                        path: s.dest.clone(),
+                    })
+                }
+                Err(e) => Err(io(e)),
+            }
+        }
     }
 }
 

@@ -45,6 +45,7 @@ pub mod detect;
 pub mod exit_code;
 pub mod formats;
 pub mod imageio;
+pub mod input_file;
 pub mod poses;
 pub mod random;
 pub mod render;

@@ -39,14 +39,36 @@ enum Command {
 /// Parses the arguments, runs the subcommand, and exits with the code of
 /// [`obscura::exit_code`] (the error, with its causes, on standard error).
 fn main() -> std::process::ExitCode {
+    obscura::cli::stdio::guard_standard_streams();
+    // Without the handler an interrupted run leaves its temporary files; it still runs.
+    if let Err(e) = obscura::atomic_write::install_interrupt_cleanup() {
+        obscura::cli::stdio::note(&format!("warning: no interrupt handler: {e}"));
+    }
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => obscura::exit_code::Code::Success.exit_code(),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            obscura::cli::stdio::note(&format!("error: {}", error_message(&e)));
             obscura::exit_code::classify(&e).exit_code()
         }
     }
+}
+
+/// The error and its causes, `: `-separated, leaving out a cause whose text the message
+/// already ends with (an error that displays its source would otherwise repeat it).
+fn error_message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if text.ends_with(&c) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&c);
+    }
+    text
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {

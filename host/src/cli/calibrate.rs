@@ -19,13 +19,12 @@
 //! reason; it does not fail the command. With `--json` both become top-level objects
 //! (`"model_selection"`, `"cross_validation"`).
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
+use crate::atomic_write::{OutputSet, Overwrite, WriteError, check_writable, same_output};
 use crate::calibrate::cross_validation::{
     self, CrossValidationOptions, DEFAULT_SEED, LEAVE_ONE_OUT_MAX_VIEWS,
 };
@@ -114,8 +113,8 @@ pub struct CalibrateArgs {
     /// With images: also write the detected corners (corners.json).
     #[arg(long, value_name = "FILE")]
     pub save_corners: Option<PathBuf>,
-    /// Images processed in parallel during detection (default: the number of CPUs).
-    #[arg(long, value_name = "N")]
+    /// Images processed in parallel during detection, 1 to 256 (default: the number of CPUs).
+    #[arg(long, value_name = "N", value_parser = crate::cli::jobs::parse_jobs)]
     pub jobs: Option<usize>,
     /// Fewest visible corners for a partial board to be used, as `obscura detect
     /// --min-corners` (default: obscura::detect::DEFAULT_MIN_CORNERS).
@@ -169,25 +168,41 @@ pub enum CalibrateCommandError {
     Output(#[from] WriteError),
 }
 
-fn write_file(path: &Path, text: &str, force: bool) -> Result<(), CalibrateCommandError> {
-    Ok(write_atomic(
-        path,
-        text.as_bytes(),
-        Overwrite::from_force(force),
-    )?)
-}
-
-/// The output files the arguments ask for.
-fn output_paths(args: &CalibrateArgs) -> Vec<&Path> {
+/// The output files the arguments ask for, with their option names.
+fn output_paths(args: &CalibrateArgs) -> Vec<(&'static str, &Path)> {
     [
-        &args.out,
-        &args.opencv_yaml,
-        &args.mrcal,
-        &args.save_corners,
+        ("--out", &args.out),
+        ("--opencv-yaml", &args.opencv_yaml),
+        ("--mrcal", &args.mrcal),
+        ("--save-corners", &args.save_corners),
     ]
     .into_iter()
-    .filter_map(|p| p.as_deref())
+    .filter_map(|(flag, p)| Some((flag, p.as_deref()?)))
     .collect()
+}
+
+/// Options that would be silently ignored, and outputs that name one file: usage errors
+/// before any work.
+fn check_argument_combinations(args: &CalibrateArgs) -> Result<(), CalibrateCommandError> {
+    if args.save_corners.is_some() && args.corners.is_some() {
+        return Err(CalibrateCommandError::Arguments(
+            "--save-corners writes the corners detected in images; with --corners there are \
+             none to write"
+                .into(),
+        ));
+    }
+    if args.aspect_ratio != 1.0 && !args.fix.iter().any(|f| f.trim() == "aspect") {
+        return Err(CalibrateCommandError::Arguments(format!(
+            "--aspect-ratio {} has an effect only with --fix aspect",
+            args.aspect_ratio
+        )));
+    }
+    if let Some((a, b)) = same_output(&output_paths(args)) {
+        return Err(CalibrateCommandError::Arguments(format!(
+            "{a} and {b} name the same file: each output needs its own path"
+        )));
+    }
+    Ok(())
 }
 
 /// An image left out before calibration, and why.
@@ -200,10 +215,7 @@ fn detect_images(
     args: &CalibrateArgs,
     board: BoardSize,
 ) -> Result<(CornersFile, Vec<Unused>), CalibrateCommandError> {
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let jobs = crate::cli::jobs::resolve_jobs(args.jobs);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -237,7 +249,7 @@ fn detect_images(
                     let entry = detect_file(det, path, board);
                     let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                     if !args.quiet {
-                        eprintln!("[{k}/{n}] {}", describe(&entry));
+                        crate::cli::stdio::note(&format!("[{k}/{n}] {}", describe(&entry)));
                     }
                     entry
                 },
@@ -358,10 +370,13 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         }
         .into());
     }
+    check_argument_combinations(args)?;
     // Refuse existing outputs before any work, so a long detection is not lost at the end.
-    for p in output_paths(args) {
+    for (_, p) in output_paths(args) {
         check_writable(p, Overwrite::from_force(args.force))?;
     }
+    // Every output file of the run, published together at the end (or none of them).
+    let outputs = OutputSet::new(Overwrite::from_force(args.force));
     let mut unused = Vec::new();
     let file = match (&args.corners, args.board) {
         (Some(path), board) => {
@@ -380,7 +395,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
         (None, Some(board)) => {
             let (f, left_out) = detect_images(args, board)?;
             if let Some(p) = &args.save_corners {
-                write_file(p, &to_json(&f), args.force)?;
+                outputs.stage(p, to_json(&f).as_bytes())?;
             }
             unused = left_out;
             f
@@ -394,12 +409,12 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
     let (obs, skipped) = Observations::from_corners_file(&file, args.square)?;
     if !args.quiet {
         for s in &skipped {
-            eprintln!("calibrate: skipping {}: {}", s.image, s.reason);
+            crate::cli::stdio::note(&format!("calibrate: skipping {}: {}", s.image, s.reason));
         }
         for u in &unused {
-            eprintln!("calibrate: skipping {}: {}", u.image, u.reason);
+            crate::cli::stdio::note(&format!("calibrate: skipping {}: {}", u.image, u.reason));
         }
-        eprintln!(
+        crate::cli::stdio::note(&format!(
             "calibrate: {} of {} images usable; model {}",
             obs.views.len(),
             file.images.len() + unused.len(),
@@ -408,12 +423,12 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
             } else {
                 opts.model.name()
             }
-        );
+        ));
     }
     let verbose = args.verbose && !args.quiet;
     let stage = |line: &str| {
         if !args.quiet {
-            eprintln!("calibrate: {line}");
+            crate::cli::stdio::note(&format!("calibrate: {line}"));
         }
     };
     let mut sections = serde_json::Map::new();
@@ -466,7 +481,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
             cross_validation::to_json_value(cv),
         );
     }
-    write_outputs(args, &cal, &obs, &sections, &text, cross.as_ref())?;
+    write_outputs(args, outputs, &cal, &obs, &sections, &text, cross.as_ref())?;
     Ok(cal)
 }
 
@@ -479,22 +494,25 @@ fn fit(
     Ok(calibrate_with_progress(obs, opts, |p| {
         if verbose {
             match p {
-                Progress::Stage(s) => eprintln!("calibrate: {s}"),
-                Progress::Iteration(it) => eprintln!(
+                Progress::Stage(s) => crate::cli::stdio::note(&format!("calibrate: {s}")),
+                Progress::Iteration(it) => crate::cli::stdio::note(&format!(
                     "  iteration {:3}: cost {:.9e} px², λ {:.1e}, {}",
                     it.iteration,
                     it.cost,
                     it.lambda,
                     if it.accepted { "accepted" } else { "rejected" }
-                ),
+                )),
             }
         }
     })?)
 }
 
-/// Writes the camera files and the report (standard output).
+/// Writes the camera files and the report (standard output): the files are staged with the
+/// run's other outputs, the report written, and then all files are published (none if
+/// anything failed, the report included).
 fn write_outputs(
     args: &CalibrateArgs,
+    outputs: OutputSet,
     cal: &crate::calibrate::Calibration,
     obs: &Observations,
     sections: &serde_json::Map<String, serde_json::Value>,
@@ -503,13 +521,13 @@ fn write_outputs(
 ) -> Result<(), CalibrateCommandError> {
     let camera = CameraFile::from_calibration(cal);
     if let Some(p) = &args.out {
-        write_file(p, &camera_json::to_json(&camera), args.force)?;
+        outputs.stage(p, camera_json::to_json(&camera).as_bytes())?;
     }
     if let Some(p) = &args.opencv_yaml {
-        write_file(p, &opencv_yaml::to_yaml(&camera), args.force)?;
+        outputs.stage(p, opencv_yaml::to_yaml(&camera).as_bytes())?;
     }
     if let Some(p) = &args.mrcal {
-        write_file(p, &cameramodel::to_cameramodel(&camera)?, args.force)?;
+        outputs.stage(p, cameramodel::to_cameramodel(&camera)?.as_bytes())?;
     }
     let text = if args.json {
         if sections.is_empty() {
@@ -525,16 +543,14 @@ fn write_outputs(
         }
         t
     };
-    std::io::stdout()
-        .lock()
-        .write_all(text.as_bytes())
-        .map_err(|source| CalibrateCommandError::Write {
-            path: PathBuf::from("-"),
-            source,
-        })?;
+    crate::cli::stdio::write_stdout(&text).map_err(|source| CalibrateCommandError::Write {
+        path: PathBuf::from("-"),
+        source,
+    })?;
+    outputs.commit()?;
     if args.json && !args.quiet {
         for w in &cal.warnings {
-            eprintln!("calibrate: warning: {w}");
+            crate::cli::stdio::note(&format!("calibrate: warning: {w}"));
         }
     }
     Ok(())

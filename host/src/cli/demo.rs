@@ -7,12 +7,12 @@
 //! `camera.json` there.
 
 use std::fmt::Write as _;
-use std::io::{IsTerminal as _, Write as _};
+use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
+use crate::atomic_write::{OutputSet, Overwrite, WriteError, check_writable};
 use crate::calibrate::lens::parse_model;
 use crate::demo::{self, DEFAULT_SCENE_PATH, DemoError, DemoOptions, DemoProgress, DemoResult};
 use crate::detect::BoardSize;
@@ -106,7 +106,7 @@ pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
         b
     };
     if !args.quiet {
-        eprintln!(
+        crate::cli::stdio::note(&format!(
             "demo: {} — {} of {} views, {}×{}",
             args.scene.as_ref().map_or_else(
                 || format!("{DEFAULT_SCENE_PATH} (built in)"),
@@ -116,7 +116,7 @@ pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
             scene.views.len(),
             scene.camera.width,
             scene.camera.height
-        );
+        ));
     }
     let lines = !args.quiet && bar.is_hidden();
     let report = |p: DemoProgress| match p {
@@ -124,20 +124,20 @@ pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
             bar.set_message(format!("rendered {done}/{total}"));
             bar.inc(1);
             if lines && (done == total || done.is_multiple_of(5)) {
-                eprintln!("demo: rendered {done}/{total} views");
+                crate::cli::stdio::note(&format!("demo: rendered {done}/{total} views"));
             }
         }
         DemoProgress::Detected { done, total } => {
             bar.set_message(format!("detected {done}/{total}"));
             bar.inc(1);
             if lines && (done == total || done.is_multiple_of(5)) {
-                eprintln!("demo: searched {done}/{total} images");
+                crate::cli::stdio::note(&format!("demo: searched {done}/{total} images"));
             }
         }
         DemoProgress::Calibrating => {
             bar.set_message("calibrating");
             if lines {
-                eprintln!("demo: calibrating");
+                crate::cli::stdio::note("demo: calibrating");
             }
         }
     };
@@ -146,15 +146,12 @@ pub fn run(args: &DemoArgs) -> Result<DemoResult, DemoCommandError> {
     if let Some(dir) = &args.out {
         write_outputs(dir, &result, Overwrite::from_force(args.force))?;
     }
-    std::io::stdout()
-        .lock()
-        .write_all(to_text(&result).as_bytes())
-        .map_err(DemoCommandError::Stdout)?;
+    crate::cli::stdio::write_stdout(&to_text(&result)).map_err(DemoCommandError::Stdout)?;
     Ok(result)
 }
 
-/// Writes truth.json, corners.json and camera.json into `dir` (created if needed), each
-/// atomically (the caller has checked [`OUTPUT_FILES`] against `overwrite` before the work).
+/// Writes truth.json, corners.json and camera.json into `dir` (created if needed), all
+/// atomically and together (an [`OutputSet`]) (the caller has checked [`OUTPUT_FILES`] against `overwrite` before the work).
 fn write_outputs(dir: &Path, r: &DemoResult, overwrite: Overwrite) -> Result<(), DemoCommandError> {
     std::fs::create_dir_all(dir).map_err(|source| WriteError::Io {
         path: dir.to_path_buf(),
@@ -177,9 +174,12 @@ fn write_outputs(dir: &Path, r: &DemoResult, overwrite: Overwrite) -> Result<(),
             camera_json::to_json(&CameraFile::from_calibration(&r.calibration)),
         ),
     ];
+    // All three or none.
+    let outputs = OutputSet::new(overwrite);
     for (name, text) in files {
-        write_atomic(&dir.join(name), text.as_bytes(), overwrite)?;
+        outputs.stage(&dir.join(name), text.as_bytes())?;
     }
+    outputs.commit()?;
     Ok(())
 }
 

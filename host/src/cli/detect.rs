@@ -9,7 +9,6 @@
 //! reason and the run goes on; a [partial board](crate::detect#partial-boards) with enough
 //! corners is written with its board indices (`found … corners, partial: 31 of 54`).
 
-use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -19,7 +18,8 @@ use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
 use crate::cli::inputs::{InputsError, expand_inputs};
 use crate::detect::{BoardSize, DEFAULT_MIN_CORNERS, Detector, DetectorSettings, NotFound};
 use crate::formats::corners_json::{CornersFile, ImageEntry, to_json};
-use crate::imageio::{ImageIoError, load_grey};
+use crate::imageio::budget::SEARCH_BYTES_PER_PIXEL;
+use crate::imageio::{ImageIoError, load_grey_reserving};
 
 /// Arguments of `obscura detect`.
 #[derive(Clone, Debug, clap::Args)]
@@ -34,8 +34,8 @@ pub struct DetectArgs {
     /// Where to write corners.json (standard output if omitted).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Images processed in parallel (default: the number of CPUs).
-    #[arg(long, value_name = "N")]
+    /// Images processed in parallel, 1 to 256 (default: the number of CPUs).
+    #[arg(long, value_name = "N", value_parser = crate::cli::jobs::parse_jobs)]
     pub jobs: Option<usize>,
     /// Fewest visible corners for a partial board (cut by the image border or occluded) to be
     /// reported as found; a full board always is. At least 4 (default:
@@ -132,7 +132,12 @@ pub fn detect_file(
     board: BoardSize,
 ) -> ImageEntry {
     let image = path.display().to_string();
-    match load_grey(path) {
+    // The permit (the decode budget) is held until the search is done: the grey image and the
+    // search planes are part of what it bounds.
+    match load_grey_reserving(path, SEARCH_BYTES_PER_PIXEL).map(|(loaded, _permit)| {
+        let outcome = detector.detect(&loaded.image, board);
+        ([loaded.image.width(), loaded.image.height()], outcome)
+    }) {
         Err(e) => ImageEntry {
             image,
             image_size: None,
@@ -142,14 +147,11 @@ pub fn detect_file(
                 other => other.to_string(),
             })),
         },
-        Ok(loaded) => {
-            let size = [loaded.image.width(), loaded.image.height()];
-            ImageEntry {
-                image,
-                image_size: Some(size),
-                outcome: detector.detect(&loaded.image, board),
-            }
-        }
+        Ok((size, outcome)) => ImageEntry {
+            image,
+            image_size: Some(size),
+            outcome,
+        },
     }
 }
 
@@ -158,13 +160,21 @@ pub fn detect_file(
 /// # Errors
 /// [`DetectCommandError`] if the output cannot be written or the threads cannot start.
 pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
-    if let Some(p) = &args.out {
-        check_writable(p, Overwrite::from_force(args.force))?;
+    match &args.out {
+        Some(p) => check_writable(p, Overwrite::from_force(args.force))?,
+        // The corners go to standard output: if it is closed, fail before the work.
+        None if crate::cli::stdio::stdout_closed() => {
+            return Err(DetectCommandError::Write {
+                path: PathBuf::from("-"),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::BrokenPipe,
+                    "standard output is closed (use --out FILE)",
+                ),
+            });
+        }
+        None => {}
     }
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let jobs = crate::cli::jobs::resolve_jobs(args.jobs);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -184,7 +194,7 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
                     let entry = detect_file(det, path, args.board);
                     let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                     if !args.quiet {
-                        eprintln!("[{k}/{n}] {}", describe(&entry));
+                        crate::cli::stdio::note(&format!("[{k}/{n}] {}", describe(&entry)));
                     }
                     entry
                 },
@@ -199,23 +209,22 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
     let text = to_json(&file);
     match &args.out {
         Some(path) => write_atomic(path, text.as_bytes(), Overwrite::from_force(args.force))?,
-        None => std::io::stdout()
-            .lock()
-            .write_all(text.as_bytes())
-            .map_err(|source| DetectCommandError::Write {
+        None => {
+            crate::cli::stdio::write_stdout(&text).map_err(|source| DetectCommandError::Write {
                 path: PathBuf::from("-"),
                 source,
-            })?,
+            })?
+        }
     }
     if !args.quiet {
         let dest = args
             .out
             .as_ref()
             .map_or_else(|| "standard output".to_owned(), |p| p.display().to_string());
-        eprintln!(
+        crate::cli::stdio::note(&format!(
             "detect: board {} found in {found} of {n} images; corners written to {dest}",
             args.board
-        );
+        ));
     }
     Ok(DetectSummary { images: n, found })
 }

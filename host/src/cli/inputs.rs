@@ -120,9 +120,5 @@ pub fn find_duplicates(paths: &[PathBuf]) -> Vec<Option<usize>> {
 }
 
 fn read_bounded(p: &Path) -> Option<Vec<u8>> {
-    let len = std::fs::metadata(p).ok()?.len();
-    if len > crate::imageio::MAX_FILE_BYTES {
-        return None;
-    }
-    std::fs::read(p).ok()
+    crate::input_file::read_bytes(p, crate::imageio::MAX_FILE_BYTES).ok()
 }

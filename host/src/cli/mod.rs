@@ -5,6 +5,8 @@ pub mod calibrate;
 pub mod demo;
 pub mod detect;
 pub mod inputs;
+pub mod jobs;
 pub mod render;
 pub mod report;
+pub mod stdio;
 pub mod xcheck;

@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::atomic_write::{Overwrite, WriteError, check_writable, write_atomic};
+use crate::atomic_write::{OutputSet, Overwrite, WriteError, check_writable};
 use crate::formats::truth_json::{build, to_json};
 use crate::imageio::ImageIoError;
 use crate::render::{RenderError, RenderedView, Renderer};
@@ -39,8 +39,8 @@ pub struct RenderArgs {
     /// Render only these views, e.g. `0,3,5-7` (truth.json then lists only them).
     #[arg(long, value_name = "LIST")]
     pub views: Option<String>,
-    /// Worker threads (default: the number of CPUs).
-    #[arg(long, value_name = "N")]
+    /// Worker threads, 1 to 256 (default: the number of CPUs).
+    #[arg(long, value_name = "N", value_parser = crate::cli::jobs::parse_jobs)]
     pub jobs: Option<usize>,
     /// No progress bar and no per-view lines.
     #[arg(long)]
@@ -167,10 +167,7 @@ fn write_err(path: &Path) -> impl FnOnce(std::io::Error) -> RenderCommandError +
 /// [`RenderCommandError`] for an invalid scene, an unwritable output or a bad `--views`.
 pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
     let scene = load_scene(&args.scene)?;
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let jobs = crate::cli::jobs::resolve_jobs(args.jobs);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -222,8 +219,42 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
             check_writable(&dir.join(name), overwrite)?;
         }
     }
+    let created_dir = !dir.exists();
     std::fs::create_dir_all(dir).map_err(write_err(dir))?;
-    let mut truth = build(&scene, plan, &names)?;
+    // Every image and truth.json, published together at the end, or none of them.
+    let outputs = OutputSet::new(overwrite);
+    let result = render_into(
+        args, &scene, &renderer, &pool, dir, &names, &selected, &outputs, started,
+    )
+    .and_then(|views| {
+        outputs.commit()?;
+        Ok(views)
+    });
+    if result.is_err() && created_dir {
+        // Only if empty: the directory this run created goes with its files.
+        let _ = std::fs::remove_dir(dir);
+    }
+    let views = result?;
+    Ok(RenderSummary { views, plan: label })
+}
+
+/// Renders the selected views into `outputs` (staged, not yet published) with truth.json;
+/// returns the number of views. `started` is when the run began (for the summary line).
+fn render_into(
+    args: &RenderArgs,
+    scene: &crate::scene::Scene,
+    renderer: &Renderer,
+    pool: &rayon::ThreadPool,
+    dir: &Path,
+    names: &[String],
+    selected: &[usize],
+    outputs: &OutputSet,
+    started: Instant,
+) -> Result<usize, RenderCommandError> {
+    let cam = &scene.camera;
+    let plan = renderer.plan();
+    let label = plan.label();
+    let mut truth = build(scene, plan, names)?;
     let voids = renderer.void_corners();
 
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
@@ -243,7 +274,7 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
     let say = |line: String| {
         if !args.quiet {
             if bar.is_hidden() {
-                eprintln!("{line}");
+                crate::cli::stdio::note(&line);
             } else {
                 bar.println(line);
             }
@@ -259,17 +290,12 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
     let (tx, rx) = mpsc::channel::<(PathBuf, RenderedView)>();
     let write_result = std::thread::scope(|s| {
         let writer = s.spawn(move || -> Result<(), RenderCommandError> {
-            let mut first_err = None;
+            // The first failure ends the run: the receiver is dropped, the renderer stops.
             for (path, view) in rx {
-                let written = match view.encode_png() {
-                    Ok(png) => write_atomic(&path, &png, overwrite).map_err(Into::into),
-                    Err(e) => Err(RenderCommandError::from(e)),
-                };
-                if let Err(e) = written {
-                    first_err.get_or_insert(e);
-                }
+                let png = view.encode_png()?;
+                outputs.stage(&path, &png)?;
             }
-            first_err.map_or(Ok(()), Err)
+            Ok(())
         });
         let mut render_result = Ok(());
         for (i, &k) in selected.iter().enumerate() {
@@ -305,7 +331,7 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
         drop(tx);
         let written = writer.join().unwrap_or_else(|_| {
             Err(RenderCommandError::Image(ImageIoError::Encode {
-                path: dir.clone(),
+                path: dir.to_path_buf(),
                 message: "the PNG writer thread stopped".to_owned(),
             }))
         });
@@ -318,8 +344,7 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
         .iter()
         .filter_map(|&k| truth.views.get(k).cloned())
         .collect();
-    let truth_path = dir.join("truth.json");
-    write_atomic(&truth_path, to_json(&truth).as_bytes(), overwrite)?;
+    outputs.stage(&dir.join("truth.json"), to_json(&truth).as_bytes())?;
     say(format!(
         "render: {} views of {} ({label}) in {:.1} s; images and truth.json in {}",
         selected.len(),
@@ -327,8 +352,5 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
         started.elapsed().as_secs_f64(),
         dir.display()
     ));
-    Ok(RenderSummary {
-        views: selected.len(),
-        plan: label,
-    })
+    Ok(selected.len())
 }

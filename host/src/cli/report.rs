@@ -36,13 +36,16 @@ pub fn run(args: &ReportArgs) -> Result<(), ReportError> {
         out: args.out.clone(),
         calib_data: args.calib_data.clone(),
     };
-    let report = crate::report::run(&options, |line| eprintln!("report: {line}"))?;
-    println!(
-        "wrote {} ({} tables, {} figures) in {:.1} s",
+    let report = crate::report::run(&options, |line| {
+        crate::cli::stdio::note(&format!("report: {line}"))
+    })?;
+    // The summary line is a diagnostic (the report is in the files): best effort.
+    let _ = crate::cli::stdio::write_stdout(&format!(
+        "wrote {} ({} tables, {} figures) in {:.1} s\n",
         args.out.join("report.md").display(),
         report.knobs.len(),
         report.figures.len(),
         report.total_seconds
-    );
+    ));
     Ok(())
 }

@@ -10,7 +10,6 @@
 //! `.cameramodel`s) are kept in `--work-dir`; without it they go to a temporary directory that
 //! is removed afterwards.
 
-use std::io::Write as _;
 use std::path::PathBuf;
 
 use crate::calibrate::CalibrateError;
@@ -107,7 +106,7 @@ fn detect_images(args: &XcheckArgs, board: BoardSize) -> CornersFile {
         .map(|(k, path)| {
             let entry = detect_file(&mut det, path, board);
             if !args.quiet {
-                eprintln!("[{}/{n}] {}", k + 1, describe(&entry));
+                crate::cli::stdio::note(&format!("[{}/{n}] {}", k + 1, describe(&entry)));
             }
             entry
         })
@@ -145,7 +144,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
     let quiet = args.quiet;
     let mut say = |line: &str| {
         if !quiet {
-            eprintln!("{line}");
+            crate::cli::stdio::note(&line);
         }
     };
     let (input, default_square) = if let Some(scene) = &args.scene {
@@ -261,9 +260,6 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
     } else {
         to_text(&report)
     };
-    std::io::stdout()
-        .lock()
-        .write_all(text.as_bytes())
-        .map_err(XcheckError::io("-"))?;
+    crate::cli::stdio::write_stdout(&text).map_err(XcheckError::io("-"))?;
     Ok(report)
 }

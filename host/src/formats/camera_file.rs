@@ -52,19 +52,8 @@ impl CameraReadError {
 
 /// Reads a file as UTF-8 text, refusing files over [`MAX_CAMERA_FILE_BYTES`].
 pub(crate) fn read_text(path: &Path) -> Result<String, CameraReadError> {
-    let io = |e: std::io::Error| CameraReadError::new(path, None, "", e.to_string());
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > MAX_CAMERA_FILE_BYTES {
-        return Err(CameraReadError::new(
-            path,
-            None,
-            "",
-            format!("file of {len} bytes is larger than the limit of {MAX_CAMERA_FILE_BYTES}"),
-        ));
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
-    String::from_utf8(bytes)
-        .map_err(|e| CameraReadError::new(path, None, "", format!("not UTF-8 text: {e}")))
+    crate::input_file::read_text(path, MAX_CAMERA_FILE_BYTES)
+        .map_err(|e| CameraReadError::new(path, None, "", e.problem()))
 }
 
 /// The checks every reader shares: a supported model with the right number of coefficients,

@@ -335,10 +335,11 @@ impl<'a> WrittenEntry<'a> {
 /// # Errors
 /// [`CornersJsonError`] naming the file, the field and the problem.
 pub fn read_corners(path: &Path) -> Result<CornersFile, CornersJsonError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CornersJsonError::Io {
-        file: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::input_file::read_text(path, crate::input_file::MAX_CORNERS_JSON_BYTES)
+        .map_err(|e| CornersJsonError::Io {
+            file: path.to_path_buf(),
+            source: e.into_io(),
+        })?;
     parse_corners(&text, path)
 }
 

@@ -386,15 +386,7 @@ pub fn read_vnl(path: &Path, board: BoardSize) -> Result<VnlFile, VnlError> {
         column: String::new(),
         problem,
     };
-    let len = std::fs::metadata(path)
-        .map_err(|e| err(e.to_string()))?
-        .len();
-    if len > MAX_VNL_BYTES {
-        return Err(err(format!(
-            "file of {len} bytes is larger than the limit of {MAX_VNL_BYTES}"
-        )));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let text = crate::input_file::read_text(path, MAX_VNL_BYTES).map_err(|e| err(e.problem()))?;
     parse_vnl(&text, path, board)
 }
 

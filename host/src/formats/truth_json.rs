@@ -430,8 +430,8 @@ impl TruthError {
 /// # Errors
 /// [`TruthError`] naming the file, the field and the problem.
 pub fn read_truth(path: &Path) -> Result<TruthFile, TruthError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| TruthError::new(path, "", format!("cannot read: {e}")))?;
+    let text = crate::input_file::read_text(path, crate::input_file::MAX_TRUTH_JSON_BYTES)
+        .map_err(|e| TruthError::new(path, "", format!("cannot read: {}", e.problem())))?;
     parse_truth(&text, path)
 }
 

@@ -1,12 +1,14 @@
 //! Decoding PNG, JPEG, PNM, TIFF and BMP files into grey [`ImageF32`]s (the formats of the
 //! [module docs](super#formats-read)).
 
-use std::io::Cursor;
+use std::io::{BufReader, Cursor, Read as _, Seek as _, SeekFrom};
 use std::path::{Path, PathBuf};
 
-use image::DynamicImage;
+use image::{DynamicImage, ImageDecoder as _};
 
+use super::budget::{MemoryPermit, image_cost, reserve};
 use super::{ImageF32, ImageIoError, MAX_PIXELS};
+use crate::input_file::{InputFileError, open_regular};
 
 /// BT.601 luma weight of red (OpenCV's `RGB2GRAY`).
 const LUMA_R: f32 = 0.299;
@@ -50,21 +52,65 @@ pub struct LoadedImage {
 /// # Ok::<(), obscura::imageio::ImageIoError>(())
 /// ```
 pub fn load_grey(path: &Path) -> Result<LoadedImage, ImageIoError> {
+    load_grey_reserving(path, 0).map(|(image, _permit)| image)
+}
+
+/// [`load_grey`] within the [decode budget](super::budget): reserves the image's estimated
+/// peak ([`image_cost`](super::budget::image_cost) of the file, the decoder's buffer, the grey
+/// image and `extra_per_pixel` bytes per pixel for the caller's work) before the file is read,
+/// and returns the permit with the image, so the caller holds it while it works on the image.
+/// Only regular files of at most [`MAX_FILE_BYTES`] are read (devices, FIFOs and directories
+/// are refused before they are opened for reading: [`crate::input_file`]).
+///
+/// # Errors
+/// As [`load_grey`].
+pub fn load_grey_reserving(
+    path: &Path,
+    extra_per_pixel: u64,
+) -> Result<(LoadedImage, MemoryPermit), ImageIoError> {
     let io = |source| ImageIoError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > MAX_FILE_BYTES {
+    let (file, len) = open_regular(path, MAX_FILE_BYTES).map_err(|e| match e {
+        InputFileError::Io { source, .. } => io(source),
+        other => ImageIoError::Decode {
+            path: path.to_path_buf(),
+            message: other.problem(),
+        },
+    })?;
+    // The cost from the header alone (a few bytes read); a header the decoder cannot read is
+    // charged the file only, and decoding below reports why.
+    let header = image::ImageReader::new(BufReader::new(&file))
+        .with_guessed_format()
+        .ok()
+        .and_then(|r| r.into_decoder().ok())
+        .map(|d| {
+            let (w, h) = d.dimensions();
+            (u64::from(w) * u64::from(h), d.total_bytes())
+        });
+    let cost = match header {
+        // Too large: refused by the decode below without allocating.
+        Some((pixels, _)) if pixels > MAX_PIXELS => len,
+        Some((pixels, decoded)) => image_cost(len, decoded, pixels, extra_per_pixel),
+        None => len,
+    };
+    let permit = reserve(cost);
+    let mut bytes = Vec::new();
+    let mut reader = &file;
+    reader.seek(SeekFrom::Start(0)).map_err(io)?;
+    reader
+        .take(MAX_FILE_BYTES.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(ImageIoError::Decode {
             path: path.to_path_buf(),
-            message: format!(
-                "file of {len} bytes is larger than the limit of {MAX_FILE_BYTES} bytes"
-            ),
+            message: format!("file is larger than the limit of {MAX_FILE_BYTES} bytes"),
         });
     }
-    let bytes = std::fs::read(path).map_err(io)?;
-    decode_named(&bytes, path)
+    let image = decode_named(&bytes, path)?;
+    Ok((image, permit))
 }
 
 /// Decodes an in-memory image file (as [`load_grey`]).

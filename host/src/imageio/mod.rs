@@ -44,12 +44,13 @@
 //! row `y`; pixel `(0, 0)` is centred on the coordinate `(0.0, 0.0)` (OpenCV's and mrcal's
 //! convention).
 
+pub mod budget;
 mod image_f32;
 mod load;
 mod save;
 
 pub use image_f32::{ImageF32, ImageShapeError};
-pub use load::{LoadedImage, MAX_FILE_BYTES, decode_grey, load_grey};
+pub use load::{LoadedImage, MAX_FILE_BYTES, decode_grey, load_grey, load_grey_reserving};
 pub use save::{PngDepth, encode_png, save_png};
 
 use std::path::PathBuf;
@@ -97,6 +98,9 @@ pub enum ImageIoError {
     },
 }
 
-/// The largest image (in pixels) that is loaded: 2²⁸ ≈ 268 Mpx, i.e. 1 GiB as `f32`. Larger
-/// images are refused before decoding rather than exhausting memory.
-pub const MAX_PIXELS: u64 = 1 << 28;
+/// The largest image (in pixels) that is loaded: 2²⁶ ≈ 67 Mpx (8192 × 8192), 256 MiB as `f32`.
+/// Larger images are refused from their header, before decoding, so that one image (decoded
+/// buffer, grey plane, search planes) fits the [decode budget](budget::DECODE_BUDGET_BYTES) of
+/// about 1 GB even as 16-bit RGBA; the largest calibration sensors in common use (≈ 50 Mpx)
+/// are below it.
+pub const MAX_PIXELS: u64 = 1 << 26;

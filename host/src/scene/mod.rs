@@ -368,8 +368,15 @@ pub struct Scene {
 /// # Errors
 /// [`SceneError`] with the file, the field and the problem.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError::new(path, "", SceneErrorKind::Io, format!("cannot read: {e}")))?;
+    let text =
+        crate::input_file::read_text(path, crate::input_file::MAX_SCENE_BYTES).map_err(|e| {
+            SceneError::new(
+                path,
+                "",
+                SceneErrorKind::Io,
+                format!("cannot read: {}", e.problem()),
+            )
+        })?;
     parse_scene(&text, path)
 }
 
