@@ -23,6 +23,8 @@ use crate::cli::calibrate::CalibrateCommandError;
 use crate::cli::demo::DemoCommandError;
 use crate::cli::detect::DetectCommandError;
 use crate::cli::render::RenderCommandError;
+use crate::cli::xcheck::XcheckCommandError;
+use crate::xcheck::XcheckError;
 use crate::demo::DemoError;
 use crate::formats::corners_json::CornersJsonError;
 use crate::imageio::ImageIoError;
@@ -97,6 +99,17 @@ fn of_calibrate(e: &CalibrateError) -> Code {
     }
 }
 
+fn of_xcheck(e: &XcheckError) -> Code {
+    match e {
+        XcheckError::Calibrate(c) => of_calibrate(c),
+        // An invalid scene (`--scene`): the file is the problem.
+        XcheckError::Parse { .. } => Code::BadInput,
+        // A tool this build or machine does not have (`--opencv` without the feature).
+        XcheckError::Unsupported(_) => Code::Usage,
+        _ => Code::Failure,
+    }
+}
+
 fn of_write(e: &WriteError) -> Code {
     match e {
         WriteError::Exists { .. } => Code::OutputExists,
@@ -141,6 +154,7 @@ fn of_error(e: &(dyn std::error::Error + 'static)) -> Option<Code> {
         return Some(match d {
             DetectCommandError::Output(w) => of_write(w),
             DetectCommandError::Inputs(_) => Code::Usage,
+            DetectCommandError::Unreadable { .. } => Code::BadInput,
             _ => Code::Failure,
         });
     }
@@ -152,6 +166,16 @@ fn of_error(e: &(dyn std::error::Error + 'static)) -> Option<Code> {
             RenderCommandError::Image(i) => of_image(i),
             _ => Code::Failure,
         });
+    }
+    if let Some(x) = e.downcast_ref::<XcheckCommandError>() {
+        return Some(match x {
+            XcheckCommandError::Arguments(_) => Code::Usage,
+            XcheckCommandError::Corners(_) => Code::BadInput,
+            XcheckCommandError::Xcheck(x) => of_xcheck(x),
+        });
+    }
+    if let Some(x) = e.downcast_ref::<XcheckError>() {
+        return Some(of_xcheck(x));
     }
     if let Some(d) = e.downcast_ref::<DemoCommandError>() {
         return Some(match d {

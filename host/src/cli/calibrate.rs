@@ -62,8 +62,8 @@ pub struct CalibrateArgs {
     /// with --corners it must match the file's).
     #[arg(long, value_name = "WxH")]
     pub board: Option<BoardSize>,
-    /// Size of a board square (any unit; it scales the translations only).
-    #[arg(long, value_name = "S")]
+    /// Size of a board square (any unit; it scales the translations only), 1e-6 to 1e6.
+    #[arg(long, value_name = "S", value_parser = crate::cli::inputs::parse_square)]
     pub square: f64,
     /// Lens model: opencv4, opencv5, opencv8, opencv12, kb4, or auto (each candidate fitted
     /// with views held out; the simplest model within 5 % of the lowest held-out error wins).
@@ -292,11 +292,22 @@ fn detect_images(
     ))
 }
 
+/// Longest `--model` name echoed in an error (bytes): the longest real name is 15.
+const MAX_MODEL_NAME_BYTES: usize = 40;
+
 /// The calibration options of the arguments.
 ///
 /// # Errors
 /// [`CalibrateError::InvalidOption`] for an unknown model or fix.
 pub fn options(args: &CalibrateArgs) -> Result<CalibrationOptions, CalibrateError> {
+    if args.model.len() > MAX_MODEL_NAME_BYTES {
+        // Not echoed whole: a megabyte argument would become a megabyte error message.
+        let head: String = args.model.chars().take(MAX_MODEL_NAME_BYTES).collect();
+        return Err(CalibrateError::InvalidOption(format!(
+            "unknown lens model {head:?}… ({} bytes; names are at most {MAX_MODEL_NAME_BYTES})",
+            args.model.len()
+        )));
+    }
     let model = parse_model(&args.model)?;
     let fixes = args
         .fix
@@ -381,6 +392,7 @@ pub fn run(args: &CalibrateArgs) -> Result<crate::calibrate::Calibration, Calibr
     let file = match (&args.corners, args.board) {
         (Some(path), board) => {
             let f = read_corners(path)?;
+            crate::cli::inputs::check_image_sizes(&f, path)?;
             if let Some(b) = board
                 && b != f.board
             {

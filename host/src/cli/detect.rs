@@ -122,6 +122,15 @@ pub enum DetectCommandError {
     /// A directory argument could not be listed, or there are too many images.
     #[error(transparent)]
     Inputs(#[from] InputsError),
+    /// Not one image could be read (missing, not a regular file, too large, not an image):
+    /// bad input, as in `calibrate`, rather than "no board".
+    #[error("none of the {images} images could be read (first: {first})")]
+    Unreadable {
+        /// Images given.
+        images: usize,
+        /// The first image's reason.
+        first: String,
+    },
 }
 
 /// Detects `board` in one image file.
@@ -202,6 +211,12 @@ pub fn run(args: &DetectArgs) -> Result<DetectSummary, DetectCommandError> {
             .collect()
     });
     let found = entries.iter().filter(|e| e.outcome.is_ok()).count();
+    if !entries.is_empty() && entries.iter().all(|e| e.image_size.is_none()) {
+        return Err(DetectCommandError::Unreadable {
+            images: entries.len(),
+            first: entries.first().map(describe).unwrap_or_default(),
+        });
+    }
     let file = CornersFile {
         board: args.board,
         images: entries,

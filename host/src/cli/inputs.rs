@@ -122,3 +122,62 @@ pub fn find_duplicates(paths: &[PathBuf]) -> Vec<Option<usize>> {
 fn read_bounded(p: &Path) -> Option<Vec<u8>> {
     crate::input_file::read_bytes(p, crate::imageio::MAX_FILE_BYTES).ok()
 }
+
+/// Smallest `--square` accepted (board units): below it, board coordinates of a few corners
+/// lose the precision the solver needs relative to the translations.
+pub const MIN_SQUARE: f64 = 1e-6;
+/// Largest `--square` accepted (board units): above it, the squared distances of the solver
+/// (≈ square² · corners²) leave the range where `f64` keeps its 16 digits meaningful.
+pub const MAX_SQUARE: f64 = 1e6;
+
+/// Parses `--square S`: a finite number from [`MIN_SQUARE`] to [`MAX_SQUARE`] (a usage error
+/// otherwise, exit 2, rather than a calibration that fails with a misleading reason).
+///
+/// # Errors
+/// A message for clap.
+///
+/// ```
+/// use obscura::cli::inputs::parse_square;
+/// assert_eq!(parse_square("0.025"), Ok(0.025));
+/// for bad in ["0", "-1", "1e200", "1e-308", "nan", "inf", "x"] {
+///     assert!(parse_square(bad).is_err(), "{bad}");
+/// }
+/// ```
+pub fn parse_square(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(s) if (MIN_SQUARE..=MAX_SQUARE).contains(&s) => Ok(s),
+        Ok(s) => Err(format!(
+            "{s:e} is outside the supported square sizes {MIN_SQUARE:e} to {MAX_SQUARE:e} (any unit: \
+             choose one that puts the square in this range)"
+        )),
+        Err(_) => Err(format!("{text:?} is not a number")),
+    }
+}
+
+/// Refuses a `corners.json` whose image sizes are beyond any image Obscura loads (a side above
+/// [`crate::scene::limits::MAX_IMAGE_SIDE`] or more than [`crate::imageio::MAX_PIXELS`] pixels):
+/// bad input (exit 3), not a calibration that fails later.
+///
+/// # Errors
+/// [`CornersJsonError::Field`] naming the entry.
+pub fn check_image_sizes(
+    file: &crate::formats::corners_json::CornersFile,
+    path: &Path,
+) -> Result<(), crate::formats::corners_json::CornersJsonError> {
+    let side = crate::scene::limits::MAX_IMAGE_SIDE;
+    for (k, e) in file.images.iter().enumerate() {
+        if let Some([w, h]) = e.image_size
+            && (w > side || h > side || (w as u64).saturating_mul(h as u64) > crate::imageio::MAX_PIXELS)
+        {
+            return Err(crate::formats::corners_json::CornersJsonError::Field {
+                file: path.to_path_buf(),
+                field: format!("images[{k}].image_size"),
+                problem: format!(
+                    "{w}x{h} is larger than any image Obscura loads (sides up to {side}, {} pixels)",
+                    crate::imageio::MAX_PIXELS
+                ),
+            });
+        }
+    }
+    Ok(())
+}

@@ -40,7 +40,7 @@ pub struct XcheckArgs {
     #[arg(long, value_name = "WxH")]
     pub board: Option<BoardSize>,
     /// Size of a board square (board units; default 1, or the scene's square with --scene).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = crate::cli::inputs::parse_square)]
     pub square: Option<f64>,
     /// Lens model: opencv4, opencv5, opencv8, opencv12 or kb4.
     #[arg(long, value_name = "MODEL", default_value = "opencv5")]
@@ -166,6 +166,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         )
     } else if let Some(path) = &args.corners {
         let file = read_corners(path)?;
+        crate::cli::inputs::check_image_sizes(&file, path)?;
         check_board(args.board, file.board, &path.display().to_string())?;
         let base = path.parent();
         let files: Vec<(String, PathBuf)> = file
