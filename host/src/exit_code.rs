@@ -10,6 +10,7 @@
 //! | 4 | no board | `detect`: the board was found in none of the images |
 //! | 5 | insufficient data | `calibrate`: too few usable views, degenerate views (parallel boards), unobservable intrinsics, more unknowns than data |
 //! | 6 | output exists | an output file exists and `--force` was not given; nothing was written |
+//! | 128 + N | interrupted | signal N (Ctrl-C: 130); the temporary files were removed ([`crate::atomic_write::install_interrupt_cleanup`]) |
 //!
 //! A panic would exit with 101 (Rust's default); the tests treat it as a bug.
 //!
@@ -24,11 +25,11 @@ use crate::cli::demo::DemoCommandError;
 use crate::cli::detect::DetectCommandError;
 use crate::cli::render::RenderCommandError;
 use crate::cli::xcheck::XcheckCommandError;
-use crate::xcheck::XcheckError;
 use crate::demo::DemoError;
 use crate::formats::corners_json::CornersJsonError;
 use crate::imageio::ImageIoError;
 use crate::scene::SceneError;
+use crate::xcheck::XcheckError;
 
 /// The exit codes (module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -73,7 +74,8 @@ Exit status:
   3  bad input (unreadable or invalid scene, corners.json, camera file, oversized image)
   4  no board found in any image (detect)
   5  insufficient data (too few usable or degenerate views: calibrate)
-  6  an output file exists (use --force to overwrite it)";
+  6  an output file exists (use --force to overwrite it)
+  130  interrupted (Ctrl-C; 128 + the signal): temporary files removed";
 
 /// A failure that carries its code directly (for conditions that are not errors of a library
 /// function, such as `detect` finding no board).

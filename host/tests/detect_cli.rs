@@ -109,7 +109,11 @@ fn bad_arguments_fail_with_a_message() {
     let run = obscura()
         .args([
             "detect",
-            "x.png",
+            // A readable image: with none readable the run stops at the inputs (exit 3).
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../calib-data/photos/opencv-right/right01.jpg"
+            ),
             "--board",
             "9x6",
             "--out",

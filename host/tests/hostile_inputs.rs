@@ -24,7 +24,9 @@ const NO_BOARD: i32 = 4;
 const OUTPUT_EXISTS: i32 = 6;
 
 fn calib_data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../calib-data").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../calib-data")
+        .join(rel)
 }
 
 /// A bundled photo with a 9×6 board.
@@ -76,7 +78,10 @@ fn names(dir: &Path) -> Vec<String> {
 }
 
 fn mkfifo(path: &Path) {
-    let ok = Command::new("mkfifo").arg(path).status().expect("mkfifo runs");
+    let ok = Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .expect("mkfifo runs");
     assert!(ok.success());
 }
 
@@ -93,7 +98,14 @@ fn jobs_beyond_the_cap_is_a_usage_error_at_once() {
     for args in [
         vec!["detect", s(&photo), "--board", "9x6", "--jobs", "100000"],
         vec![
-            "calibrate", s(&photo), "--board", "9x6", "--square", "1", "--jobs", "100000",
+            "calibrate",
+            s(&photo),
+            "--board",
+            "9x6",
+            "--square",
+            "1",
+            "--jobs",
+            "100000",
         ],
         vec!["render", "scene.toml", "--out", "r", "--jobs", "100000"],
         vec!["detect", s(&photo), "--board", "9x6", "--jobs", "0"],
@@ -121,8 +133,14 @@ fn a_symlink_to_dev_zero_in_a_folder_is_reported_and_the_rest_is_used() {
     );
     assert_code(&out, OK, "detect on a folder with /dev/zero and a FIFO");
     let err = stderr(&out);
-    assert!(err.contains("zero.jpg: not found: unreadable: not a regular file (a character device)"), "{err}");
-    assert!(err.contains("f.jpg: not found: unreadable: not a regular file (a FIFO)"), "{err}");
+    assert!(
+        err.contains("zero.jpg: not found: unreadable: not a regular file (a character device)"),
+        "{err}"
+    );
+    assert!(
+        err.contains("f.jpg: not found: unreadable: not a regular file (a FIFO)"),
+        "{err}"
+    );
     assert!(err.contains("found in 1 of 3 images"), "{err}");
 }
 
@@ -140,7 +158,11 @@ fn devices_and_fifos_given_directly_are_bad_input_without_blocking() {
         ] {
             let out = run_in(dir.path(), &args);
             assert_code(&out, BAD_INPUT, &args.join(" "));
-            assert!(stderr(&out).contains("not a regular file"), "{}", stderr(&out));
+            assert!(
+                stderr(&out).contains("not a regular file"),
+                "{}",
+                stderr(&out)
+            );
         }
     }
     assert_eq!(names(dir.path()), ["f.jpg"], "nothing written");
@@ -154,16 +176,24 @@ fn a_5_gb_corners_json_is_refused_from_its_size() {
     // Sparse: no disk used, but its size is what a 10⁶-entry file has.
     let f = std::fs::File::create(dir.path().join("big.json")).unwrap();
     f.set_len(5 << 30).unwrap();
-    let out = run_in(dir.path(), &["calibrate", "--corners", "big.json", "--square", "1"]);
+    let out = run_in(
+        dir.path(),
+        &["calibrate", "--corners", "big.json", "--square", "1"],
+    );
     assert_code(&out, BAD_INPUT, "5 GB corners.json");
-    assert!(stderr(&out).contains("larger than the limit of 268435456 bytes"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("larger than the limit of 268435456 bytes"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
 fn a_corners_json_above_the_image_limit_is_refused_while_reading() {
     let dir = tempfile::tempdir().unwrap();
     let entry = r#"{"image":"a.png","image_size":[640,480],"found":false}"#;
-    let mut text = String::from(r#"{"format":"obscura-corners","version":2,"board":[9,6],"images":["#);
+    let mut text =
+        String::from(r#"{"format":"obscura-corners","version":2,"board":[9,6],"images":["#);
     for k in 0..120_000 {
         if k > 0 {
             text.push(',');
@@ -172,9 +202,16 @@ fn a_corners_json_above_the_image_limit_is_refused_while_reading() {
     }
     text.push_str("]}");
     std::fs::write(dir.path().join("many.json"), text).unwrap();
-    let out = run_in(dir.path(), &["calibrate", "--corners", "many.json", "--square", "1"]);
+    let out = run_in(
+        dir.path(),
+        &["calibrate", "--corners", "many.json", "--square", "1"],
+    );
     assert_code(&out, BAD_INPUT, "120 000 entries");
-    assert!(stderr(&out).contains("more than 100000 entries"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("more than 100000 entries"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 /// A scene header (camera and board) for the views that follow.
@@ -201,9 +238,8 @@ fn scenes_with_a_million_poses_or_a_huge_distortion_array_are_refused_before_par
     // 10⁶ poses (≈ 63 MB), written as a stream.
     {
         use std::io::Write as _;
-        let mut w = std::io::BufWriter::new(
-            std::fs::File::create(dir.path().join("poses.toml")).unwrap(),
-        );
+        let mut w =
+            std::io::BufWriter::new(std::fs::File::create(dir.path().join("poses.toml")).unwrap());
         w.write_all(SCENE_HEAD.as_bytes()).unwrap();
         for _ in 0..1_000_000 {
             w.write_all(POSE.as_bytes()).unwrap();
@@ -213,14 +249,22 @@ fn scenes_with_a_million_poses_or_a_huge_distortion_array_are_refused_before_par
     {
         use std::io::Write as _;
         let mut f = std::fs::File::create(dir.path().join("coeffs.toml")).unwrap();
-        f.write_all(SCENE_HEAD.replace("model = \"pinhole\"", "model = \"opencv5\"\ndistortion = [").as_bytes())
-            .unwrap();
+        f.write_all(
+            SCENE_HEAD
+                .replace("model = \"pinhole\"", "model = \"opencv5\"\ndistortion = [")
+                .as_bytes(),
+        )
+        .unwrap();
         f.set_len(24_000_000).unwrap();
     }
     for scene in ["poses.toml", "coeffs.toml"] {
         let out = run_in(dir.path(), &["render", scene, "--out", "r"]);
         assert_code(&out, BAD_INPUT, scene);
-        assert!(stderr(&out).contains("larger than the limit of 4194304 bytes"), "{}", stderr(&out));
+        assert!(
+            stderr(&out).contains("larger than the limit of 4194304 bytes"),
+            "{}",
+            stderr(&out)
+        );
     }
     // Just under the byte cap, 1001+ poses: the view limit, still within the memory limit.
     let mut text = String::from(SCENE_HEAD);
@@ -242,7 +286,11 @@ fn crc32(bytes: &[u8]) -> u32 {
     for &b in bytes {
         c ^= u32::from(b);
         for _ in 0..8 {
-            c = if c & 1 == 1 { (c >> 1) ^ 0xEDB8_8320 } else { c >> 1 };
+            c = if c & 1 == 1 {
+                (c >> 1) ^ 0xEDB8_8320
+            } else {
+                c >> 1
+            };
         }
     }
     !c
@@ -271,25 +319,33 @@ fn a_16000_square_16_bit_rgba_png_is_refused_from_its_header() {
     std::fs::write(dir.path().join("huge.png"), png).unwrap();
     let out = run_in(dir.path(), &["detect", "huge.png", "--board", "9x6"]);
     assert_code(&out, BAD_INPUT, "16000² RGBA16");
-    assert!(stderr(&out).contains("16000x16000 pixels is larger than the limit"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("16000x16000 pixels is larger than the limit"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
 fn four_large_images_on_four_workers_stay_within_the_memory_limit() {
-    // Four 6000×6000 images: by the decode budget's estimate each costs ≈ 250 MB to load and
-    // search, 1 GB for four at once — above the limit with the workers' stacks and arenas. The
-    // budget (512 MiB) lets at most two be in flight.
+    // Four 7000×7000 grey images: each holds ≈ 280 MB while it is decoded and searched, so
+    // four at once exceed the 1 GiB limit (the code before the decode budget aborted here,
+    // "memory allocation of 196000000 bytes failed", exit 134). The budget (512 MiB; each
+    // image's estimate is ≈ 345 MB) lets one be in flight at a time.
     let dir = tempfile::tempdir().unwrap();
-    let img = image::GrayImage::from_pixel(6000, 6000, image::Luma([128u8]));
+    let img = image::GrayImage::from_pixel(7000, 7000, image::Luma([128u8]));
     img.save(dir.path().join("a.png")).unwrap();
     for n in ["b.png", "c.png", "d.png"] {
         std::fs::hard_link(dir.path().join("a.png"), dir.path().join(n)).unwrap();
     }
     let out = run_in(
         dir.path(),
-        &["detect", "a.png", "b.png", "c.png", "d.png", "--board", "9x6", "--jobs", "4", "--quiet"],
+        &[
+            "detect", "a.png", "b.png", "c.png", "d.png", "--board", "9x6", "--jobs", "4",
+            "--quiet",
+        ],
     );
-    assert_code(&out, NO_BOARD, "four 36 Mpx images, --jobs 4");
+    assert_code(&out, NO_BOARD, "four 49 Mpx images, --jobs 4");
 }
 
 // ---- 5, 8. standard streams ------------------------------------------------------------------
@@ -298,19 +354,28 @@ fn four_large_images_on_four_workers_stay_within_the_memory_limit() {
 fn a_full_or_closed_stderr_does_not_panic_and_the_result_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let photo = board_photo();
-    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
-    let out = limited(dir.path(), &["detect", s(&photo), "--board", "9x6", "--out", "a.json"])
-        .stderr(full)
-        .output()
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
         .unwrap();
+    let out = limited(
+        dir.path(),
+        &["detect", s(&photo), "--board", "9x6", "--out", "a.json"],
+    )
+    .stderr(full)
+    .output()
+    .unwrap();
     assert_eq!(out.status.code(), Some(OK));
     assert!(dir.path().join("a.json").is_file());
     // A pipe whose reader is gone: every write fails with EPIPE.
-    let mut child = limited(dir.path(), &["detect", s(&photo), "--board", "9x6", "--out", "b.json"])
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = limited(
+        dir.path(),
+        &["detect", s(&photo), "--board", "9x6", "--out", "b.json"],
+    )
+    .stderr(Stdio::piped())
+    .stdout(Stdio::null())
+    .spawn()
+    .unwrap();
     drop(child.stderr.take());
     assert_eq!(child.wait().unwrap().code(), Some(OK));
     assert!(dir.path().join("b.json").is_file());
@@ -330,8 +395,15 @@ fn a_closed_or_full_stdout_that_should_carry_the_result_is_a_failure() {
         .output()
         .unwrap();
     assert_code(&closed, FAILURE, "detect >&-");
-    assert!(stderr(&closed).contains("standard output is closed"), "{}", stderr(&closed));
-    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    assert!(
+        stderr(&closed).contains("standard output is closed"),
+        "{}",
+        stderr(&closed)
+    );
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
     let out = limited(dir.path(), &["detect", s(&photo), "--board", "9x6"])
         .stdout(full)
         .output()
@@ -352,18 +424,38 @@ fn an_unwritable_second_output_leaves_no_first_output() {
     let dir = tempfile::tempdir().unwrap();
     let photos: Vec<String> = ["right01.jpg", "right02.jpg", "right03.jpg", "right04.jpg"]
         .iter()
-        .map(|n| calib_data("photos/opencv-right").join(n).display().to_string())
+        .map(|n| {
+            calib_data("photos/opencv-right")
+                .join(n)
+                .display()
+                .to_string()
+        })
         .collect();
     let mut args: Vec<&str> = vec!["calibrate"];
     args.extend(photos.iter().map(String::as_str));
     args.extend([
-        "--board", "9x6", "--square", "1", "--model", "opencv4", "--quiet", "--out", "cam.json",
-        "--save-corners", "c.json", "--opencv-yaml", "no/such/dir/x.yaml",
+        "--board",
+        "9x6",
+        "--square",
+        "1",
+        "--model",
+        "opencv4",
+        "--quiet",
+        "--out",
+        "cam.json",
+        "--save-corners",
+        "c.json",
+        "--opencv-yaml",
+        "no/such/dir/x.yaml",
     ]);
     let out = run_in(dir.path(), &args);
     assert_code(&out, FAILURE, "unwritable --opencv-yaml");
     assert!(stderr(&out).contains("x.yaml"), "{}", stderr(&out));
-    assert!(names(dir.path()).is_empty(), "left behind: {:?}", names(dir.path()));
+    assert!(
+        names(dir.path()).is_empty(),
+        "left behind: {:?}",
+        names(dir.path())
+    );
 }
 
 #[test]
@@ -372,15 +464,27 @@ fn two_outputs_naming_one_file_are_a_usage_error_before_anything_runs() {
     let photo = board_photo();
     for force in [false, true] {
         let mut args = vec![
-            "calibrate", s(&photo), "--board", "9x6", "--square", "1", "--out", "e.json",
-            "--opencv-yaml", "./e.json",
+            "calibrate",
+            s(&photo),
+            "--board",
+            "9x6",
+            "--square",
+            "1",
+            "--out",
+            "e.json",
+            "--opencv-yaml",
+            "./e.json",
         ];
         if force {
             args.push("--force");
         }
         let out = run_in(dir.path(), &args);
         assert_code(&out, USAGE, "same path twice");
-        assert!(stderr(&out).contains("name the same file"), "{}", stderr(&out));
+        assert!(
+            stderr(&out).contains("name the same file"),
+            "{}",
+            stderr(&out)
+        );
     }
     assert!(names(dir.path()).is_empty());
 }
@@ -423,10 +527,17 @@ fn a_render_whose_last_file_cannot_be_published_leaves_the_directory_as_it_was()
     // truth.json is a directory: it cannot be replaced, so publishing fails after the PNGs.
     std::fs::create_dir(out_dir.join("truth.json")).unwrap();
     std::fs::write(out_dir.join("view_000.png"), b"old").unwrap();
-    let out = run_in(dir.path(), &["render", s(&scene), "--out", "r", "--force", "--quiet"]);
+    let out = run_in(
+        dir.path(),
+        &["render", s(&scene), "--out", "r", "--force", "--quiet"],
+    );
     assert_code(&out, FAILURE, "render onto a directory named truth.json");
     assert_eq!(names(&out_dir), ["truth.json", "view_000.png"]);
-    assert_eq!(std::fs::read(out_dir.join("view_000.png")).unwrap(), b"old", "restored");
+    assert_eq!(
+        std::fs::read(out_dir.join("view_000.png")).unwrap(),
+        b"old",
+        "restored"
+    );
     // Without --force the existing file is refused before any work.
     let out = run_in(dir.path(), &["render", s(&scene), "--out", "r", "--quiet"]);
     assert_code(&out, OUTPUT_EXISTS, "render onto existing outputs");
@@ -438,7 +549,15 @@ fn an_interrupted_render_leaves_no_temporary_and_no_image() {
     let scene = small_scene(dir.path(), 40);
     let out_dir = dir.path().join("r");
     let mut child = Command::new(BIN)
-        .args(["render", s(&scene), "--out", s(&out_dir), "--quiet", "--jobs", "1"])
+        .args([
+            "render",
+            s(&scene),
+            "--out",
+            s(&out_dir),
+            "--quiet",
+            "--jobs",
+            "1",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -447,13 +566,22 @@ fn an_interrupted_render_leaves_no_temporary_and_no_image() {
     let t0 = std::time::Instant::now();
     loop {
         let staged = std::fs::read_dir(&out_dir)
-            .map(|d| d.filter_map(Result::ok).any(|e| e.file_name().to_string_lossy().contains(".tmp-")))
+            .map(|d| {
+                d.filter_map(Result::ok)
+                    .any(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+            })
             .unwrap_or(false);
         if staged {
             break;
         }
-        assert!(t0.elapsed().as_secs() < u64::from(TIME_LIMIT_S), "no image staged");
-        assert!(child.try_wait().unwrap().is_none(), "render ended before it was interrupted");
+        assert!(
+            t0.elapsed().as_secs() < u64::from(TIME_LIMIT_S),
+            "no image staged"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "render ended before it was interrupted"
+        );
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
     let killed = Command::new("kill")
@@ -467,6 +595,31 @@ fn an_interrupted_render_leaves_no_temporary_and_no_image() {
     assert!(left.is_empty(), "left behind: {left:?}");
 }
 
+// ---- 10. degenerate scenes -------------------------------------------------------------------
+
+#[test]
+fn a_board_that_falls_in_one_pixel_is_refused_with_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let tiny_focal = SCENE_HEAD
+        .replace("fx = 500.0", "fx = 1e-300")
+        .replace("fy = 500.0", "fy = 1e-300")
+        + POSE;
+    let far = format!(
+        "{SCENE_HEAD}[[views.pose]]\nrvec = [0.0, 0.0, 0.0]\ntvec = [-0.12, -0.075, 1e6]\n"
+    );
+    for (name, text) in [("tiny-focal.toml", tiny_focal), ("far.toml", far)] {
+        std::fs::write(dir.path().join(name), text).unwrap();
+        let out = run_in(dir.path(), &["render", name, "--out", "r"]);
+        assert_code(&out, BAD_INPUT, name);
+        let err = stderr(&out);
+        assert!(
+            err.contains("not resolvable") || err.contains("fx"),
+            "{name}: {err}"
+        );
+        assert!(!dir.path().join("r").exists(), "{name}: nothing written");
+    }
+}
+
 // ---- 11, 12. the exit-code table -------------------------------------------------------------
 
 #[test]
@@ -474,7 +627,10 @@ fn the_exit_code_table_holds_for_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
     let photo = board_photo();
     std::fs::write(dir.path().join("bad.toml"), "[camera]\nfx = \"x\"\n").unwrap();
-    let d = run_in(dir.path(), &["detect", s(&photo), "--board", "9x6", "--out", "c.json"]);
+    let d = run_in(
+        dir.path(),
+        &["detect", s(&photo), "--board", "9x6", "--out", "c.json"],
+    );
     assert_code(&d, OK, "detect");
     let c = std::fs::read_to_string(dir.path().join("c.json")).unwrap();
     std::fs::write(
@@ -486,27 +642,104 @@ fn the_exit_code_table_holds_for_every_subcommand() {
     let cases: &[(&[&str], i32)] = &[
         // xcheck: the same classes as calibrate.
         (&["xcheck", "--scene", "bad.toml", "--mrcal"], BAD_INPUT),
-        (&["xcheck", "--corners", "missing.json", "--mrcal"], BAD_INPUT),
+        (
+            &["xcheck", "--corners", "missing.json", "--mrcal"],
+            BAD_INPUT,
+        ),
         (&["xcheck", "--corners", "bad.toml", "--mrcal"], BAD_INPUT),
-        (&["xcheck", "--corners", "c.json", "--board", "8x6", "--mrcal"], USAGE),
+        (
+            &["xcheck", "--corners", "c.json", "--board", "8x6", "--mrcal"],
+            USAGE,
+        ),
         (&["xcheck", "--corners", "c.json"], USAGE),
-        (&["calibrate", "--corners", "c.json", "--board", "8x6", "--square", "1"], USAGE),
-        (&["calibrate", "--corners", "missing.json", "--square", "1"], BAD_INPUT),
+        (
+            &[
+                "calibrate",
+                "--corners",
+                "c.json",
+                "--board",
+                "8x6",
+                "--square",
+                "1",
+            ],
+            USAGE,
+        ),
+        (
+            &["calibrate", "--corners", "missing.json", "--square", "1"],
+            BAD_INPUT,
+        ),
         // Square sizes outside the supported range: usage, whatever the magnitude.
-        (&["calibrate", "--corners", "c.json", "--square", "1e200"], USAGE),
-        (&["calibrate", "--corners", "c.json", "--square", "1e308"], USAGE),
-        (&["calibrate", "--corners", "c.json", "--square", "1e-308"], USAGE),
-        (&["xcheck", "--corners", "c.json", "--square", "1e200", "--mrcal"], USAGE),
+        (
+            &["calibrate", "--corners", "c.json", "--square", "1e200"],
+            USAGE,
+        ),
+        (
+            &["calibrate", "--corners", "c.json", "--square", "1e308"],
+            USAGE,
+        ),
+        (
+            &["calibrate", "--corners", "c.json", "--square", "1e-308"],
+            USAGE,
+        ),
+        (
+            &[
+                "xcheck",
+                "--corners",
+                "c.json",
+                "--square",
+                "1e200",
+                "--mrcal",
+            ],
+            USAGE,
+        ),
         // An impossible image size in corners.json is bad input.
-        (&["calibrate", "--corners", "huge-size.json", "--square", "1"], BAD_INPUT),
+        (
+            &["calibrate", "--corners", "huge-size.json", "--square", "1"],
+            BAD_INPUT,
+        ),
         // detect: nothing readable is bad input; readable without a board is "no board".
         (&["detect", "missing.png", "--board", "9x6"], BAD_INPUT),
         (&["detect", "noise.png", "--board", "9x6"], BAD_INPUT),
-        (&["calibrate", "missing.png", "--board", "9x6", "--square", "1"], BAD_INPUT),
+        (
+            &[
+                "calibrate",
+                "missing.png",
+                "--board",
+                "9x6",
+                "--square",
+                "1",
+            ],
+            BAD_INPUT,
+        ),
         // Options that would be ignored.
-        (&["calibrate", "--corners", "c.json", "--square", "1", "--save-corners", "s.json"], USAGE),
-        (&["calibrate", "--corners", "c.json", "--square", "1", "--aspect-ratio", "2"], USAGE),
-        (&["detect", s(&photo), "--board", "9x6", "--out", "c.json"], OUTPUT_EXISTS),
+        (
+            &[
+                "calibrate",
+                "--corners",
+                "c.json",
+                "--square",
+                "1",
+                "--save-corners",
+                "s.json",
+            ],
+            USAGE,
+        ),
+        (
+            &[
+                "calibrate",
+                "--corners",
+                "c.json",
+                "--square",
+                "1",
+                "--aspect-ratio",
+                "2",
+            ],
+            USAGE,
+        ),
+        (
+            &["detect", s(&photo), "--board", "9x6", "--out", "c.json"],
+            OUTPUT_EXISTS,
+        ),
     ];
     for (args, code) in cases {
         let out = run_in(dir.path(), args);
@@ -522,8 +755,20 @@ fn a_huge_model_name_is_not_echoed_whole() {
     let model = "x".repeat(100_000);
     let out = run_in(
         dir.path(),
-        &["calibrate", "--corners", "c.json", "--square", "1", "--model", &model],
+        &[
+            "calibrate",
+            "--corners",
+            "c.json",
+            "--square",
+            "1",
+            "--model",
+            &model,
+        ],
     );
     assert_code(&out, USAGE, "100 kB model name");
-    assert!(out.stderr.len() < 2000, "{} bytes of error", out.stderr.len());
+    assert!(
+        out.stderr.len() < 2000,
+        "{} bytes of error",
+        out.stderr.len()
+    );
 }

@@ -167,7 +167,9 @@ pub fn check_image_sizes(
     let side = crate::scene::limits::MAX_IMAGE_SIDE;
     for (k, e) in file.images.iter().enumerate() {
         if let Some([w, h]) = e.image_size
-            && (w > side || h > side || (w as u64).saturating_mul(h as u64) > crate::imageio::MAX_PIXELS)
+            && (w > side
+                || h > side
+                || (w as u64).saturating_mul(h as u64) > crate::imageio::MAX_PIXELS)
         {
             return Err(crate::formats::corners_json::CornersJsonError::Field {
                 file: path.to_path_buf(),

@@ -238,6 +238,56 @@ pub fn run(args: &RenderArgs) -> Result<RenderSummary, RenderCommandError> {
     Ok(RenderSummary { views, plan: label })
 }
 
+/// Fewest pixels between neighbouring corners of a rendered board: below one pixel the squares
+/// are smaller than a pixel, the image is a flat grey, and no corner can be found or checked.
+pub const MIN_CORNER_SPACING_PX: f64 = 1.0;
+
+/// Refuses a scene whose board is not resolvable in a selected view: the median distance
+/// between horizontally neighbouring projected corners below [`MIN_CORNER_SPACING_PX`] (a focal
+/// length of 1e-300, a board 10⁶ m away), rather than rendering a grey image with every corner
+/// on one pixel. A view whose corners do not project at all is left to the renderer's checks.
+fn check_resolvable(
+    scene: &crate::scene::Scene,
+    truth: &crate::formats::truth_json::TruthFile,
+    selected: &[usize],
+) -> Result<(), RenderCommandError> {
+    let cols = scene.board.cols;
+    for &k in selected {
+        let Some(view) = truth.views.get(k) else {
+            continue;
+        };
+        let mut gaps: Vec<f64> = view
+            .corners
+            .chunks(cols)
+            .flat_map(|row| {
+                row.windows(2).filter_map(|w| match (w[0], w[1]) {
+                    (Some(a), Some(b)) => Some((a[0] - b[0]).hypot(a[1] - b[1])),
+                    _ => None,
+                })
+            })
+            .filter(|g| !g.is_nan())
+            .collect();
+        if gaps.is_empty() {
+            continue;
+        }
+        gaps.sort_by(f64::total_cmp);
+        let median = gaps[gaps.len() / 2];
+        if median < MIN_CORNER_SPACING_PX {
+            return Err(RenderCommandError::Scene(crate::scene::SceneError::new(
+                &scene.source,
+                format!("views[{k}]"),
+                crate::scene::SceneErrorKind::NotVisible,
+                format!(
+                    "neighbouring corners are {median:.3e} px apart in view {k}: the board is not \
+                     resolvable (at least {MIN_CORNER_SPACING_PX} px; check the focal length and \
+                     the board's distance)"
+                ),
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Renders the selected views into `outputs` (staged, not yet published) with truth.json;
 /// returns the number of views. `started` is when the run began (for the summary line).
 fn render_into(
@@ -255,6 +305,7 @@ fn render_into(
     let plan = renderer.plan();
     let label = plan.label();
     let mut truth = build(scene, plan, names)?;
+    check_resolvable(scene, &truth, selected)?;
     let voids = renderer.void_corners();
 
     let bar = if args.quiet || !std::io::stderr().is_terminal() {

@@ -37,6 +37,7 @@ pub mod timing;
 pub mod undistort;
 pub mod views_noise;
 
+use crate::atomic_write::{OutputSet, Overwrite, StagingDir, WriteError};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -68,6 +69,14 @@ pub enum ReportError {
     /// The scene directory has no scenes.
     #[error("no scenes (*.toml) in {0}")]
     NoScenes(String),
+}
+
+/// A failed atomic write as a report error.
+fn write_error(e: WriteError) -> ReportError {
+    match e {
+        WriteError::Io { path, source } => ReportError::Io(path.display().to_string(), source),
+        other => ReportError::Io(String::new(), std::io::Error::other(other.to_string())),
+    }
 }
 
 /// Options of a report run.
@@ -370,10 +379,14 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
     knobs.push(render_rate::knob(&raw.render));
 
     step("plots");
+    // The plots are drawn into a staging directory inside the output directory and published
+    // with report.md and report.json, all together: a failure (a full disk) leaves none of the
+    // new files, and an interrupt removes the staging directory.
+    let staging = StagingDir::new(&options.out, "report").map_err(write_error)?;
     let mut figures = Vec::new();
     for k in knobs.iter().filter(|k| k.has_error()) {
         let file = format!("pareto-{}.svg", k.id);
-        plots::pareto_svg(k, &options.out.join(&file))?;
+        plots::pareto_svg(k, &staging.path().join(&file))?;
         figures.push(file);
     }
     if !residuals.is_empty() {
@@ -385,7 +398,7 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
             &residuals,
             size,
             "Residuals of the opencv5 calibration, scene default",
-            &options.out.join(&file),
+            &staging.path().join(&file),
         )?;
         figures.push(file);
     }
@@ -398,7 +411,7 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
             .replace(" fit", "")
             .replace(' ', "-");
         let file = format!("distortion-{slug}.svg");
-        plots::distortion_map_svg(m, &options.out.join(&file))?;
+        plots::distortion_map_svg(m, &staging.path().join(&file))?;
         figures.push(file);
     }
 
@@ -423,12 +436,22 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
     };
     step("report.md and report.json");
     let md = markdown::render(&report);
-    let md_path = options.out.join("report.md");
-    std::fs::write(&md_path, md).map_err(|e| ReportError::Io(md_path.display().to_string(), e))?;
-    let json_path = options.out.join("report.json");
     let json = serde_json::to_string_pretty(&report)?;
-    std::fs::write(&json_path, json)
-        .map_err(|e| ReportError::Io(json_path.display().to_string(), e))?;
+    // A report replaces the previous one in the directory (as before), atomically.
+    let outputs = OutputSet::new(Overwrite::Replace);
+    outputs
+        .stage(&options.out.join("report.md"), md.as_bytes())
+        .map_err(write_error)?;
+    outputs
+        .stage(&options.out.join("report.json"), json.as_bytes())
+        .map_err(write_error)?;
+    for file in &report.figures {
+        outputs
+            .adopt(&staging.path().join(file), &options.out.join(file))
+            .map_err(write_error)?;
+    }
+    outputs.commit().map_err(write_error)?;
+    drop(staging);
     step("done");
     Ok(report)
 }
