@@ -584,8 +584,9 @@ fn an_interrupted_render_leaves_no_temporary_and_no_image() {
         );
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+    // The shell's built-in kill (no procps needed).
+    let killed = Command::new("sh")
+        .args(["-c", "kill -INT \"$0\"", &child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
@@ -612,10 +613,7 @@ fn a_board_that_falls_in_one_pixel_is_refused_with_the_reason() {
         let out = run_in(dir.path(), &["render", name, "--out", "r"]);
         assert_code(&out, BAD_INPUT, name);
         let err = stderr(&out);
-        assert!(
-            err.contains("not resolvable") || err.contains("fx"),
-            "{name}: {err}"
-        );
+        assert!(err.contains("the board is not resolvable"), "{name}: {err}");
         assert!(!dir.path().join("r").exists(), "{name}: nothing written");
     }
 }
