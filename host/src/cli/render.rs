@@ -273,7 +273,7 @@ fn check_resolvable(
         gaps.sort_by(f64::total_cmp);
         let median = gaps[gaps.len() / 2];
         if median < MIN_CORNER_SPACING_PX {
-            return Err(RenderCommandError::Scene(crate::scene::SceneError::new(
+            return Err(RenderCommandError::Scene(SceneError::new(
                 &scene.source,
                 format!("views[{k}]"),
                 crate::scene::SceneErrorKind::NotVisible,

@@ -144,7 +144,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
     let quiet = args.quiet;
     let mut say = |line: &str| {
         if !quiet {
-            crate::cli::stdio::note(&line);
+            crate::cli::stdio::note(line);
         }
     };
     let (input, default_square) = if let Some(scene) = &args.scene {
