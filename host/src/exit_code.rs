@@ -10,6 +10,7 @@
 //! | 4 | no board | `detect`: the board was found in none of the images |
 //! | 5 | insufficient data | `calibrate`: too few usable views, degenerate views (parallel boards), unobservable intrinsics, more unknowns than data |
 //! | 6 | output exists | an output file exists and `--force` was not given; nothing was written |
+//! | 128 + N | interrupted | signal N (Ctrl-C: 130); the temporary files were removed ([`crate::atomic_write::install_interrupt_cleanup`]) |
 //!
 //! A panic would exit with 101 (Rust's default); the tests treat it as a bug.
 //!
@@ -23,10 +24,12 @@ use crate::cli::calibrate::CalibrateCommandError;
 use crate::cli::demo::DemoCommandError;
 use crate::cli::detect::DetectCommandError;
 use crate::cli::render::RenderCommandError;
+use crate::cli::xcheck::XcheckCommandError;
 use crate::demo::DemoError;
 use crate::formats::corners_json::CornersJsonError;
 use crate::imageio::ImageIoError;
 use crate::scene::SceneError;
+use crate::xcheck::XcheckError;
 
 /// The exit codes (module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -71,7 +74,8 @@ Exit status:
   3  bad input (unreadable or invalid scene, corners.json, camera file, oversized image)
   4  no board found in any image (detect)
   5  insufficient data (too few usable or degenerate views: calibrate)
-  6  an output file exists (use --force to overwrite it)";
+  6  an output file exists (use --force to overwrite it)
+  130  interrupted (Ctrl-C; 128 + the signal): temporary files removed";
 
 /// A failure that carries its code directly (for conditions that are not errors of a library
 /// function, such as `detect` finding no board).
@@ -93,6 +97,17 @@ fn of_calibrate(e: &CalibrateError) -> Code {
         CalibrateError::InvalidOption(_) => Code::Usage,
         CalibrateError::UnsupportedModel { .. } => Code::Usage,
         CalibrateError::InvalidObservations(_) => Code::BadInput,
+        _ => Code::Failure,
+    }
+}
+
+fn of_xcheck(e: &XcheckError) -> Code {
+    match e {
+        XcheckError::Calibrate(c) => of_calibrate(c),
+        // An invalid scene (`--scene`): the file is the problem.
+        XcheckError::Parse { .. } => Code::BadInput,
+        // A tool this build or machine does not have (`--opencv` without the feature).
+        XcheckError::Unsupported(_) => Code::Usage,
         _ => Code::Failure,
     }
 }
@@ -141,6 +156,7 @@ fn of_error(e: &(dyn std::error::Error + 'static)) -> Option<Code> {
         return Some(match d {
             DetectCommandError::Output(w) => of_write(w),
             DetectCommandError::Inputs(_) => Code::Usage,
+            DetectCommandError::Unreadable { .. } => Code::BadInput,
             _ => Code::Failure,
         });
     }
@@ -152,6 +168,16 @@ fn of_error(e: &(dyn std::error::Error + 'static)) -> Option<Code> {
             RenderCommandError::Image(i) => of_image(i),
             _ => Code::Failure,
         });
+    }
+    if let Some(x) = e.downcast_ref::<XcheckCommandError>() {
+        return Some(match x {
+            XcheckCommandError::Arguments(_) => Code::Usage,
+            XcheckCommandError::Corners(_) => Code::BadInput,
+            XcheckCommandError::Xcheck(x) => of_xcheck(x),
+        });
+    }
+    if let Some(x) = e.downcast_ref::<XcheckError>() {
+        return Some(of_xcheck(x));
     }
     if let Some(d) = e.downcast_ref::<DemoCommandError>() {
         return Some(match d {

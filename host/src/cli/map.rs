@@ -226,6 +226,8 @@ pub fn run(args: &MapArgs) -> anyhow::Result<BuiltMap> {
         &encode(&m, args.format),
         Overwrite::from_force(args.force),
     )?;
-    eprint!("{}", describe(&m, ""));
+    for line in describe(&m, "").lines() {
+        crate::cli::stdio::note(line);
+    }
     Ok(m)
 }

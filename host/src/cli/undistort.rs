@@ -15,10 +15,12 @@ use std::path::{Path, PathBuf};
 
 use obscura_core::camera::distortion::LensModel;
 
-use crate::atomic_write::{Overwrite, check_writable, write_atomic};
+use crate::atomic_write::{OutputSet, Overwrite, check_writable};
+use crate::cli::stdio::note;
 use crate::exit_code::{Code, CodedError};
 use crate::formats::any_camera::read_camera;
 use crate::formats::camera_json::{self, CameraFile};
+use crate::input_file::{open_regular, read_bytes};
 use crate::scene::SceneCamera;
 use crate::undistort::{
     Interpolation, OutputToSource, Projection, Target, TargetSpec, choose_target, resample,
@@ -206,42 +208,25 @@ pub fn has_image_extension(path: &Path) -> bool {
         .is_some_and(|e| IMAGE_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
 }
 
-/// The size of an image from its header.
+/// The size of an image from its header (regular files only, as every input).
 fn dimensions(path: &Path) -> anyhow::Result<(usize, usize)> {
     let bad = |m: String| bad_input(format!("{}: {m}", path.display()));
-    let (w, h) = image::ImageReader::open(path)
-        .map_err(|e| bad(e.to_string()))?
+    let (file, _) = open_regular(path, MAX_IMAGE_BYTES).map_err(|e| bad(e.problem()))?;
+    let (w, h) = image::ImageReader::new(std::io::BufReader::new(file))
         .with_guessed_format()
         .map_err(|e| bad(e.to_string()))?
-        .into_dimensions()
-        .map_err(|e| bad(format!("cannot decode: {e}")))?;
-    Ok((w as usize, h as usize))
-}
-
-/// Reads and decodes one image, refusing files over the size limit and non-regular files.
-fn decode(path: &Path) -> anyhow::Result<image::DynamicImage> {
-    let bad = |m: String| bad_input(format!("{}: {m}", path.display()));
-    let meta = std::fs::metadata(path).map_err(|e| bad(e.to_string()))?;
-    if !meta.is_file() {
-        return Err(bad("not a regular file".into()));
-    }
-    if meta.len() > MAX_IMAGE_BYTES {
-        return Err(bad(format!(
-            "file of {} bytes is larger than the limit of {MAX_IMAGE_BYTES}",
-            meta.len()
-        )));
-    }
-    let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
-    let reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| bad(e.to_string()))?;
-    let (w, h) = reader
         .into_dimensions()
         .map_err(|e| bad(format!("cannot decode: {e}")))?;
     if u64::from(w) * u64::from(h) > crate::imageio::MAX_PIXELS {
         return Err(bad(format!("{w}x{h} is larger than the pixel limit")));
     }
-    let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
+    Ok((w as usize, h as usize))
+}
+
+/// Reads and decodes one image (size checked by [`dimensions`] first).
+fn decode(path: &Path) -> anyhow::Result<image::DynamicImage> {
+    let bad = |m: String| bad_input(format!("{}: {m}", path.display()));
+    let bytes = read_bytes(path, MAX_IMAGE_BYTES).map_err(|e| bad(e.problem()))?;
     image::ImageReader::new(Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| bad(e.to_string()))?
@@ -312,6 +297,7 @@ pub fn run(args: &UndistortArgs) -> anyhow::Result<UndistortSummary> {
         target,
         row_offset: 0.0,
     };
+    let outputs_set = OutputSet::new(overwrite);
     for (k, (image, out)) in images.iter().zip(&outputs).enumerate() {
         let decoded = decode(image)?;
         if (decoded.width() as usize, decoded.height() as usize) != (cw, ch) {
@@ -328,18 +314,19 @@ pub fn run(args: &UndistortArgs) -> anyhow::Result<UndistortSummary> {
         result
             .write_to(&mut bytes, format)
             .map_err(|e| anyhow::anyhow!("cannot encode {}: {e}", out.display()))?;
-        write_atomic(out, bytes.get_ref(), overwrite)?;
+        outputs_set.stage(out, bytes.get_ref())?;
         if !args.quiet {
-            eprintln!("[{}/{}] {}", k + 1, images.len(), out.display());
+            note(&format!("[{}/{}] {}", k + 1, images.len(), out.display()));
         }
     }
-    write_atomic(
+    outputs_set.stage(
         &camera_path,
         camera_json::to_json(&target_camera_file(&target)).as_bytes(),
-        overwrite,
     )?;
+    // All images and the camera file, or nothing.
+    outputs_set.commit()?;
     if !args.quiet {
-        eprintln!(
+        note(&format!(
             "output camera ({:?}, {}x{}: fx {:.3}, fy {:.3}, cx {:.3}, cy {:.3}) in {}",
             target.projection,
             target.width,
@@ -349,7 +336,7 @@ pub fn run(args: &UndistortArgs) -> anyhow::Result<UndistortSummary> {
             target.cx,
             target.cy,
             camera_path.display()
-        );
+        ));
     }
     Ok(UndistortSummary {
         target,

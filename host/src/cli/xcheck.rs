@@ -10,7 +10,6 @@
 //! `.cameramodel`s) are kept in `--work-dir`; without it they go to a temporary directory that
 //! is removed afterwards.
 
-use std::io::Write as _;
 use std::path::PathBuf;
 
 use crate::calibrate::CalibrateError;
@@ -41,7 +40,7 @@ pub struct XcheckArgs {
     #[arg(long, value_name = "WxH")]
     pub board: Option<BoardSize>,
     /// Size of a board square (board units; default 1, or the scene's square with --scene).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = crate::cli::inputs::parse_square)]
     pub square: Option<f64>,
     /// Lens model: opencv4, opencv5, opencv8, opencv12 or kb4.
     #[arg(long, value_name = "MODEL", default_value = "opencv5")]
@@ -107,7 +106,7 @@ fn detect_images(args: &XcheckArgs, board: BoardSize) -> CornersFile {
         .map(|(k, path)| {
             let entry = detect_file(&mut det, path, board);
             if !args.quiet {
-                eprintln!("[{}/{n}] {}", k + 1, describe(&entry));
+                crate::cli::stdio::note(&format!("[{}/{n}] {}", k + 1, describe(&entry)));
             }
             entry
         })
@@ -145,7 +144,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
     let quiet = args.quiet;
     let mut say = |line: &str| {
         if !quiet {
-            eprintln!("{line}");
+            crate::cli::stdio::note(line);
         }
     };
     let (input, default_square) = if let Some(scene) = &args.scene {
@@ -167,6 +166,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         )
     } else if let Some(path) = &args.corners {
         let file = read_corners(path)?;
+        crate::cli::inputs::check_image_sizes(&file, path)?;
         check_board(args.board, file.board, &path.display().to_string())?;
         let base = path.parent();
         let files: Vec<(String, PathBuf)> = file
@@ -261,9 +261,6 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
     } else {
         to_text(&report)
     };
-    std::io::stdout()
-        .lock()
-        .write_all(text.as_bytes())
-        .map_err(XcheckError::io("-"))?;
+    crate::cli::stdio::write_stdout(&text).map_err(XcheckError::io("-"))?;
     Ok(report)
 }
