@@ -38,3 +38,8 @@ suite_needs!(
     features = ["python-opencv"],
     "needs /usr/bin/python3 with cv2 (python3-opencv): tests/run-all.sh installs it and runs this suite (feature python-opencv)"
 );
+suite_needs!(
+    ros_camera_info_real,
+    features = ["real-photos"],
+    "needs ../shared/datasets/ros-fisheye-800 (or OBSCURA_DATASETS): tests/run-all.sh runs this suite (feature real-photos)"
+);

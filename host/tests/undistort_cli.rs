@@ -271,3 +271,46 @@ fn ros_camera_info_round_trips_bit_for_bit() {
         assert!(e.starts_with("x.yaml:") && e.contains(key), "{key}: {e}");
     }
 }
+
+#[test]
+fn calibrate_writes_ros_camera_info_that_reads_back_as_its_camera() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = |p: &Path| p.to_str().unwrap().to_owned();
+    let (json, ros) = (tmp.path().join("c.json"), tmp.path().join("ost.yaml"));
+    let r = obscura(&[
+        "calibrate",
+        "--corners",
+        "calib-data/calibrate/right_corners.json",
+        "--square",
+        "1",
+        "--out",
+        &s(&json),
+        "--ros-yaml",
+        &s(&ros),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let from_json = parse_camera(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let from_ros = obscura::formats::ros_yaml::read_ros_yaml(&ros).unwrap();
+    assert_eq!(from_ros.model, from_json.model);
+    assert_eq!(from_ros.pinhole, from_json.pinhole);
+    assert_eq!(from_ros.distortion, from_json.distortion);
+    // A model ROS cannot name is a usage error.
+    let r = obscura(&[
+        "calibrate",
+        "--corners",
+        "calib-data/calibrate/right_corners.json",
+        "--square",
+        "1",
+        "--model",
+        "opencv12",
+        "--ros-yaml",
+        &s(&tmp.path().join("x.yaml")),
+    ]);
+    assert_eq!(
+        r.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    assert!(!tmp.path().join("x.yaml").exists());
+}

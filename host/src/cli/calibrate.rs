@@ -1,5 +1,6 @@
 //! `obscura calibrate (IMAGES... | --corners corners.json) --board WxH --square S [--model M|auto]
-//! [--fix ...] [--cross-validate K] [--json] [--out camera.json] [--opencv-yaml F] [--mrcal F]`.
+//! [--fix ...] [--cross-validate K] [--json] [--out camera.json] [--opencv-yaml F] [--mrcal F]
+//! [--ros-yaml F]`.
 //!
 //! From images, the board is detected first (one line per image on standard error: found, or
 //! the reason it was not; unusable images are skipped). The camera is then calibrated
@@ -42,7 +43,7 @@ use crate::formats::camera_json::{self, CameraFile};
 use crate::formats::corners_json::{
     CornersFile, CornersJsonError, ImageEntry, read_corners, to_json,
 };
-use crate::formats::{cameramodel, opencv_yaml};
+use crate::formats::{cameramodel, opencv_yaml, ros_yaml};
 
 /// Arguments of `obscura calibrate`.
 #[derive(Clone, Debug, clap::Args)]
@@ -110,6 +111,10 @@ pub struct CalibrateArgs {
     /// Write the camera as a mrcal .cameramodel.
     #[arg(long, value_name = "FILE")]
     pub mrcal: Option<PathBuf>,
+    /// Write the camera as ROS camera_info YAML (camera_calibration_parsers' ost.yaml layout;
+    /// models opencv4/5 → plumb_bob, opencv8 → rational_polynomial, kb4 → equidistant).
+    #[arg(long, value_name = "FILE")]
+    pub ros_yaml: Option<PathBuf>,
     /// With images: also write the detected corners (corners.json).
     #[arg(long, value_name = "FILE")]
     pub save_corners: Option<PathBuf>,
@@ -174,6 +179,7 @@ fn output_paths(args: &CalibrateArgs) -> Vec<(&'static str, &Path)> {
         ("--out", &args.out),
         ("--opencv-yaml", &args.opencv_yaml),
         ("--mrcal", &args.mrcal),
+        ("--ros-yaml", &args.ros_yaml),
         ("--save-corners", &args.save_corners),
     ]
     .into_iter()
@@ -540,6 +546,17 @@ fn write_outputs(
     }
     if let Some(p) = &args.mrcal {
         outputs.stage(p, cameramodel::to_cameramodel(&camera)?.as_bytes())?;
+    }
+    if let Some(p) = &args.ros_yaml {
+        if ros_yaml::ros_model_name(camera.model).is_none() {
+            return Err(CalibrateCommandError::Arguments(format!(
+                "--ros-yaml: ROS camera_info has no distortion model for {} (use opencv4, \
+                 opencv5, opencv8 or kannala_brandt4)",
+                camera.model.name()
+            )));
+        }
+        let name = p.file_stem().and_then(|s| s.to_str()).unwrap_or("camera");
+        outputs.stage(p, ros_yaml::to_ros_yaml(&camera, name).as_bytes())?;
     }
     let text = if args.json {
         if sections.is_empty() {

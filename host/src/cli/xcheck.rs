@@ -229,6 +229,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         out: None,
         opencv_yaml: None,
         mrcal: None,
+        ros_yaml: None,
         save_corners: None,
         jobs: None,
         min_corners: crate::detect::DEFAULT_MIN_CORNERS,
