@@ -60,6 +60,8 @@ APT_PACKAGES=(
   pkg-config
   mrcal                # mrcal-calibrate-cameras and friends (xcheck --mrcal)
   python3-mrcal
+  librsvg2-bin         # rsvg-convert: the report's plots rendered to PNG (host/tests/plots_png.rs)
+  fonts-dejavu-core    #   and the font the plots name first
 )
 missing=()
 for p in "${APT_PACKAGES[@]}"; do

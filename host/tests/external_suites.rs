@@ -29,6 +29,11 @@ suite_needs!(
     "needs mrcal-calibrate-cameras (mrcal, python3-mrcal): tests/run-all.sh installs it and runs this suite (feature mrcal)"
 );
 suite_needs!(
+    plots_png,
+    features = ["rsvg"],
+    "needs rsvg-convert (librsvg2-bin): tests/run-all.sh installs it and runs this suite (feature rsvg)"
+);
+suite_needs!(
     xcheck_opencv,
     features = ["opencv"],
     "needs libopencv-dev, clang, libclang-dev: tests/run-all.sh installs them and runs this suite (feature opencv)"

@@ -23,7 +23,7 @@ use std::time::Instant;
 use nalgebra::{Matrix3, Vector3};
 use obscura_core::camera::distortion::LensModel;
 use obscura_core::linalg::{Point2, Point3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::calibrate::observations::board_point;
 use crate::calibrate::pose::Pose;
@@ -85,7 +85,7 @@ pub struct ModelPoint {
 }
 
 /// A residual arrow of the vector-field plot: a corner position and its residual (px).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Residual {
     /// Observed corner (px).
     pub at: [f64; 2],
@@ -94,7 +94,7 @@ pub struct Residual {
 }
 
 /// How far each pixel moves under a camera's distortion, on a grid.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DistortionMap {
     /// What camera (e.g. `default: opencv5 fit`).
     pub label: String,
@@ -105,6 +105,7 @@ pub struct DistortionMap {
     /// Image size.
     pub image_size: [usize; 2],
     /// |p − K·undistort(p)| (px) per grid cell, row-major; NaN where undefined.
+    #[serde(deserialize_with = "super::table::nans_if_null")]
     pub displacement_px: Vec<f64>,
 }
 

@@ -2,15 +2,16 @@
 //! and its sweet spot. Every knob module returns [`Knob`]s; the Markdown, the JSON and the
 //! plots are all written from them.
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 use super::pareto::pareto_front;
 
 /// An extra cell of a row: a number (printed with 3 significant digits) or a text.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Cell {
-    /// A measured number.
+    /// A measured number (NaN is written as `null` and read back as NaN).
+    #[serde(deserialize_with = "nan_if_null")]
     Num(f64),
     /// A label or a count.
     Text(String),
@@ -51,6 +52,26 @@ impl From<&str> for Cell {
     }
 }
 
+/// Reads a number written by `serde_json`, where NaN and infinities become `null`: `null`
+/// reads back as NaN (the report's "not measured").
+///
+/// # Errors
+/// The deserializer's error when the value is neither a number nor `null`.
+pub fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// [`nan_if_null`] for a list.
+///
+/// # Errors
+/// The deserializer's error when an element is neither a number nor `null`.
+pub fn nans_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    Ok(Vec::<Option<f64>>::deserialize(d)?
+        .into_iter()
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect())
+}
+
 /// `x` with 3 significant digits, in scientific notation outside [1e-3, 1e5); "—" for NaN.
 #[must_use]
 pub fn format_number(x: f64) -> String {
@@ -73,7 +94,7 @@ pub fn format_number(x: f64) -> String {
 }
 
 /// One measured setting of a knob.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// The comparison group (e.g. the distortion model or the scene): Pareto fronts and sweet
     /// spots are per group, since settings of different groups do not do the same work.
@@ -81,15 +102,17 @@ pub struct Row {
     /// The setting, e.g. `"f32/libm"` or `"window 9, 30 iterations"`.
     pub label: String,
     /// The cost (unit in [`Knob::cost_name`]); NaN when not measured.
+    #[serde(deserialize_with = "nan_if_null")]
     pub cost: f64,
     /// The error (unit in [`Knob::error_name`]); NaN when the knob has no error measure.
+    #[serde(deserialize_with = "nan_if_null")]
     pub error: f64,
     /// Further columns, named by [`Knob::columns`].
     pub extra: Vec<Cell>,
 }
 
 /// A knob's table.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Knob {
     /// Stable identifier, also the plot's file name (`pareto-<id>.svg`).
     pub id: String,
@@ -112,7 +135,7 @@ pub struct Knob {
 }
 
 /// The Pareto front and sweet spot of one group of rows.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Front {
     /// The group.
     pub group: String,
