@@ -275,7 +275,7 @@ mod tests {
         let mut v: Vec<f64> = (0..40).map(|i| 0.0126 * 1.14f64.powi(i)).collect();
         v.extend([68.3, 90.9, 43818.0, 97401.0]);
         let (lo, hi, threshold) = log_range_with_outliers(&v);
-        assert!(threshold >= 90.9 && threshold < 43818.0, "{threshold}");
+        assert!((90.9..43818.0).contains(&threshold), "{threshold}");
         assert!(hi < 200.0 && lo < 0.0126);
         // Thirteen decades of real data (f64 at 1e-13, f32 at 1e-4, a bad backend at 11 px):
         // a quarter of the points are at 1e-13, so nothing is an outlier.
