@@ -24,6 +24,11 @@ suite_needs!(
     "needs ../shared/datasets/ros-fisheye-800 (or OBSCURA_DATASETS): tests/run-all.sh runs this suite (feature real-photos)"
 );
 suite_needs!(
+    coverage_cameramodel,
+    features = ["mrcal"],
+    "needs the mrcal Python module (python3-mrcal): tests/run-all.sh installs it and runs this suite (feature mrcal)"
+);
+suite_needs!(
     xcheck_mrcal,
     features = ["mrcal"],
     "needs mrcal-calibrate-cameras (mrcal, python3-mrcal): tests/run-all.sh installs it and runs this suite (feature mrcal)"

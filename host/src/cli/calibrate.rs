@@ -509,7 +509,12 @@ fn write_outputs(
         write_file(p, &opencv_yaml::to_yaml(&camera), args.force)?;
     }
     if let Some(p) = &args.mrcal {
-        write_file(p, &cameramodel::to_cameramodel(&camera)?, args.force)?;
+        let meta = cameramodel::Metadata::of_calibration(cal, std::env::args());
+        write_file(
+            p,
+            &cameramodel::to_cameramodel_with(&camera, &meta)?,
+            args.force,
+        )?;
     }
     let text = if args.json {
         if sections.is_empty() {
