@@ -30,6 +30,7 @@ pub mod cameramodel;
 pub mod corners_json;
 pub mod corners_vnl;
 pub mod json_layout;
+pub mod opencv_xml;
 pub mod opencv_yaml;
 pub mod truth_json;
 
