@@ -180,15 +180,15 @@ fn every_scatter_point_is_named_and_fronts_are_steps() {
             );
         }
         for item in &fig.items {
-            if let Item::Line { points, width, .. } = item {
-                if (*width - 1.6).abs() < 1e-9 {
-                    for w in points.windows(2) {
-                        let (dx, dy) = ((w[1][0] - w[0][0]).abs(), (w[1][1] - w[0][1]).abs());
-                        assert!(
-                            dx < 1e-9 || dy < 1e-9,
-                            "pareto-{id}: a diagonal front segment"
-                        );
-                    }
+            if let Item::Line { points, width, .. } = item
+                && (*width - 1.6).abs() < 1e-9
+            {
+                for w in points.windows(2) {
+                    let (dx, dy) = ((w[1][0] - w[0][0]).abs(), (w[1][1] - w[0][1]).abs());
+                    assert!(
+                        dx < 1e-9 || dy < 1e-9,
+                        "pareto-{id}: a diagonal front segment"
+                    );
                 }
             }
         }

@@ -699,7 +699,7 @@ fn arrow(fig: &mut Figure, a: [f64; 2], b: [f64; 2], colour: Colour) {
 }
 
 /// Arrows are scaled so that the largest is this fraction of the image width.
-const LARGEST_ARROW_FRACTION: f64 = 0.06;
+pub const LARGEST_ARROW_FRACTION: f64 = 0.06;
 
 /// The residual vector field: an arrow (with its head) from each corner along its residual,
 /// scaled so that the largest is [`LARGEST_ARROW_FRACTION`] of the image width; a reference

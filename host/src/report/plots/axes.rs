@@ -217,17 +217,18 @@ pub fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<Tick> {
     ticks
 }
 
-/// The 1-2-5 × 10ᵏ step nearest above `raw`.
+/// The 1-2-5 × 10ᵏ step nearest `raw` (on a log scale: 1 up to 1.5, 2 up to 3.5, 5 up to
+/// 7.5).
 #[must_use]
 pub fn nice_step(raw: f64) -> f64 {
     let e = raw.log10().floor();
     let base = 10f64.powf(e);
     let m = raw / base;
-    let nice = if m <= 1.0 {
+    let nice = if m <= 1.5 {
         1.0
-    } else if m <= 2.0 {
+    } else if m <= 3.5 {
         2.0
-    } else if m <= 5.0 {
+    } else if m <= 7.5 {
         5.0
     } else {
         10.0
@@ -276,12 +277,18 @@ mod tests {
         v.extend([68.3, 90.9, 43818.0, 97401.0]);
         let (lo, hi, threshold) = log_range_with_outliers(&v);
         assert!((90.9..43818.0).contains(&threshold), "{threshold}");
-        assert!(hi < 200.0 && lo < 0.0126);
-        // Thirteen decades of real data (f64 at 1e-13, f32 at 1e-4, a bad backend at 11 px):
-        // a quarter of the points are at 1e-13, so nothing is an outlier.
+        assert!(hi < 300.0 && lo < 0.0126, "{lo} {hi}");
+        // The firmware undistortion: f64 at 1e-13, f32 at 3e-4, one backend at 11.5 px. The
+        // lone 11.5 px is 4.5 decades beyond the rest: on the edge. The f64 values are half
+        // the data: the axis reaches down to them.
         let v = [
             3.6e-13, 6.4e-13, 9.3e-13, 9.7e-13, 4.5e-13, 3e-4, 2.7e-4, 3.6e-4, 3.7e-4, 11.5,
         ];
+        let (lo, hi, threshold) = log_range_with_outliers(&v);
+        assert_eq!(threshold, 3.7e-4);
+        assert!(lo < 3.6e-13 && hi < 1e-2, "{lo} {hi}");
+        // Two far values of ten are not "a few" (at most 10 %): no outlier.
+        let v = [1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1e4, 2e4];
         assert_eq!(log_range_with_outliers(&v).2, f64::INFINITY);
     }
 
@@ -292,6 +299,6 @@ mod tests {
             .map(|t| t.label)
             .collect();
         assert_eq!(labels, ["0", "200", "400", "600", "800", "1000", "1200"]);
-        assert_eq!(nice_step(0.13), 0.2);
+        assert_eq!((nice_step(0.13), nice_step(0.3)), (0.1, 0.2));
     }
 }

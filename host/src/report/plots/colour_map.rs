@@ -8,7 +8,7 @@ use super::svg::Colour;
 /// violet to yellow, so equal steps of the value look like equal steps of colour and the map
 /// reads in grey and for the common colour-vision deficiencies; linear interpolation between
 /// these 9 samples stays within a few sRGB units of the full 256-entry table.
-const VIRIDIS_SAMPLES: [Colour; 9] = [
+pub const VIRIDIS_SAMPLES: [Colour; 9] = [
     Colour(68, 1, 84),
     Colour(72, 40, 120),
     Colour(62, 73, 137),
