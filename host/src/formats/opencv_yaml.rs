@@ -430,13 +430,13 @@ pub(crate) fn camera_from_entries(
         }
         (None, None) => count_model().ok_or_else(unreadable_count)?,
     };
-    if let Some(f) = fisheye {
-        if f != (model == LensModel::KannalaBrandt4) {
-            return Err(err(
-                "distortion_model",
-                format!("does not match the lens model {}", model.name()),
-            ));
-        }
+    if let Some(f) = fisheye
+        && f != (model == LensModel::KannalaBrandt4)
+    {
+        return Err(err(
+            "distortion_model",
+            format!("does not match the lens model {}", model.name()),
+        ));
     }
     let want = model.n_distortion();
     let mut distortion = d.to_vec();
