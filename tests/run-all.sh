@@ -63,6 +63,8 @@ APT_PACKAGES=(
   gcc                  # cc and c++: the C interface's host program and header (tests/tests/capi_c.rs)
   g++
   gcc-arm-none-eabi    # arm-none-eabi-gcc: the C firmware linking obscura-capi, run under QEMU
+  librsvg2-bin         # rsvg-convert: the report's plots rendered to PNG (host/tests/plots_png.rs)
+  fonts-dejavu-core    #   and the font the plots name first
 )
 missing=()
 for p in "${APT_PACKAGES[@]}"; do

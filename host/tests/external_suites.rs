@@ -14,6 +14,11 @@ suite_needs!(
     "needs /usr/bin/python3 with cv2 (python3-opencv): tests/run-all.sh installs it and runs this suite (feature python-opencv)"
 );
 suite_needs!(
+    camera_readers_cv2,
+    features = ["python-opencv"],
+    "needs /usr/bin/python3 with cv2 (python3-opencv): tests/run-all.sh installs it and runs this suite (feature python-opencv)"
+);
+suite_needs!(
     detect_real_photos,
     features = ["python-opencv", "real-photos"],
     "needs python3-opencv and ../shared/datasets: tests/run-all.sh installs cv2 and runs this suite (features python-opencv, real-photos)"
@@ -24,9 +29,19 @@ suite_needs!(
     "needs ../shared/datasets/ros-fisheye-800 (or OBSCURA_DATASETS): tests/run-all.sh runs this suite (feature real-photos)"
 );
 suite_needs!(
+    coverage_cameramodel,
+    features = ["mrcal"],
+    "needs the mrcal Python module (python3-mrcal): tests/run-all.sh installs it and runs this suite (feature mrcal)"
+);
+suite_needs!(
     xcheck_mrcal,
     features = ["mrcal"],
     "needs mrcal-calibrate-cameras (mrcal, python3-mrcal): tests/run-all.sh installs it and runs this suite (feature mrcal)"
+);
+suite_needs!(
+    plots_png,
+    features = ["rsvg"],
+    "needs rsvg-convert (librsvg2-bin): tests/run-all.sh installs it and runs this suite (feature rsvg)"
 );
 suite_needs!(
     xcheck_opencv,

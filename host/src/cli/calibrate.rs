@@ -545,7 +545,8 @@ fn write_outputs(
         outputs.stage(p, opencv_yaml::to_yaml(&camera).as_bytes())?;
     }
     if let Some(p) = &args.mrcal {
-        outputs.stage(p, cameramodel::to_cameramodel(&camera)?.as_bytes())?;
+        let meta = cameramodel::Metadata::of_calibration(cal, std::env::args());
+        outputs.stage(p, cameramodel::to_cameramodel_with(&camera, &meta)?.as_bytes())?;
     }
     if let Some(p) = &args.ros_yaml {
         if ros_yaml::ros_model_name(camera.model).is_none() {
