@@ -314,3 +314,52 @@ fn calibrate_writes_ros_camera_info_that_reads_back_as_its_camera() {
     );
     assert!(!tmp.path().join("x.yaml").exists());
 }
+
+#[test]
+fn an_opencv_file_without_size_or_model_reads_with_the_images_size_and_a_model_hint() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = |p: &Path| p.to_str().unwrap().to_owned();
+    let yaml = tmp.path().join("fisheye.yaml");
+    // cv::fisheye's output as a user often saves it: K and D, no size, no model name.
+    std::fs::write(
+        &yaml,
+        "%YAML:1.0\n---\nK: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 300., 0., 319.5, 0., 300., 239.5, 0., 0., 1. ]\n\
+         D: !!opencv-matrix\n   rows: 4\n   cols: 1\n   dt: d\n   data: [ 0.05, -0.01, 0.002, -0.0003 ]\n",
+    )
+    .unwrap();
+    let photo = "calib-data/photos/opencv-right/right01.jpg";
+    let out = tmp.path().join("out");
+    let r = obscura(&[
+        "undistort",
+        photo,
+        "--camera",
+        &s(&yaml),
+        "--out",
+        &s(&out),
+        "--fov",
+        "90",
+    ]);
+    assert_eq!(
+        r.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    let msg = String::from_utf8_lossy(&r.stderr);
+    assert!(msg.contains("model"), "{msg}");
+    let r = obscura(&[
+        "undistort",
+        photo,
+        "--camera",
+        &s(&yaml),
+        "--camera-model",
+        "kb4",
+        "--out",
+        &s(&out),
+        "--fov",
+        "90",
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(out.join("right01.jpg").exists());
+}

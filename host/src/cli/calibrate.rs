@@ -546,7 +546,10 @@ fn write_outputs(
     }
     if let Some(p) = &args.mrcal {
         let meta = cameramodel::Metadata::of_calibration(cal, std::env::args());
-        outputs.stage(p, cameramodel::to_cameramodel_with(&camera, &meta)?.as_bytes())?;
+        outputs.stage(
+            p,
+            cameramodel::to_cameramodel_with(&camera, &meta)?.as_bytes(),
+        )?;
     }
     if let Some(p) = &args.ros_yaml {
         if ros_yaml::ros_model_name(camera.model).is_none() {

@@ -18,7 +18,7 @@ use obscura_core::camera::distortion::LensModel;
 use crate::atomic_write::{OutputSet, Overwrite, check_writable};
 use crate::cli::stdio::note;
 use crate::exit_code::{Code, CodedError};
-use crate::formats::any_camera::read_camera;
+use crate::formats::any_camera::read_camera_with;
 use crate::formats::camera_json::{self, CameraFile};
 use crate::input_file::{open_regular, read_bytes};
 use crate::scene::SceneCamera;
@@ -69,6 +69,10 @@ pub struct TargetArgs {
     /// The output projection.
     #[arg(long, value_enum, default_value_t = ProjectionArg::Pinhole)]
     pub projection: ProjectionArg,
+    /// The lens model of an OpenCV camera file that names none (a 4-coefficient file is
+    /// opencv4 or kannala_brandt4: cv::fisheye's D).
+    #[arg(long, value_name = "MODEL")]
+    pub camera_model: Option<String>,
     /// Horizontal field of view of the output (degrees), instead of --balance.
     #[arg(long, value_name = "DEG")]
     pub fov: Option<f64>,
@@ -121,12 +125,22 @@ fn parse_size(s: &str) -> anyhow::Result<(usize, usize)> {
     parsed.ok_or_else(|| usage(format!("--size {s:?}: expected WxH, e.g. 1280x960")))
 }
 
-/// The calibrated camera of `args.camera`.
+/// The calibrated camera of `args.camera`; `image_size` for an OpenCV file without one.
 ///
 /// # Errors
-/// A camera file that cannot be read (exit 3).
-pub fn read_calibrated(args: &TargetArgs) -> anyhow::Result<(CameraFile, SceneCamera)> {
-    let file = read_camera(&args.camera).map_err(|e| bad_input(e.to_string()))?;
+/// A camera file that cannot be read (exit 3), an unknown `--camera-model` (exit 2).
+pub fn read_calibrated(
+    args: &TargetArgs,
+    image_size: Option<[usize; 2]>,
+) -> anyhow::Result<(CameraFile, SceneCamera)> {
+    let hint = args
+        .camera_model
+        .as_deref()
+        .map(crate::calibrate::lens::parse_model)
+        .transpose()
+        .map_err(|e| usage(format!("--camera-model: {e}")))?;
+    let file =
+        read_camera_with(&args.camera, hint, image_size).map_err(|e| bad_input(e.to_string()))?;
     let camera = SceneCamera::new(
         file.pinhole()
             .map_err(|e| bad_input(format!("{}: {e}", args.camera.display())))?,
@@ -163,7 +177,7 @@ pub fn output_camera(
 /// # Errors
 /// As [`read_calibrated`] and [`output_camera`].
 pub fn camera_and_target(args: &TargetArgs) -> anyhow::Result<(CameraFile, SceneCamera, Target)> {
-    let (file, camera) = read_calibrated(args)?;
+    let (file, camera) = read_calibrated(args, None)?;
     let target = output_camera(args, &file, &camera)?;
     Ok((file, camera, target))
 }
@@ -240,7 +254,6 @@ fn decode(path: &Path) -> anyhow::Result<image::DynamicImage> {
 /// Bad inputs (exit 3: an unreadable camera or image, an image of another size than the
 /// camera's), bad options (exit 2), existing outputs without `--force` (exit 6), write failures.
 pub fn run(args: &UndistortArgs) -> anyhow::Result<UndistortSummary> {
-    let (file, camera) = read_calibrated(&args.target)?;
     // Files inside a directory argument count only with an image extension (a folder's
     // ORIGIN.md or ost.yaml is not an image); files named explicitly are always tried.
     let images: Vec<PathBuf> = crate::cli::inputs::expand_inputs(&args.images)
@@ -251,6 +264,9 @@ pub fn run(args: &UndistortArgs) -> anyhow::Result<UndistortSummary> {
     if images.is_empty() {
         return Err(usage("no images given".into()));
     }
+    // The first image's size stands in for an OpenCV camera file without one.
+    let (w0, h0) = dimensions(&images[0])?;
+    let (file, camera) = read_calibrated(&args.target, Some([w0, h0]))?;
     let interpolation = match args.interpolation {
         InterpolationArg::Nearest => Interpolation::Nearest,
         InterpolationArg::Bilinear => Interpolation::Bilinear,
