@@ -58,3 +58,8 @@ suite_needs!(
     features = ["real-photos"],
     "needs ../shared/datasets/ros-fisheye-800 (or OBSCURA_DATASETS): tests/run-all.sh runs this suite (feature real-photos)"
 );
+suite_needs!(
+    c_header_cc,
+    features = ["c-compiler"],
+    "needs a C compiler (cc): tests/run-all.sh installs gcc and runs this suite (feature c-compiler)"
+);

@@ -1,6 +1,6 @@
 //! `obscura calibrate (IMAGES... | --corners corners.json) --board WxH --square S [--model M|auto]
 //! [--fix ...] [--cross-validate K] [--json] [--out camera.json] [--opencv-yaml F] [--mrcal F]
-//! [--ros-yaml F]`.
+//! [--ros-yaml F] [--c-header F]`.
 //!
 //! From images, the board is detected first (one line per image on standard error: found, or
 //! the reason it was not; unusable images are skipped). The camera is then calibrated
@@ -43,7 +43,7 @@ use crate::formats::camera_json::{self, CameraFile};
 use crate::formats::corners_json::{
     CornersFile, CornersJsonError, ImageEntry, read_corners, to_json,
 };
-use crate::formats::{cameramodel, opencv_yaml, ros_yaml};
+use crate::formats::{c_header, cameramodel, opencv_yaml, ros_yaml};
 
 /// Arguments of `obscura calibrate`.
 #[derive(Clone, Debug, clap::Args)]
@@ -115,6 +115,10 @@ pub struct CalibrateArgs {
     /// models opencv4/5 → plumb_bob, opencv8 → rational_polynomial, kb4 → equidistant).
     #[arg(long, value_name = "FILE")]
     pub ros_yaml: Option<PathBuf>,
+    /// Write the camera as C initialisers (obscura_camera and obscura_camera_f32) for
+    /// firmware linking obscura-capi; the variables are named after the file.
+    #[arg(long, value_name = "FILE")]
+    pub c_header: Option<PathBuf>,
     /// With images: also write the detected corners (corners.json).
     #[arg(long, value_name = "FILE")]
     pub save_corners: Option<PathBuf>,
@@ -180,6 +184,7 @@ fn output_paths(args: &CalibrateArgs) -> Vec<(&'static str, &Path)> {
         ("--opencv-yaml", &args.opencv_yaml),
         ("--mrcal", &args.mrcal),
         ("--ros-yaml", &args.ros_yaml),
+        ("--c-header", &args.c_header),
         ("--save-corners", &args.save_corners),
     ]
     .into_iter()
@@ -561,6 +566,22 @@ fn write_outputs(
         }
         let name = p.file_stem().and_then(|s| s.to_str()).unwrap_or("camera");
         outputs.stage(p, ros_yaml::to_ros_yaml(&camera, name).as_bytes())?;
+    }
+    if let Some(p) = &args.c_header {
+        // The variables are named after the file: `left.h` → `left_camera`.
+        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("camera");
+        let name: String = stem
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+            .collect();
+        let name = if name.starts_with(|c: char| c.is_ascii_digit()) {
+            format!("_{name}")
+        } else {
+            name
+        };
+        let text = c_header::to_c_header(&camera, &name)
+            .map_err(|e| CalibrateCommandError::Arguments(format!("--c-header: {e}")))?;
+        outputs.stage(p, text.as_bytes())?;
     }
     let text = if args.json {
         if sections.is_empty() {

@@ -230,6 +230,7 @@ pub fn run(args: &XcheckArgs) -> Result<XcheckReport, XcheckCommandError> {
         opencv_yaml: None,
         mrcal: None,
         ros_yaml: None,
+        c_header: None,
         save_corners: None,
         jobs: None,
         min_corners: crate::detect::DEFAULT_MIN_CORNERS,

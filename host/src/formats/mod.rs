@@ -9,6 +9,7 @@
 //! | [`camera_json`] | Obscura's camera file (`--out camera.json`) | `obscura calibrate` | `xcheck`, `demo` |
 //! | [`opencv_yaml`] | OpenCV `FileStorage` YAML camera (`--opencv-yaml`) | `obscura calibrate` | the camera readers |
 //! | [`cameramodel`] | mrcal's `.cameramodel` (`--mrcal`) | `obscura calibrate` | the camera readers |
+//! | [`c_header`] | C initialisers of `obscura_camera` for `obscura-capi` (`--c-header`) | `obscura calibrate` | a C compiler |
 //! | [`ros_yaml`] | ROS `camera_info` YAML (`--ros-yaml`) | `obscura calibrate` | the camera readers |
 //!
 //! [`camera_file`] holds what the readers of the three camera files share (the error type, the
@@ -26,6 +27,7 @@
 //! [`crate::report`].
 
 pub mod any_camera;
+pub mod c_header;
 pub mod camera_file;
 pub mod camera_json;
 pub mod cameramodel;
