@@ -2,7 +2,7 @@
 //! corners projected through the core and perturbed by seeded Gaussian noise. Used by the
 //! tests, the benchmark and the examples; reproducible bit for bit from the seed.
 //!
-//! The views are placed by the [`grid`](crate::poses::grid) policy of the one pose generator
+//! The views are placed by the [`crate::poses::grid`] policy of the one pose generator
 //! ([`crate::poses`]): view k aims the board centre at a point of a grid over the central
 //! 60 % of the image ([`SceneOptions::aim_fraction`]), at a random distance, tilted by a random
 //! angle about a random axis in the image plane and spun slightly about its normal. A view

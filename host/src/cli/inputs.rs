@@ -159,7 +159,7 @@ pub fn parse_square(text: &str) -> Result<f64, String> {
 /// bad input (exit 3), not a calibration that fails later.
 ///
 /// # Errors
-/// [`CornersJsonError::Field`] naming the entry.
+/// [`crate::formats::corners_json::CornersJsonError::Field`] naming the entry.
 pub fn check_image_sizes(
     file: &crate::formats::corners_json::CornersFile,
     path: &Path,

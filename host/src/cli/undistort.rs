@@ -4,7 +4,7 @@
 //!
 //! Reads the calibrated camera (any camera file Obscura reads:
 //! [`crate::formats::any_camera`]), chooses the output camera once ([`crate::undistort::target`]),
-//! resamples every image through it ([`crate::undistort::resample`], in parallel over rows,
+//! resamples every image through it ([`crate::undistort::resample()`], in parallel over rows,
 //! 8/16-bit grey and colour kept as they are) into `DIR/<same file name>`, and writes the output
 //! camera as `DIR/undistorted_camera.json`, so that work can go on in undistorted coordinates.
 //! Every output is checked before any is written (exit 6 if one exists, without `--force`) and

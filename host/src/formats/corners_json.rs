@@ -345,9 +345,9 @@ pub fn read_corners(path: &Path) -> Result<CornersFile, CornersJsonError> {
 
 /// Parses and validates `corners.json` text; `file` names it in errors.
 ///
-/// Two passes, both typed: serde reads the text into [`FileSchema`] (which fixes the fields,
+/// Two passes, both typed: serde reads the text into schema types (which fixes the fields,
 /// their types and — for `images` — the count, [`MAX_ENTRIES`], while reading, so an oversized
-/// list is refused without being held), then [`Checker`] checks what types cannot say (ranges,
+/// list is refused without being held), then a checker checks what types cannot say (ranges,
 /// counts against the board, the fields a found or missing board allows) and builds the
 /// [`CornersFile`].
 ///

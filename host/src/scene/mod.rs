@@ -78,7 +78,7 @@
 //!   (metres from the camera to the board centre), `tilt_deg = [min, max]` (angle between the
 //!   board normal and the viewing ray), `roll_deg` (largest in-plane rotation, default 15),
 //!   `seed` (default 0), `edge_margin_px` (least distance from the squares to the image border,
-//!   default 4). See [`generator`] for how views spread over the whole image.
+//!   default 4). See [`crate::poses::cover`] for how views spread over the whole image.
 
 pub mod board;
 pub mod camera;

@@ -1,5 +1,5 @@
 //! Undistorted images: the output camera ([`target`]), the map from output to source pixels
-//! ([`mapping`]), and resampling whole images of any depth and channel count ([`resample`]).
+//! ([`mapping`]), and resampling whole images of any depth and channel count ([`mod@resample`]).
 //!
 //! The output is an ideal camera without distortion seeing from the same centre and with the
 //! same orientation as the calibrated one: a **pinhole** (straight lines stay straight), or an
