@@ -246,7 +246,9 @@ pub struct MapErrorStats {
     pub disagreeing: u32,
 }
 
-/// Measures `map` against `mapping` ([`MapErrorStats`]).
+/// Measures `map` against `mapping` ([`MapErrorStats`]); needs f64 as a [`Real`] (feature
+/// `libm`).
+#[cfg(feature = "libm")]
 pub fn compact_map_error<M: SourceMapping<f64>>(
     map: &CompactMap<'_>,
     mapping: &M,

@@ -33,9 +33,10 @@ pub mod image;
 pub mod mapping;
 pub mod sample;
 
+#[cfg(feature = "libm")]
+pub use compact_map::compact_map_error;
 pub use compact_map::{
-    CompactMap, MapError, MapErrorStats, SourceNode, build_compact_map, compact_map_error,
-    node_grid,
+    CompactMap, MapError, MapErrorStats, SourceNode, build_compact_map, node_grid,
 };
 pub use image::{Image, ImageMut};
 pub use mapping::{SourceMapping, Undistort};
