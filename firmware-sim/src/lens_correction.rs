@@ -24,7 +24,7 @@ use obscura_core::camera::model::Camera;
 use obscura_core::remap::{
     self, CompactMap, Image, ImageMut, Rgb565, SourceNode, Undistort, build_compact_map, node_grid,
 };
-use obscura_core::{OpenCv5, Pinhole};
+use obscura_core::{OpenCv5, Pinhole, Real};
 
 /// An output frame size.
 #[derive(Clone, Copy, Debug)]
@@ -71,16 +71,19 @@ pub const FILL: u8 = 0;
 
 /// The distorted camera of a frame and its undistortion into a pinhole with the same K: the
 /// demo's barrel lens (k1 = −0.25, k2 = 0.08, p1 = 10⁻³, p2 = −5·10⁻⁴, k3 = −0.01) with
-/// f = 260·W/320 px and the principal point at the image centre.
+/// f = 260·W/320 px and the principal point at the image centre. The parameters are computed
+/// in f32 (what the chip uses) and widened to `S` exactly, so the f64 camera the host measures
+/// errors against is the same camera.
 #[must_use]
-pub fn undistortion(frame: &Frame) -> Option<Undistort<f32, OpenCv5<f32>, 5>> {
+pub fn undistortion<S: Real>(frame: &Frame) -> Option<Undistort<S, OpenCv5<S>, 5>> {
     let s = frame.width as f32 / 320.0;
     let (cx, cy) = (
         (frame.width as f32 - 1.0) * 0.5,
         (frame.height as f32 - 1.0) * 0.5,
     );
-    let k = Pinhole::try_new(260.0 * s, 261.0 * s, cx, cy, 0.0).ok()?;
-    let d = OpenCv5::try_new([-0.25, 0.08, 1e-3, -5e-4, -0.01]).ok()?;
+    let w = |v: f32| S::from_f64(f64::from(v));
+    let k = Pinhole::try_new(w(260.0 * s), w(261.0 * s), w(cx), w(cy), S::ZERO).ok()?;
+    let d = OpenCv5::try_new([-0.25_f32, 0.08, 1e-3, -5e-4, -0.01].map(w)).ok()?;
     Some(Undistort::new(Camera::new(k, d), k))
 }
 
@@ -171,9 +174,11 @@ fn run_frame<W: Write>(
 ) -> bool {
     let (w, h) = (frame.width, frame.height);
     let n = (w * h) as usize;
-    let (Some(mapping), Some(src), Some(dst)) =
-        (undistortion(frame), src.get_mut(..n), dst.get_mut(..n))
-    else {
+    let (Some(mapping), Some(src), Some(dst)) = (
+        undistortion::<f32>(frame),
+        src.get_mut(..n),
+        dst.get_mut(..n),
+    ) else {
         return false;
     };
     for (i, p) in src.iter_mut().enumerate() {
@@ -276,7 +281,7 @@ fn run_rgb565<W: Write>(
     let (w, h) = (frame.width, frame.height);
     let n = (w * h) as usize;
     let (Some(mapping), Some(src), Some(dst), Some((cols, rows))) = (
-        undistortion(frame),
+        undistortion::<f32>(frame),
         src.get_mut(..n),
         dst.get_mut(..n),
         node_grid(w, h, STEP_LOG2),

@@ -8,14 +8,11 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use obscura_core::camera::model::Camera;
 use obscura_core::remap::{
-    CompactMap, SourceMapping, SourceNode, Undistort, build_compact_map, compact_map_error, fixed,
-    node_grid,
+    CompactMap, SourceMapping, SourceNode, build_compact_map, compact_map_error, fixed, node_grid,
 };
-use obscura_core::{OpenCv5, Pinhole};
 use obscura_firmware_sim::lens_correction::{
-    self, Buffers, FRAMES, Frame, MAX_NODES, MAX_PIXELS, RGB_PIXELS, STEPS_LOG2,
+    self, Buffers, FRAMES, MAX_NODES, MAX_PIXELS, RGB_PIXELS, STEPS_LOG2,
 };
 
 use crate::firmware::{self, CHIPS, Chip, records};
@@ -73,21 +70,6 @@ pub fn results_without_counts(output: &str, tag: &str) -> Vec<String> {
         .collect()
 }
 
-/// The f64 twin of the firmware's f32 undistortion of `frame` (same constants).
-fn undistortion_f64(frame: &Frame) -> Undistort<f64, OpenCv5<f64>, 5> {
-    let s = f64::from(frame.width) / 320.0;
-    let (cx, cy) = (
-        (f64::from(frame.width) - 1.0) * 0.5,
-        (f64::from(frame.height) - 1.0) * 0.5,
-    );
-    // The f32 firmware rounds 260·s etc. to f32 first: use the same values.
-    let r = |v: f64| f64::from(v as f32);
-    let k = Pinhole::try_new(r(260.0 * s), r(261.0 * s), r(cx), r(cy), 0.0).expect("valid K");
-    let c = [-0.25_f32, 0.08, 1e-3, -5e-4, -0.01].map(f64::from);
-    let d = OpenCv5::try_new(c).expect("valid lens");
-    Undistort::new(Camera::new(k, d), k)
-}
-
 /// Error (px) of a path against the exact f64 mapping: worst and RMS.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathError {
@@ -117,8 +99,10 @@ pub struct Row {
 pub fn host_rows() -> Vec<Row> {
     let mut rows = Vec::new();
     for frame in &FRAMES {
-        let exact64 = undistortion_f64(frame);
-        let Some(f32_mapping) = lens_correction::undistortion(frame) else {
+        let (Some(exact64), Some(f32_mapping)) = (
+            lens_correction::undistortion::<f64>(frame),
+            lens_correction::undistortion::<f32>(frame),
+        ) else {
             continue;
         };
         // The exact f32 path: its rounded positions against f64.

@@ -23,8 +23,7 @@ use obscura_core::remap::{
 };
 
 use crate::atomic_write::{Overwrite, write_atomic};
-use crate::cli::undistort::{TargetArgs, camera_and_target};
-use crate::exit_code::{Code, CodedError};
+use crate::cli::undistort::{TargetArgs, camera_and_target, usage};
 use crate::undistort::{OutputToSource, Target};
 
 /// Magic bytes of the `bin` format.
@@ -76,14 +75,6 @@ pub struct BuiltMap {
     pub missing: u32,
     /// Error against the exact mapping.
     pub error: MapErrorStats,
-}
-
-fn usage(message: String) -> anyhow::Error {
-    CodedError {
-        code: Code::Usage,
-        message,
-    }
-    .into()
 }
 
 /// Builds the map of `args`.

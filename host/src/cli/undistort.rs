@@ -101,7 +101,8 @@ pub struct UndistortArgs {
     pub quiet: bool,
 }
 
-fn usage(message: String) -> anyhow::Error {
+/// A usage error (exit 2) with `message`.
+pub(crate) fn usage(message: String) -> anyhow::Error {
     CodedError {
         code: Code::Usage,
         message,
@@ -109,7 +110,8 @@ fn usage(message: String) -> anyhow::Error {
     .into()
 }
 
-fn bad_input(message: String) -> anyhow::Error {
+/// A bad-input error (exit 3) with `message`.
+pub(crate) fn bad_input(message: String) -> anyhow::Error {
     CodedError {
         code: Code::BadInput,
         message,

@@ -22,12 +22,18 @@ pub struct OutputToSource {
     pub row_offset: f64,
 }
 
-impl SourceMapping<f64> for OutputToSource {
-    fn source_pixel(&self, x: f64, y: f64) -> obscura_core::Result<Point2<f64>> {
+impl OutputToSource {
+    /// The output camera's ray of pixel (x, y) of this mapping's strip.
+    fn ray(&self, x: f64, y: f64) -> Point3<f64> {
         let t = &self.target;
         let plane = Point2::new((x - t.cx) / t.fx, (y + self.row_offset - t.cy) / t.fy);
-        let ray = t.projection.ray_from_plane(&plane);
-        self.camera.project(&Point3::from(ray))
+        Point3::from(t.projection.ray_from_plane(&plane))
+    }
+}
+
+impl SourceMapping<f64> for OutputToSource {
+    fn source_pixel(&self, x: f64, y: f64) -> obscura_core::Result<Point2<f64>> {
+        self.camera.project(&self.ray(x, y))
     }
 }
 
@@ -42,11 +48,8 @@ impl OutputToSource {
         pixels: &mut [Point2<f64>],
         status: &mut [PointStatus],
     ) {
-        let t = &self.target;
-        let yn = (y as f64 + self.row_offset - t.cy) / t.fy;
         for (x, r) in rays.iter_mut().enumerate() {
-            let plane = Point2::new((x as f64 - t.cx) / t.fx, yn);
-            *r = Point3::from(t.projection.ray_from_plane(&plane));
+            *r = self.ray(x as f64, y as f64);
         }
         if self.camera.project_points(rays, pixels, status).is_err() {
             status.fill(PointStatus::NotFinite);
