@@ -12,13 +12,17 @@
 //! moves the calibration, so the twin has something to predict), its first 8 views (to keep
 //! the test at ≈ 30 s in the dev profile on 2 cores); 6 twins per photo set.
 //!
-//! Also: the twin's scene file reads back as the scene rendered, its effects list what the
-//! photos show (noise rendered, the board grey), and the `--json` document has the fields the
-//! CLI promises.
+//! Also: the verdict's "σ underestimates it by Z×" has Z = the twins' projection error over
+//! the linearised 1σ of the photos' own calibration (recomputed here from its covariance), and
+//! the parameters' σ is that calibration's; the twin's scene file reads back as the scene
+//! rendered, its effects list what the photos show (noise rendered, the board grey), and the
+//! `--json` document has the fields the CLI promises.
 
 use std::path::{Path, PathBuf};
 
-use obscura::calibrate::{CalibrationOptions, Observations, calibrate};
+use obscura::calibrate::uncertainty::pixel_covariances;
+use obscura::calibrate::{Calibration, CalibrationOptions, Observations, calibrate};
+use obscura::compare::ComparisonGrid;
 use obscura::detect::{Detector, DetectorSettings};
 use obscura::formats::camera_json::{CalibrationPoses, CameraFile};
 use obscura::formats::corners_json::{CornersFile, ImageEntry};
@@ -57,8 +61,12 @@ fn truth(s: &Scene) -> Vec<f64> {
 }
 
 /// Renders the scene with `seed` into `dir` as PNGs, detects and calibrates: the photos'
-/// corners and the calibration's camera file with its poses.
-fn photos(s: &Scene, seed: u64, dir: &Path) -> (CornersFile, CameraFile, CalibrationPoses) {
+/// corners, the calibration's camera file with its poses, and the calibration.
+fn photos(
+    s: &Scene,
+    seed: u64,
+    dir: &Path,
+) -> (CornersFile, CameraFile, CalibrationPoses, Calibration) {
     let renderer = Renderer::new(s).expect("renderer").with_noise_seed(seed);
     let mut detector = Detector::new(DetectorSettings::default());
     let board = obscura::detect::BoardSize::new(s.board.cols, s.board.rows).expect("board");
@@ -79,7 +87,40 @@ fn photos(s: &Scene, seed: u64, dir: &Path) -> (CornersFile, CameraFile, Calibra
     let cal = calibrate(&obs, &CalibrationOptions::default()).expect("calibration");
     let camera = CameraFile::from_calibration(&cal);
     let poses = CalibrationPoses::from_calibration(&cal, board, s.board.square);
-    (corners, camera, poses)
+    (corners, camera, poses, cal)
+}
+
+/// The linearised 1σ of `cal` over the twin's comparison grid, computed here from its own
+/// covariance: RMS over the grid of √tr Cov(q) (px), the RMS length of the 2-D error σ
+/// predicts.
+fn linearised_rms(cal: &Calibration) -> f64 {
+    let grid = ComparisonGrid::for_image(cal.image_size);
+    let pixels: Vec<[f64; 2]> = grid.pixels().map(|p| [p.x, p.y]).collect();
+    let covs = pixel_covariances(cal, &pixels, None).expect("covariances");
+    let traces: Vec<f64> = covs
+        .iter()
+        .flatten()
+        .map(|c| c[(0, 0)] + c[(1, 1)])
+        .collect();
+    assert_eq!(
+        traces.len(),
+        pixels.len(),
+        "every grid pixel has a covariance"
+    );
+    (traces.iter().sum::<f64>() / traces.len() as f64).sqrt()
+}
+
+/// The ratio a verdict prints: `(true, Z)` for "…; σ underestimates it by Z×", `(false, 1/Z)`
+/// for "…; σ overestimates it by 1/Z×".
+fn verdict_ratio(verdict: &str) -> (bool, f64) {
+    let number = |after: &str| -> Option<f64> {
+        let rest = verdict.split(after).nth(1)?;
+        rest.strip_suffix('×')?.parse().ok()
+    };
+    number("σ underestimates it by ")
+        .map(|v| (true, v))
+        .or_else(|| number("σ overestimates it by ").map(|v| (false, v)))
+        .unwrap_or_else(|| panic!("no ratio in {verdict}"))
 }
 
 #[test]
@@ -91,7 +132,7 @@ fn the_twins_interval_covers_the_actual_error() {
     let mut lines = Vec::new();
     for seed in PHOTO_SEEDS {
         let dir = tempfile::tempdir().expect("tempdir");
-        let (corners, camera, poses) = photos(&s, seed, dir.path());
+        let (corners, camera, poses, cal) = photos(&s, seed, dir.path());
         let inputs = TwinInputs::new(camera.clone(), Some(poses), &corners).expect("inputs");
         let (found, unmatched) = match_photos(&inputs.views, &[], dir.path());
         assert!(unmatched.is_empty() && found.iter().all(Option::is_some));
@@ -157,6 +198,36 @@ fn the_twins_interval_covers_the_actual_error() {
             "{}",
             twin.verdict
         );
+        // The verdict's σ is the original calibration's: its Z is the twins' projection error
+        // (RMS over runs and the grid) over the linearised 1σ of the photos' own calibration,
+        // computed here from that calibration's covariance — not the twins' spread over
+        // itself, nor the re-calibration's unless it is the same calibration.
+        let original = linearised_rms(&cal);
+        assert!(
+            (pr.linearised_rms - original).abs() <= 1e-3 * original,
+            "linearised {} px, the calibration's own {original} px",
+            pr.linearised_rms
+        );
+        let expected = pr.rms / original;
+        let (under, printed) = verdict_ratio(&twin.verdict);
+        assert_eq!(under, expected >= 1.0, "{expected}: {}", twin.verdict);
+        let expected_printed = if under { expected } else { 1.0 / expected };
+        // Two decimals, and the 1e-3 the linearised values may differ by.
+        assert!(
+            (printed - expected_printed).abs() <= 0.005 + 2e-3 * expected_printed,
+            "verdict {printed}, twins' RMS / the calibration's σ = {expected}: {}",
+            twin.verdict
+        );
+        // The parameters' σ is the calibration's too.
+        for p in &twin.parameters {
+            let sigma = cal.stddev_of(p.name).expect("σ of a free parameter");
+            let reported = p.sigma.expect("σ reported");
+            assert!(
+                (reported - sigma).abs() <= 1e-9 * sigma,
+                "{}: σ {reported} reported, the calibration's {sigma}",
+                p.name
+            );
+        }
         let json: serde_json::Value =
             serde_json::from_str(&obscura::twin::output::to_json(&twin, None)).expect("json");
         assert_eq!(json["runs"], RUNS);

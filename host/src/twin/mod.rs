@@ -30,6 +30,17 @@
 //! renderer's model (motion blur, compression, a bowed or non-flat board, lighting that varies
 //! over a board) are not in the twin either ([`effects`] lists them).
 //!
+//! In particular the twin models **neither JPEG compression nor demosaicing**: it renders
+//! lossless images with white per-pixel noise, grey or with full colour at every pixel. Photos
+//! that are JPEGs, or come from a Bayer sensor, have corner errors the twin does not have (block
+//! artefacts, noise correlated between neighbours, colour interpolation at the edges). What it
+//! means for the verdict: X, the twins' error, is then a lower bound of the calibration's; and Z
+//! compares that lower bound with σ — which the calibration scales by the photos' own, larger
+//! residuals — so it understates what σ misses and can even read "σ overestimates it" when the
+//! photos' corners scatter more than the twins' (the residual check then warns, and the verdict
+//! is to be read as a lower bound). On rendered or raw, lossless grey photos the twin has what
+//! the photos have, and its intervals are the ones to trust (`obscura report`'s twin coverage).
+//!
 //! # Re-calibration
 //! The linearised uncertainty needs the calibration's covariance, which a camera file does
 //! not store: the photos' corners are calibrated again with the twins' options
@@ -208,6 +219,12 @@ pub struct Twin {
 }
 
 impl Twin {
+    /// The twin's truth: the calibration's camera and every view's pose, as rendered.
+    #[must_use]
+    pub fn truth(&self) -> State {
+        truth_state(self.inputs.intrinsics(), &self.scene)
+    }
+
     /// The runs that calibrated.
     #[must_use]
     pub fn calibrations(&self) -> Vec<&Calibration> {
@@ -215,6 +232,20 @@ impl Twin {
             .iter()
             .filter_map(|o| o.result.as_ref().ok())
             .collect()
+    }
+}
+
+/// The camera and poses a scene renders, as a calibration's state: `intrinsics` (raw, in
+/// the scene's model's layout `[fx, fy, cx, cy, skew, d…]`) and every view's pose.
+#[must_use]
+pub fn truth_state(intrinsics: Vec<f64>, scene: &Scene) -> State {
+    State {
+        intrinsics,
+        poses: scene
+            .views
+            .iter()
+            .map(|r| crate::calibrate::pose::Pose::from_rvec_tvec(&r.rvec(), &r.translation))
+            .collect(),
     }
 }
 
@@ -543,14 +574,7 @@ pub fn run(
         .as_ref()
         .map(|(p, d)| p.iter().chain(d).copied().collect());
     let parameters = summary::parameter_stats(&reference, &truth_raw, sigma.as_deref(), &cals);
-    let truth = State {
-        intrinsics: truth_raw,
-        poses: scene
-            .views
-            .iter()
-            .map(|r| crate::calibrate::pose::Pose::from_rvec_tvec(&r.rvec(), &r.translation))
-            .collect(),
-    };
+    let truth = truth_state(truth_raw, &scene);
     let projection = summary::projection_stats(&reference, &truth, &names, inputs.square, &cals)?;
     let verdict = summary::verdict(&projection);
     let residuals = summary::residual_check(reference.rms_px, &cals);

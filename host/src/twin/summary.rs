@@ -95,6 +95,63 @@ pub fn prediction_factor(runs: usize) -> f64 {
     t_quantile_975(runs - 1) * (1.0 + 1.0 / runs as f64).sqrt()
 }
 
+/// The two-sided miss probability of the 95 % intervals and ellipses.
+const ALPHA95: f64 = 0.05;
+
+/// The squared radius r² of the 95 % prediction ellipse of one more 2-D draw from `runs`
+/// Gaussian draws whose mean m and covariance S (R − 1 in the denominator) are estimated from
+/// those draws: the new draw x satisfies (x − m)ᵀ S⁻¹ (x − m) ≤ r² with probability 0.95.
+/// Hotelling's prediction region, r² = 2(R − 1)(R + 1)/(R(R − 2)) · F₂,R−2(0.95), with the
+/// closed-form quantile of F with 2 numerator degrees of freedom F₂,k(1 − α) =
+/// (k/2)(α^(−2/k) − 1), so r² = (R² − 1)/R · (α^(−2/(R − 2)) − 1). It falls to χ²₂(0.95) =
+/// 2 ln 20 ≈ 5.99 for many runs (20.3 at R = 6: the ellipse of few runs is wide); infinite
+/// with fewer than 3 runs (a 2-D spread needs 3).
+///
+/// ```
+/// use obscura::twin::summary::prediction_radius2_2d;
+/// assert!((prediction_radius2_2d(8) - 13.501_039).abs() < 1e-5);
+/// assert!((prediction_radius2_2d(1_000_000) - 2.0 * 20f64.ln()).abs() < 1e-3);
+/// assert!(prediction_radius2_2d(2).is_infinite());
+/// ```
+#[must_use]
+pub fn prediction_radius2_2d(runs: usize) -> f64 {
+    if runs < 3 {
+        return f64::INFINITY;
+    }
+    let r = runs as f64;
+    (r * r - 1.0) / r * (ALPHA95.powf(-2.0 / (r - 2.0)) - 1.0)
+}
+
+/// Whether `actual` lies inside the 95 % prediction ellipse of the 2-D `draws`
+/// ([`prediction_radius2_2d`]); `None` with fewer than 3 draws or a singular covariance.
+#[must_use]
+pub fn inside_prediction_ellipse(draws: &[[f64; 2]], actual: [f64; 2]) -> Option<bool> {
+    let n = draws.len();
+    if n < 3 {
+        return None;
+    }
+    let k = n as f64;
+    let m = draws
+        .iter()
+        .fold([0.0; 2], |a, d| [a[0] + d[0] / k, a[1] + d[1] / k]);
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for d in draws {
+        let (x, y) = (d[0] - m[0], d[1] - m[1]);
+        sxx += x * x;
+        sxy += x * y;
+        syy += y * y;
+    }
+    let (sxx, sxy, syy) = (sxx / (k - 1.0), sxy / (k - 1.0), syy / (k - 1.0));
+    let det = sxx * syy - sxy * sxy;
+    if !(det > f64::EPSILON * sxx * syy) {
+        return None;
+    }
+    let (x, y) = (actual[0] - m[0], actual[1] - m[1]);
+    // (x, y) S⁻¹ (x, y)ᵀ with S⁻¹ = [[syy, −sxy], [−sxy, sxx]] / det.
+    let d2 = (syy * x * x - 2.0 * sxy * x * y + sxx * y * y) / det;
+    Some(d2 <= prediction_radius2_2d(n))
+}
+
 /// One parameter over the runs.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ParameterStats {
@@ -244,6 +301,40 @@ fn shared_states(
     )
 }
 
+/// A projection error (px) at each pixel of a list, `None` where it has none.
+pub type PixelErrors = Vec<Option<[f64; 2]>>;
+
+/// The projection error at each of `pixels` of the `moved` calibration against `truth` (module
+/// docs): where the fixed point of q (q's ray through `truth`'s camera at infinity, carried
+/// into the boards' frames by `truth`'s poses, back by `moved`'s, averaged over the boards)
+/// lands through `moved`'s camera, minus q; `None` where a camera cannot see it. `names` are
+/// the images of `truth`'s views, matched to `moved`'s by image; views whose poses differ by
+/// more than [`POSE_MISMATCH_RAD`] or [`POSE_MISMATCH_SQUARES`] are left out, and counted.
+/// All `None` when the two share no view.
+///
+/// # Errors
+/// [`UncertaintyError`] from the reprojection (a model without uncertainty support).
+pub fn pixel_errors(
+    truth: &State,
+    names: &[String],
+    square: f64,
+    moved: &Calibration,
+    pixels: &[[f64; 2]],
+) -> Result<(PixelErrors, usize), UncertaintyError> {
+    let (a, b, left_out) = shared_states(truth, names, moved, square);
+    if a.poses.is_empty() {
+        return Ok((vec![None; pixels.len()], left_out));
+    }
+    let errors = pixels
+        .iter()
+        .map(|q| {
+            Ok(reprojected_pixel(moved.model, &a, &b, *q, None)?
+                .map(|p| [p[0] - q[0], p[1] - q[1]]))
+        })
+        .collect::<Result<Vec<_>, UncertaintyError>>()?;
+    Ok((errors, left_out))
+}
+
 /// The projection error of the runs and the linearised uncertainty of `reference` (module
 /// docs); `truth` is the twin's camera and poses, `names` its views' images.
 ///
@@ -262,14 +353,10 @@ pub fn projection_stats(
     let (mut sum2, mut sum, mut count) = (vec![0.0; n], vec![[0.0; 2]; n], vec![0usize; n]);
     let mut views_left_out = 0;
     for run in runs {
-        let (a, b, left) = shared_states(truth, names, run, square);
+        let (errors, left) = pixel_errors(truth, names, square, run, &pixels)?;
         views_left_out += left;
-        if a.poses.is_empty() {
-            continue;
-        }
-        for (i, q) in pixels.iter().enumerate() {
-            if let Some(p) = reprojected_pixel(reference.model, &a, &b, *q, None)? {
-                let e = [p[0] - q[0], p[1] - q[1]];
+        for (i, e) in errors.iter().enumerate() {
+            if let Some(e) = e {
                 sum2[i] += e[0] * e[0] + e[1] * e[1];
                 sum[i][0] += e[0];
                 sum[i][1] += e[1];
@@ -344,6 +431,19 @@ pub fn projection_stats(
 
 /// The one-line verdict: "your calibration is good to X px over the image (Y px at the worst
 /// corner); σ underestimates it by Z×" (or overestimates it by 1/Z× when Z < 1).
+///
+/// X = [`ProjectionStats::rms`], the twins' projection error against the twin's truth, RMS
+/// over the runs and the grid; Y = [`ProjectionStats::worst_corner`]; Z =
+/// [`ProjectionStats::ratio`] = X / [`ProjectionStats::linearised_rms`], where the denominator
+/// is the *original* calibration's σ carried to the image: the RMS over the same grid of
+/// √tr Cov(q), the RMS length of the 2-D projection error that the calibration's covariance
+/// predicts, in the same gauge (points at infinity, through the boards' frames). Both sides
+/// are RMS lengths of a 2-D error, so Z = 1 when σ tells the whole story. The covariance is
+/// that of the photos' corners calibrated again with the camera file's options (a camera file
+/// stores σ, not the covariance), which is the original calibration when the two agree
+/// (`reference.agrees` in the JSON; otherwise the text says so). Z does not include what the
+/// twin does not render (a lens the model does not fit, JPEG compression, demosaicing, …):
+/// there the twin's X, and so Z, is a lower bound (module docs of [`crate::twin`]).
 #[must_use]
 pub fn verdict(p: &ProjectionStats) -> String {
     let how = if p.ratio >= 1.0 {
@@ -413,7 +513,9 @@ pub fn compare_residuals(photos_rms_px: f64, twins_rms_px: f64) -> ResidualCheck
 pub const LIMITS: &str = "a twin renders the fitted lens model, so it cannot reveal a lens \
      model that does not fit the real lens: check `obscura calibrate`'s misfit diagnosis (RMS \
      and radial bias by radius, χ²/dof and neighbour correlation per view) and \
-     `--cross-validate`; effects the twin does not estimate are listed under effects.not_estimated";
+     `--cross-validate`; nor does it model JPEG compression or demosaicing, so on JPEG or \
+     Bayer-sensor photos its error is a lower bound and the σ ratio understates what σ misses; \
+     effects the twin does not estimate are listed under effects.not_estimated";
 
 /// The parameters as a JSON object in the calibration's order.
 pub struct ParameterMap<'a>(pub &'a [ParameterStats]);
@@ -479,6 +581,40 @@ mod tests {
         }
         assert!(prediction_factor(1).is_infinite());
         assert!((prediction_factor(8) - 2.364_624_252 * 1.125f64.sqrt()).abs() < 3e-4);
+    }
+
+    /// The ellipse's boundary where it is known exactly, and its coverage of fresh Gaussian
+    /// draws (correlated, unequal axes) by simulation: 95 % within the simulation's 3σ.
+    #[test]
+    fn the_prediction_ellipse_covers_95_percent_of_new_draws() {
+        // Four draws at (±1, ±1): mean 0, S = (4/3)·I, so d² = 3a²/4 for (a, 0) and the
+        // boundary is at a² = 4·71.25/3 = 95.
+        let square = [[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]];
+        assert!((prediction_radius2_2d(4) - 71.25).abs() < 1e-9);
+        assert_eq!(inside_prediction_ellipse(&square, [9.7, 0.0]), Some(true));
+        assert_eq!(inside_prediction_ellipse(&square, [9.8, 0.0]), Some(false));
+        assert_eq!(inside_prediction_ellipse(&square[..2], [0.0, 0.0]), None);
+        let line = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]];
+        assert_eq!(inside_prediction_ellipse(&line, [1.0, 1.0]), None);
+
+        let mut rng = crate::random::SplitMix64::new(16);
+        let draw = |rng: &mut crate::random::SplitMix64| {
+            let (a, b) = (
+                crate::random::standard_normal(rng),
+                crate::random::standard_normal(rng),
+            );
+            [3.0 + 2.0 * a, -1.0 + 0.6 * a + 0.3 * b]
+        };
+        let trials = 20_000;
+        let mut inside = 0usize;
+        for _ in 0..trials {
+            let draws: Vec<[f64; 2]> = (0..6).map(|_| draw(&mut rng)).collect();
+            let next = draw(&mut rng);
+            inside += usize::from(inside_prediction_ellipse(&draws, next) == Some(true));
+        }
+        let coverage = inside as f64 / trials as f64;
+        let tolerance = 3.0 * (0.95f64 * 0.05 / trials as f64).sqrt();
+        assert!((coverage - 0.95).abs() < tolerance, "{coverage}");
     }
 
     #[test]
