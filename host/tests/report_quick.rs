@@ -4,7 +4,8 @@
 //! f32 rounding of the f64 reference, more undistortion iterations never increase the error,
 //! every Pareto front is non-empty, monotone and exactly the non-dominated rows of its group
 //! (checked against the definition, not the report's own function), the calibration of the
-//! default scene recovers its camera to the accuracy measured, every knob has its table.
+//! default scene recovers its camera to the accuracy measured, every knob has its table, the
+//! twin-coverage section checks every parameter and grid pixel of its one photo set.
 //! Absolute times are not checked (a shared machine's times are not reproducible).
 
 use std::path::{Path, PathBuf};
@@ -183,6 +184,44 @@ fn quick_report_files_and_structural_claims() {
         "median σ {seen} px with corners, {unseen} px without"
     );
     assert!(md.contains("## Projection uncertainty per scene"));
+
+    // The twin coverage (one photo set of noisy-lowlight in --quick): every twin calibrates,
+    // every free parameter of the opencv5 calibration (skew fixed) and every grid pixel is
+    // checked, the section's pooled cell is the points' own count, and the calibration it
+    // checks is a good one (its actual projection error well below a pixel).
+    let tc = &report.twin_coverage;
+    assert_eq!(tc.points.len(), 1, "{tc:?}");
+    let p = &tc.points[0];
+    assert!(p.failure.is_none(), "{:?}", p.failure);
+    assert_eq!(
+        p.runs,
+        [tc.settings.runs, tc.settings.runs],
+        "every twin calibrates"
+    );
+    assert_eq!(p.boards, [tc.settings.views, tc.settings.views]);
+    assert_eq!(p.parameters.len(), 9, "{:?}", p.parameters);
+    for q in &p.parameters {
+        let [lo, hi] = q.interval95;
+        assert!(
+            lo < hi && (lo <= q.actual && q.actual <= hi) == q.inside,
+            "{q:?}"
+        );
+        assert!(q.actual.is_finite() && q.actual != 0.0, "{q:?}");
+    }
+    assert_eq!(p.pixels, 64 * 48, "every pixel of the 64×48 grid");
+    assert_eq!(p.sigma_pixels, 64 * 48);
+    assert!(p.actual_rms_px > 0.0 && p.actual_rms_px < 0.5, "{p:?}");
+    let inside = p.parameters.iter().filter(|q| q.inside).count();
+    assert!(
+        md.contains("## Twin coverage")
+            && md.contains(&format!("| **every parameter** | {inside}/9 = ")),
+        "report.md has no twin-coverage table of {inside}/9"
+    );
+    assert!(json["twin_coverage"]["points"][0]["verdict"].is_string());
+    assert_eq!(
+        summary["twin_coverage"]["parameters"].as_f64(),
+        Some(inside as f64 / 9.0)
+    );
 
     // Every knob of the spec has its table in report.md and report.json.
     let knobs = json["knobs"].as_array().expect("knobs");

@@ -62,10 +62,22 @@ fn calib_data(arg: Option<&PathBuf>) -> Result<PathBuf, ReportError> {
 }
 
 /// The `--json` summary of a report written to `out`: the files, each table with its row
-/// count and verdict, the run's time.
+/// count and verdict, the twin coverage (pooled fractions, null when nothing was checked, and
+/// its time), the run's time.
 #[must_use]
 pub fn summary_json(report: &crate::report::Report, out: &std::path::Path) -> serde_json::Value {
     use crate::cli::verbosity::path_json;
+    let t = &report.twin_coverage;
+    let [params, params_sigma] = t.parameter_coverage(None, None);
+    let [pixels, pixels_sigma] = t.pixel_coverage(None);
+    let twin_coverage = serde_json::json!({
+        "photo_sets": t.points.len(),
+        "parameters": params.fraction(),
+        "parameters_sigma": params_sigma.fraction(),
+        "pixels": pixels.fraction(),
+        "pixels_sigma": pixels_sigma.fraction(),
+        "seconds": t.seconds,
+    });
     serde_json::json!({
         "out": path_json(out),
         "report_md": path_json(&out.join("report.md")),
@@ -79,6 +91,7 @@ pub fn summary_json(report: &crate::report::Report, out: &std::path::Path) -> se
             "verdict": k.verdict,
         })).collect::<Vec<_>>(),
         "figures": report.figures,
+        "twin_coverage": twin_coverage,
     })
 }
 

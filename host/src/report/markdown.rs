@@ -148,6 +148,7 @@ pub fn render(report: &Report) -> String {
         }
     }
     s.push_str(&uncertainty_section(report));
+    s.push_str(&super::twin_coverage::markdown(&report.twin_coverage));
     let _ = writeln!(s, "## Figures\n");
     let shown_elsewhere = |f: &str| f.starts_with("pareto-") || f.starts_with("uncertainty-");
     for f in report.figures.iter().filter(|f| !shown_elsewhere(f)) {

@@ -13,6 +13,8 @@
 //! * [`views_noise`] — number of views and corner noise;
 //! * [`lm_tolerance`] — Levenberg–Marquardt stopping;
 //! * [`render_rate`] — renderer Mpixel/s per effect plan;
+//! * [`twin_coverage`] — not a knob: whether `obscura twin`'s 95 % intervals cover the actual
+//!   error of calibrations of rendered scenes over photo seeds (and what σ covers), and its cost;
 //! * [`chip_remap`] — lens correction on the chip: compact-map step against the exact path
 //!   (instructions per pixel under QEMU, read from `calib-data/firmware/remap.json`).
 //!
@@ -40,6 +42,7 @@ pub mod refine;
 pub mod render_rate;
 pub mod table;
 pub mod timing;
+pub mod twin_coverage;
 pub mod undistort;
 pub mod views_noise;
 
@@ -124,6 +127,8 @@ pub struct Settings {
     pub noises: Vec<f64>,
     /// Seeds per (views, noise) setting.
     pub seeds: usize,
+    /// The twin-coverage measurement.
+    pub twin: twin_coverage::CoverageSettings,
 }
 
 impl Settings {
@@ -131,7 +136,9 @@ impl Settings {
     /// passes; the model knob on the default scene only, 8 of its 20 views (6 training + 2 held
     /// back), 3 solves each; the refinement knob on 3 default-scene views; the detection knob
     /// on every 4th view of the hard scenes; views 5/10/20 × noise 0.1/0.5 px × 2 seeds; the
-    /// other scenes rendered once (one view) for the render rates.
+    /// other scenes rendered once (one view) for the render rates; the twin coverage on one
+    /// photo set of noisy-lowlight (6 views, 4 twins: it shows the section works, its
+    /// fractions of 9 parameters and one seed say little).
     #[must_use]
     pub fn quick() -> Self {
         Self {
@@ -145,12 +152,20 @@ impl Settings {
             views: vec![5, 10, 20],
             noises: vec![0.1, 0.5],
             seeds: 2,
+            twin: twin_coverage::CoverageSettings {
+                scenes: vec!["noisy-lowlight".into()],
+                views: 6,
+                seeds: 1,
+                runs: 4,
+            },
         }
     }
 
     /// The full report: 128×96 grids, 15 timing passes, every bundled scene with all its views
     /// (5 solves each), refinement on the default and noisy-lowlight scenes, views 4…40 ×
-    /// noise 0.05…1 px × 8 seeds.
+    /// noise 0.05…1 px × 8 seeds; the twin coverage on noisy-lowlight and defocus (given
+    /// noisy-lowlight's sensor), 8 views, 5 photo seeds × 5 twins each (≈ 60 s on 2 idle
+    /// cores, the defocus sets ≈ 3× the others: the blur is the renderer's costly effect).
     #[must_use]
     pub fn full() -> Self {
         Self {
@@ -164,6 +179,12 @@ impl Settings {
             views: vec![4, 6, 10, 20, 40],
             noises: vec![0.05, 0.2, 0.5, 1.0],
             seeds: 8,
+            twin: twin_coverage::CoverageSettings {
+                scenes: vec!["noisy-lowlight".into(), "defocus".into()],
+                views: 8,
+                seeds: 5,
+                runs: 5,
+            },
         }
     }
 }
@@ -218,6 +239,8 @@ pub struct Report {
     pub distortion_maps: Vec<models::DistortionMap>,
     /// Projection-uncertainty maps, one per calibrated scene.
     pub uncertainty_maps: Vec<models::UncertaintyMap>,
+    /// The twin's coverage of the actual error.
+    pub twin_coverage: twin_coverage::TwinCoverage,
     /// Figure files written (relative to the output directory).
     pub figures: Vec<String>,
 }
@@ -394,6 +417,9 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
     raw.lm = lm_tolerance::measure(settings.solve_repeats).unwrap_or_default();
     knobs.push(lm_tolerance::knob(&raw.lm));
 
+    let twin_coverage =
+        twin_coverage::measure(&options.calib_data, &settings.twin, &options.out, &mut step)?;
+
     raw.render = render_rate::measure(&captures.iter().collect::<Vec<_>>());
     knobs.push(render_rate::knob(&raw.render));
 
@@ -462,6 +488,7 @@ pub fn run(options: &ReportOptions, mut progress: impl FnMut(&str)) -> Result<Re
         residuals,
         distortion_maps: maps,
         uncertainty_maps,
+        twin_coverage,
         figures,
     };
     step("report.md and report.json");
