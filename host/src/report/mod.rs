@@ -137,7 +137,7 @@ impl Settings {
     /// back), 3 solves each; the refinement knob on 3 default-scene views; the detection knob
     /// on every 4th view of the hard scenes; views 5/10/20 × noise 0.1/0.5 px × 2 seeds; the
     /// other scenes rendered once (one view) for the render rates; the twin coverage on one
-    /// photo set of noisy-lowlight (6 views, 4 twins: it shows the section works, its
+    /// photo set of noisy-lowlight (6 views, 4 twins, 2–6 s: it shows the section works, its
     /// fractions of 9 parameters and one seed say little).
     #[must_use]
     pub fn quick() -> Self {
