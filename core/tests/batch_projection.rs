@@ -387,6 +387,50 @@ fn every_model_f32_matches_the_per_point_api() {
     run_all::<f32>(23);
 }
 
+/// A point's batch pixel and status do not depend on where it sits in the batch: the fisheye
+/// projection runs four interleaved streams (quarters of the batch) and the remainder one by
+/// one, so every sub-slice of every length from 0 to 41, at every offset modulo 4, must give
+/// the pixels of the whole batch bit for bit — the four-ray form and the one-ray form are the
+/// same operations.
+fn check_position_independent<S: Real, D: BatchDistortion<S, N>, const N: usize>(
+    cam: &Camera<S, D>,
+    pts: &[Point3<S>],
+) {
+    let pose = pose::<S>();
+    let mut whole = vec![Point2::origin(); pts.len()];
+    let mut whole_st = vec![PointStatus::Valid; pts.len()];
+    cam.project_world_points(&pose, pts, &mut whole, &mut whole_st)
+        .unwrap();
+    for len in 0..42 {
+        for start in [0, 1, 2, 3, 7, 100] {
+            let sub = &pts[start..start + len];
+            let mut px = vec![Point2::origin(); len];
+            let mut st = vec![PointStatus::Valid; len];
+            cam.project_world_points(&pose, sub, &mut px, &mut st)
+                .unwrap();
+            for i in 0..len {
+                assert!(
+                    same_bits(&px[i], &whole[start + i]),
+                    "len {len} start {start} point {i}: {:?} vs {:?}",
+                    px[i],
+                    whole[start + i]
+                );
+                assert_eq!(st[i], whole_st[start + i]);
+            }
+        }
+    }
+}
+
+#[test]
+fn fisheye_pixels_do_not_depend_on_the_position_in_the_batch() {
+    let kb = KannalaBrandt4::try_new([0.05, -0.01, 0.002, -3e-4]).unwrap();
+    check_position_independent(&cam::<f64, _>(kb), &points::<f64>(400, 5, 1.3));
+    let kb = KannalaBrandt4::try_new(f([0.05, -0.01, 0.002, -3e-4])).unwrap();
+    check_position_independent(&cam::<f32, _>(kb), &points::<f32>(400, 6, 1.3));
+    let o5 = OpenCv5::try_new([-0.25, 0.08, 1e-3, -5e-4, -0.01]).unwrap();
+    check_position_independent(&cam::<f64, _>(o5), &points::<f64>(400, 7, 1.0));
+}
+
 #[test]
 fn length_mismatch_is_an_error_and_writes_nothing() {
     let c = cam::<f64, _>(OpenCv5::try_new([-0.2, 0.05, 0.0, 0.0, 0.0]).unwrap());

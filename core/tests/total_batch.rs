@@ -18,7 +18,8 @@
 //!   `DistortionKernel::distort`, `IdentityKernel::distort`, `OpenCvKernel::distort`,
 //!   `FisheyeKernel::distort`, `BatchSummary::first_error`, and the per-point forms the
 //!   projection loop calls for every point: `DistortionKernel::distort_ray`,
-//!   `FisheyeKernel::distort_ray`, `DistortionKernel::distort_point`,
+//!   `FisheyeKernel::distort_ray`, `DistortionKernel::distort_ray_group`,
+//!   `FisheyeKernel::distort_ray_group`, `DistortionKernel::distort_point`,
 //!   `IdentityKernel::distort_point`, `OpenCvKernel::distort_point`,
 //!   `FisheyeKernel::distort_point`.
 //! - undistortion (`undistortion_is_total_f64`, `undistortion_is_total_f32`):
@@ -217,7 +218,7 @@ proptest! {
     }
 
     #[test]
-    fn atan_is_total(x in prop::array::uniform8(any_f64())) {
+    fn atan_is_total(x in prop::array::uniform16(any_f64())) {
         let a = atan_lanes(&x);
         for i in 0..LANES {
             prop_assert_eq!(a[i].is_nan(), x[i].is_nan());

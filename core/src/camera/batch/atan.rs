@@ -57,7 +57,8 @@ const P: [f64; 11] = [
 ///
 /// ```
 /// use obscura_core::camera::batch::{LANES, atan_lanes};
-/// let x = [0.0_f64, 0.3, -0.7, 1.0, 2.5, -40.0, f64::INFINITY, 1e-300];
+/// let mut x = [0.5_f64; LANES];
+/// x[..8].copy_from_slice(&[0.0, 0.3, -0.7, 1.0, 2.5, -40.0, f64::INFINITY, 1e-300]);
 /// let a = atan_lanes(&x);
 /// for i in 0..LANES {
 ///     assert!((a[i] - x[i].atan()).abs() <= 4.0 * f64::EPSILON * x[i].atan().abs());
@@ -118,16 +119,7 @@ pub fn atan_select<S: Real>(x: S) -> S {
 /// ```
 #[inline(always)]
 pub fn atan_ratio_select<S: Real>(rho: S, z: S) -> S {
-    let hi = rho >= c::<S>(TAN_3PI_8) * z;
-    let mid = rho > c::<S>(TAN_PI_8) * z;
-    let n_low = if mid { rho - z } else { rho };
-    let d_low = if mid { rho + z } else { z };
-    let n = if hi { -z } else { n_low };
-    let d = if hi { rho } else { d_low };
-    let pi_4 = c::<S>(FRAC_PI_4);
-    let offset_low = if mid { pi_4 } else { S::ZERO };
-    let offset = if hi { S::FRAC_PI_2 } else { offset_low };
-    offset + atan_reduced(n / d)
+    atan_ratio_select_lanes([rho], [z])[0]
 }
 
 /// atan w = w + w³·P(w²) for |w| ≤ tan(π/8) (module docs), P evaluated by Estrin's scheme:
@@ -144,19 +136,72 @@ pub fn atan_ratio_select<S: Real>(rho: S, z: S) -> S {
 /// no worse than Horner's (the bound [`ATAN_MAX_ULPS`] is asserted on 10⁶ arguments).
 #[inline(always)]
 fn atan_reduced<S: Real>(w: S) -> S {
+    atan_reduced_lanes([w])[0]
+}
+
+/// [`atan_reduced`] of `L` arguments at once, each step done for all of them before the
+/// next (the same operations on each argument, so the same bits): `L` independent chains
+/// interleaved instruction by instruction, which the out-of-order core overlaps.
+#[inline(always)]
+fn atan_reduced_lanes<S: Real, const L: usize>(w: [S; L]) -> [S; L] {
     let p = |k: usize| c::<S>(P[k]);
-    let t = w * w;
-    let t2 = t * t;
-    let t4 = t2 * t2;
-    let t8 = t4 * t4;
-    let q0 = p(0) + p(1) * t;
-    let q1 = p(2) + p(3) * t;
-    let q2 = p(4) + p(5) * t;
-    let q3 = p(6) + p(7) * t;
-    let q4 = p(8) + p(9) * t;
-    let r0 = q0 + q1 * t2;
-    let r1 = q2 + q3 * t2;
-    let r2 = q4 + p(10) * t2;
-    let poly = (r0 + r1 * t4) + r2 * t8;
-    w + w * t * poly
+    let mut t = w;
+    for k in 0..L {
+        t[k] = w[k] * w[k];
+    }
+    let (mut t2, mut t4, mut t8) = (t, t, t);
+    for k in 0..L {
+        t2[k] = t[k] * t[k];
+    }
+    for k in 0..L {
+        t4[k] = t2[k] * t2[k];
+    }
+    for k in 0..L {
+        t8[k] = t4[k] * t4[k];
+    }
+    let mut out = w;
+    for k in 0..L {
+        let t = t[k];
+        let q0 = p(0) + p(1) * t;
+        let q1 = p(2) + p(3) * t;
+        let q2 = p(4) + p(5) * t;
+        let q3 = p(6) + p(7) * t;
+        let q4 = p(8) + p(9) * t;
+        let r0 = q0 + q1 * t2[k];
+        let r1 = q2 + q3 * t2[k];
+        let r2 = q4 + p(10) * t2[k];
+        let poly = (r0 + r1 * t4[k]) + r2 * t8[k];
+        out[k] = w[k] + w[k] * t * poly;
+    }
+    out
+}
+
+/// [`atan_ratio_select`] of `L` rays at once, each step for all of them before the next (the
+/// same operations on each ray as the one-ray form, so the same bits; the interleaving only
+/// gives the out-of-order core `L` independent chains).
+#[inline(always)]
+pub(crate) fn atan_ratio_select_lanes<S: Real, const L: usize>(rho: [S; L], z: [S; L]) -> [S; L] {
+    let (mut n, mut d, mut offset) = (rho, rho, rho);
+    for k in 0..L {
+        let (rho, z) = (rho[k], z[k]);
+        let hi = rho >= c::<S>(TAN_3PI_8) * z;
+        let mid = rho > c::<S>(TAN_PI_8) * z;
+        let n_low = if mid { rho - z } else { rho };
+        let d_low = if mid { rho + z } else { z };
+        n[k] = if hi { -z } else { n_low };
+        d[k] = if hi { rho } else { d_low };
+        let pi_4 = c::<S>(FRAC_PI_4);
+        let offset_low = if mid { pi_4 } else { S::ZERO };
+        offset[k] = if hi { S::FRAC_PI_2 } else { offset_low };
+    }
+    let mut w = n;
+    for k in 0..L {
+        w[k] = n[k] / d[k];
+    }
+    let a = atan_reduced_lanes(w);
+    let mut out = a;
+    for k in 0..L {
+        out[k] = offset[k] + a[k];
+    }
+    out
 }

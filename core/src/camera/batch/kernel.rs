@@ -12,7 +12,7 @@ use crate::camera::distortion::{
 };
 use crate::math::{Real, c};
 
-use super::atan::{atan_lanes, atan_ratio_select};
+use super::atan::{atan_lanes, atan_ratio_select_lanes};
 use super::inverse_start::InverseStart;
 use super::lanes::{LANES, Lane, Mask, all, select, splat};
 
@@ -62,6 +62,29 @@ pub trait DistortionKernel<S: Real>: Copy {
     fn distort_ray(&self, x: S, y: S, z: S) -> (S, S, bool) {
         let iz = z.recip();
         self.distort_point(x * iz, y * iz)
+    }
+
+    /// Whether the batch projection should run this kernel on several interleaved streams of
+    /// points ([`Self::distort_ray_group`]). Worth it for a kernel whose one-ray form is a long
+    /// dependency chain (the fisheye's √, division, arctangent, polynomial, division): LLVM's
+    /// loop vectoriser does not interleave a loop body that large itself, and one chain per
+    /// vector leaves the out-of-order core waiting on latencies.
+    const INTERLEAVED: bool = false;
+
+    /// [`Self::distort_ray`] of `M` rays at once: the same operations on each (so the same
+    /// bits), which a kernel with [`Self::INTERLEAVED`] orders step by step over all `M`.
+    #[inline(always)]
+    fn distort_ray_group<const M: usize>(
+        &self,
+        x: [S; M],
+        y: [S; M],
+        z: [S; M],
+    ) -> ([S; M], [S; M], [bool; M]) {
+        let (mut xd, mut yd, mut ok) = (x, y, [false; M]);
+        for i in 0..M {
+            (xd[i], yd[i], ok[i]) = self.distort_ray(x[i], y[i], z[i]);
+        }
+        (xd, yd, ok)
     }
 
     /// x_d = D(x) for every lane, and which lanes are fast: [`Self::distort_point`] lane by
@@ -374,6 +397,62 @@ impl<S: Real> BatchDistortion<S, 4> for KannalaBrandt4<S> {
 }
 
 impl<S: Real> FisheyeKernel<S> {
+    /// [`DistortionKernel::distort_ray`] for `L` rays, each step done for all of them before
+    /// the next (the same operations on every ray, so every `L` gives the same bits; `L` > 1
+    /// gives the out-of-order core `L` independent chains).
+    ///
+    /// θ = atan(ρ/Z) with ρ = √(X² + Y²), x_d = (θ·P(θ²)/ρ)·X: the same x_d as
+    /// (θ_d/r)·(X/Z) with r = ρ/Z, since θ_d/r·X/Z = θ_d·X/ρ. Two divisions
+    /// ([`super::atan_ratio_select`]'s and the one by ρ) where the normalised form takes three
+    /// (1/Z, the arctangent's, θ/r).
+    #[inline(always)]
+    fn distort_rays<const L: usize>(
+        &self,
+        x: [S; L],
+        y: [S; L],
+        z: [S; L],
+    ) -> ([S; L], [S; L], [bool; L]) {
+        let [k1, k2, k3, k4] = self.k;
+        let mut q = x;
+        for i in 0..L {
+            q[i] = x[i] * x[i] + y[i] * y[i];
+        }
+        // Never 0, so 1/ρ needs no branch: for ρ this small θ = ρ/Z to the last bit and
+        // θ_d/ρ = 1/Z whatever ρ's rounding.
+        let mut rho = q;
+        for i in 0..L {
+            rho[i] = q[i].sqrt().max(S::MIN_POSITIVE);
+        }
+        let th = atan_ratio_select_lanes(rho, z);
+        // P(θ²) by Horner's rule as [`Self::poly`], one step for every ray at a time.
+        let mut t = th;
+        for i in 0..L {
+            t[i] = th[i] * th[i];
+        }
+        let mut p = t;
+        for i in 0..L {
+            p[i] = k3 + t[i] * k4;
+        }
+        for i in 0..L {
+            p[i] = k2 + t[i] * p[i];
+        }
+        for i in 0..L {
+            p[i] = k1 + t[i] * p[i];
+        }
+        for i in 0..L {
+            p[i] = S::ONE + t[i] * p[i];
+        }
+        let (mut xd, mut yd, mut ok) = (x, y, [false; L]);
+        for i in 0..L {
+            let s = (th[i] * p[i]) / rho[i];
+            xd[i] = s * x[i];
+            yd[i] = s * y[i];
+            // |x|² = ρ²/Z² < FISHEYE_FAST_U_MAX, multiplied through by Z² (Z > 0).
+            ok[i] = (q[i] < c::<S>(FISHEYE_FAST_U_MAX) * (z[i] * z[i])) & (th[i] < self.theta_fast);
+        }
+        (xd, yd, ok)
+    }
+
     #[inline(always)]
     fn poly(&self, t: S) -> S {
         let [k1, k2, k3, k4] = self.k;
@@ -397,23 +476,23 @@ impl<S: Real> DistortionKernel<S> for FisheyeKernel<S> {
         self.distort_ray(x, y, S::ONE)
     }
 
-    /// θ = atan(ρ/Z) with ρ = √(X² + Y²), x_d = (θ·P(θ²)/ρ)·X: the same x_d as
-    /// (θ_d/r)·(X/Z) with r = ρ/Z, since θ_d/r·X/Z = θ_d·X/ρ. Two divisions ([`atan_ratio_select`]'s
-    /// and 1/ρ) where the normalised form takes three (1/Z, the arctangent's, θ/r).
+    /// The ray form of [`FisheyeKernel::distort_rays`] for one ray (module docs there).
     #[inline(always)]
     fn distort_ray(&self, x: S, y: S, z: S) -> (S, S, bool) {
-        let q = x * x + y * y;
-        // Never 0, so 1/ρ needs no branch: for ρ this small θ = ρ/Z to the last bit and
-        // θ_d/ρ = 1/Z whatever ρ's rounding.
-        let rho = q.sqrt().max(S::MIN_POSITIVE);
-        let th = atan_ratio_select(rho, z);
-        let s = (th * self.poly(th * th)) / rho;
-        (
-            s * x,
-            s * y,
-            // |x|² = ρ²/Z² < FISHEYE_FAST_U_MAX, multiplied through by Z² (Z > 0).
-            (q < c::<S>(FISHEYE_FAST_U_MAX) * (z * z)) & (th < self.theta_fast),
-        )
+        let (a, b, ok) = self.distort_rays([x], [y], [z]);
+        (a[0], b[0], ok[0])
+    }
+
+    const INTERLEAVED: bool = true;
+
+    #[inline(always)]
+    fn distort_ray_group<const M: usize>(
+        &self,
+        x: [S; M],
+        y: [S; M],
+        z: [S; M],
+    ) -> ([S; M], [S; M], [bool; M]) {
+        self.distort_rays(x, y, z)
     }
 
     /// θ(r)·P(θ²) with θ = atan r.
@@ -450,22 +529,27 @@ impl<S: Real> DistortionKernel<S> for FisheyeKernel<S> {
             r[i] = s[i] * rd[i];
         }
         let mut done = [false; LANES];
-        for _ in 0..=FAST_NEWTON_STEPS {
+        for step in 0..=FAST_NEWTON_STEPS {
             let theta = atan_lanes(&r);
-            let mut nr = r;
+            let mut f = r;
+            let mut t = r;
             for i in 0..LANES {
                 let th = theta[i];
-                let t = th * th;
-                let f = th * self.poly(t) - rd[i];
+                t[i] = th * th;
+                f[i] = th * self.poly(t[i]) - rd[i];
                 let tol = floor_tolerance(tolerance, rd[i], S::ZERO, th, S::ZERO);
-                done[i] = (f.abs() <= tol) & (r[i] < self.r_front) & (r[i] >= S::ZERO);
-                let fp = self.dpoly(t) / (S::ONE + r[i] * r[i]);
-                nr[i] = r[i] - f / fp;
+                done[i] = (f[i].abs() <= tol) & (r[i] < self.r_front) & (r[i] >= S::ZERO);
             }
-            if all(&done) {
+            // The step is computed only when a lane needs it (from the fitted start most chunks
+            // meet the tolerance at once), and never after the last test.
+            if all(&done) || step == FAST_NEWTON_STEPS {
                 break;
             }
-            r = select(&done, &r, &nr);
+            for i in 0..LANES {
+                // r − f/g′ with g′ = P′(θ)/(1 + r²): one division.
+                let nr = r[i] - f[i] * (S::ONE + r[i] * r[i]) / self.dpoly(t[i]);
+                r[i] = if done[i] { r[i] } else { nr };
+            }
         }
         let mut x = *xd;
         let mut y = *yd;

@@ -48,6 +48,31 @@ impl<S: Real> PinholeLanes<S> {
         (self.fx * x + self.skew * y + self.cx, self.fy * y + self.cy)
     }
 
+    /// The largest |x|² = x² + y² of [`Pinhole::normalized_from_pixel`] over the pixels it
+    /// accepts (x and y finite), 0 if none: the same operations per pixel, as one vectorised
+    /// pass with a running maximum per lane (the per-point call's `Result` keeps a loop over
+    /// it scalar).
+    #[inline(always)]
+    pub(crate) fn max_squared_radius(&self, pixels: &[Point2<S>]) -> S {
+        let mut m = [S::ZERO; LANES];
+        let (chunks, tail) = pixels.as_chunks::<LANES>();
+        let update = |m: &mut S, p: &Point2<S>| {
+            let y = (p.y - self.cy) / self.fy;
+            let x = (p.x - self.cx - self.skew * y) / self.fx;
+            let q = x * x + y * y;
+            *m = if x.both_finite(y) & (q > *m) { q } else { *m };
+        };
+        for c in chunks {
+            for i in 0..LANES {
+                update(&mut m[i], &c[i]);
+            }
+        }
+        for (mi, p) in m.iter_mut().zip(tail) {
+            update(mi, p);
+        }
+        m.iter().fold(S::ZERO, |a, &b| a.max(b))
+    }
+
     /// y = (v − cy)/fy, x = (u − cx − s·y)/fx ([`Pinhole::normalized_from_pixel`]).
     #[inline(always)]
     pub(crate) fn normalized(&self, u: &Lane<S>, v: &Lane<S>) -> (Lane<S>, Lane<S>) {
@@ -112,31 +137,105 @@ fn camera_point<S: Real, K: DistortionKernel<S>>(
     (u, v, ok & front & u.both_finite(v))
 }
 
+/// Independent streams of points the projection interleaves for a kernel with
+/// [`DistortionKernel::INTERLEAVED`] (see [`run`]). Four: at AVX-512 the fisheye kernel's
+/// chain (≈ 140 cycles from load to store) needs about that many vectors in flight; in cache it
+/// ran 1.0 : 0.85 : 0.7 for one, two and four streams on the development machine.
+const STREAMS: usize = 4;
+
+/// [`camera_point`] for [`STREAMS`] points at once through
+/// [`DistortionKernel::distort_ray_group`]: the same operations on each point, so the same
+/// bits.
+#[inline(always)]
+fn camera_point_group<S: Real, K: DistortionKernel<S>>(
+    kernel: &K,
+    pin: &PinholeLanes<S>,
+    p: [[S; 3]; STREAMS],
+) -> ([S; STREAMS], [S; STREAMS], [bool; STREAMS]) {
+    let mut x = [S::ZERO; STREAMS];
+    let (mut y, mut z) = (x, x);
+    for k in 0..STREAMS {
+        [x[k], y[k], z[k]] = p[k];
+    }
+    let (xd, yd, ok) = kernel.distort_ray_group(x, y, z);
+    let (mut u, mut v, mut fast) = (xd, yd, ok);
+    for k in 0..STREAMS {
+        (u[k], v[k]) = pin.pixel(xd[k], yd[k]);
+        fast[k] = ok[k] & (z[k] > S::ZERO) & u[k].both_finite(v[k]);
+    }
+    (u, v, fast)
+}
+
+/// Stores one point's fast result; 1 if it is flagged for the per-point method, else 0.
+#[inline(always)]
+fn store<S: Real>(o: &mut Point2<S>, s: &mut PointStatus, u: S, v: S, ok: bool) -> usize {
+    o.x = u;
+    o.y = v;
+    *s = if ok {
+        PointStatus::Valid
+    } else {
+        PointStatus::Other
+    };
+    usize::from(!ok)
+}
+
 /// Runs `fast` over every point in one counted loop (which LLVM vectorises: `fast` is
 /// straight-line code, the pixels and statuses are stored whatever the outcome), then
 /// `per_point` on every flagged point.
+///
+/// With `grouped` (a kernel's [`DistortionKernel::INTERLEAVED`]) the loop instead runs
+/// `fast_group` on point i of each [`STREAMS`]-th of the batch together — independent streams,
+/// each as contiguous as the one of the plain loop, so the vectorised body holds that many
+/// interleaved dependency chains — and the remainder (fewer than [`STREAMS`] points) by `fast`.
+/// Every point still goes through the same operations, so the pixels are the same.
 #[inline(always)]
 fn run<S: Real>(
     points: &[Point3<S>],
     pixels: &mut [Point2<S>],
     status: &mut [PointStatus],
+    grouped: bool,
     fast: impl Fn(&Point3<S>) -> (S, S, bool),
+    fast_group: impl Fn([&Point3<S>; STREAMS]) -> ([S; STREAMS], [S; STREAMS], [bool; STREAMS]),
     per_point: impl Fn(&Point3<S>) -> Result<Point2<S>>,
 ) -> Result<BatchSummary> {
     if pixels.len() != points.len() || status.len() != points.len() {
         return Err(Error::LengthMismatch);
     }
     let mut flagged = 0;
-    for ((p, o), s) in points.iter().zip(pixels.iter_mut()).zip(status.iter_mut()) {
+    let mut done = 0;
+    if grouped {
+        let n = points.len() / STREAMS;
+        done = n * STREAMS;
+        let (p0, rest) = points.split_at(n);
+        let (p1, rest) = rest.split_at(n);
+        let (p2, rest) = rest.split_at(n);
+        let p3 = &rest[..n];
+        let (o0, rest) = pixels.split_at_mut(n);
+        let (o1, rest) = rest.split_at_mut(n);
+        let (o2, rest) = rest.split_at_mut(n);
+        let o3 = &mut rest[..n];
+        let (s0, rest) = status.split_at_mut(n);
+        let (s1, rest) = rest.split_at_mut(n);
+        let (s2, rest) = rest.split_at_mut(n);
+        let s3 = &mut rest[..n];
+        // Every slice has exactly n elements, so the indexing below cannot fail (and compiles
+        // to no check).
+        for i in 0..n {
+            let (u, v, ok) = fast_group([&p0[i], &p1[i], &p2[i], &p3[i]]);
+            flagged += store(&mut o0[i], &mut s0[i], u[0], v[0], ok[0]);
+            flagged += store(&mut o1[i], &mut s1[i], u[1], v[1], ok[1]);
+            flagged += store(&mut o2[i], &mut s2[i], u[2], v[2], ok[2]);
+            flagged += store(&mut o3[i], &mut s3[i], u[3], v[3], ok[3]);
+        }
+    }
+    for ((p, o), s) in points
+        .iter()
+        .zip(pixels.iter_mut())
+        .zip(status.iter_mut())
+        .skip(done)
+    {
         let (u, v, ok) = fast(p);
-        o.x = u;
-        o.y = v;
-        *s = if ok {
-            PointStatus::Valid
-        } else {
-            PointStatus::Other
-        };
-        flagged += usize::from(!ok);
+        flagged += store(o, s, u, v, ok);
     }
     if flagged > 0 {
         for ((p, o), s) in points.iter().zip(pixels.iter_mut()).zip(status.iter_mut()) {
@@ -191,8 +290,22 @@ impl<S: Real, D> Camera<S, D> {
             points,
             pixels,
             status,
+            D::Kernel::INTERLEAVED,
             #[inline(always)]
             |p| camera_point(&kernel, &pin, [p.x, p.y, p.z]),
+            #[inline(always)]
+            |[a, b, c, d]| {
+                camera_point_group(
+                    &kernel,
+                    &pin,
+                    [
+                        [a.x, a.y, a.z],
+                        [b.x, b.y, b.z],
+                        [c.x, c.y, c.z],
+                        [d.x, d.y, d.z],
+                    ],
+                )
+            },
             |p| self.project(p),
         )
     }
@@ -221,8 +334,17 @@ impl<S: Real, D> Camera<S, D> {
             points,
             pixels,
             status,
+            D::Kernel::INTERLEAVED,
             #[inline(always)]
             |p| camera_point(&kernel, &pin, pose.apply(p)),
+            #[inline(always)]
+            |[a, b, c, d]| {
+                camera_point_group(
+                    &kernel,
+                    &pin,
+                    [pose.apply(a), pose.apply(b), pose.apply(c), pose.apply(d)],
+                )
+            },
             |p| self.project_world(camera_from_world, p),
         )
     }
