@@ -39,7 +39,8 @@ fn f32_within_the_stated_bound() {
 
 #[test]
 fn special_values() {
-    let x = [
+    let mut x = [0.5; LANES];
+    x[..8].copy_from_slice(&[
         0.0,
         -0.0,
         f64::INFINITY,
@@ -48,7 +49,7 @@ fn special_values() {
         1.0,
         -1.0,
         1e-310,
-    ];
+    ]);
     let a = atan_lanes(&x);
     assert_eq!(a[0].to_bits(), 0.0f64.to_bits());
     assert_eq!(a[1].to_bits(), (-0.0f64).to_bits());

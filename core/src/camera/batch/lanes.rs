@@ -1,13 +1,17 @@
 //! Structure-of-arrays lanes: the batch kernels work on [`LANES`] points at a time, each
 //! quantity an array `[S; LANES]`, every operation a loop over the lanes with no branch, so
-//! LLVM turns each loop into vector instructions (2 f64 per SSE2 register, 4 per AVX).
+//! LLVM turns each loop into vector instructions (2 f64 per SSE2 register, 4 per AVX, 8 per
+//! AVX-512).
 
 use crate::math::Real;
 
-/// Points per chunk of the vectorised loops. 8 fills two AVX registers of f64 (four SSE2
-/// registers, one AVX-512 register) and two of f32; the kernels' temporaries for 8 lanes still
-/// fit the 16 vector registers of x86_64 without spilling most of them.
-pub const LANES: usize = 8;
+/// Points per chunk of the vectorised loops. 16 fills two AVX-512 registers of f64 (four AVX,
+/// eight SSE2) per quantity, so every step of a chunk is at least two independent vector
+/// operations, which the out-of-order core overlaps: the Newton iterations are long dependency
+/// chains, and with 8 lanes (one AVX-512 register) the kb4 undistortion ran 1.6× and the
+/// opencv5 one 1.45× slower at AVX-512 on the development machine (AVX2 and SSE2 no slower with
+/// 16).
+pub const LANES: usize = 16;
 
 /// One quantity for every lane of a chunk.
 pub type Lane<S> = [S; LANES];

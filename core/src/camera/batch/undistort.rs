@@ -139,13 +139,8 @@ impl<S: Real, D> Camera<S, D> {
     where
         D: BatchDistortion<S, N>,
     {
-        let mut rd_max = S::ZERO;
-        for p in pixels {
-            if let Ok(x) = self.pinhole.normalized_from_pixel(p) {
-                rd_max = rd_max.max(x.x * x.x + x.y * x.y);
-            }
-        }
-        let u = self.batch_undistorter(options, rd_max.sqrt());
+        let q_max = PinholeLanes::of(&self.pinhole).max_squared_radius(pixels);
+        let u = self.batch_undistorter(options, q_max.sqrt());
         self.undistort_pixels_with(&u, pixels, points, status, options)
     }
 
