@@ -299,6 +299,36 @@ impl<S: Real, const N: usize> DistortionKernel<S> for OpenCvKernel<S, N> {
         (a, b, u < self.u_fast)
     }
 
+    /// Interleaved too: at AVX-512 the opencv5 projection ran 1.4 ns per point in cache
+    /// against 2.0 on one stream (development machine).
+    const INTERLEAVED: bool = true;
+
+    /// The default [`DistortionKernel::distort_ray`] (1/Z, X·(1/Z), Y·(1/Z), the model) for
+    /// `M` rays, each step for all of them before the next: the same operations, so the same
+    /// bits.
+    #[inline(always)]
+    fn distort_ray_group<const M: usize>(
+        &self,
+        x: [S; M],
+        y: [S; M],
+        z: [S; M],
+    ) -> ([S; M], [S; M], [bool; M]) {
+        let mut iz = z;
+        for i in 0..M {
+            iz[i] = z[i].recip();
+        }
+        let (mut xn, mut yn) = (x, y);
+        for i in 0..M {
+            xn[i] = x[i] * iz[i];
+            yn[i] = y[i] * iz[i];
+        }
+        let (mut xd, mut yd, mut ok) = (x, y, [false; M]);
+        for i in 0..M {
+            (xd[i], yd[i], ok[i]) = self.distort_point(xn[i], yn[i]);
+        }
+        (xd, yd, ok)
+    }
+
     /// r·N(r²)/D(r²).
     fn radial(&self, r: S) -> S {
         let [k1, k2, _, _, k3, k4, k5, k6, ..] = self.k;

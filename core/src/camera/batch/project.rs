@@ -139,8 +139,9 @@ fn camera_point<S: Real, K: DistortionKernel<S>>(
 
 /// Independent streams of points the projection interleaves for a kernel with
 /// [`DistortionKernel::INTERLEAVED`] (see [`run`]). Four: at AVX-512 the fisheye kernel's
-/// chain (≈ 140 cycles from load to store) needs about that many vectors in flight; in cache it
-/// ran 1.0 : 0.85 : 0.7 for one, two and four streams on the development machine.
+/// chain (≈ 140 cycles from load to store: √, two divisions, the arctangent and the lens
+/// polynomial in sequence) needs about that many vectors in flight; in cache it ran
+/// 1.0 : 0.85 : 0.7 for one, two and four streams on the development machine.
 const STREAMS: usize = 4;
 
 /// [`camera_point`] for [`STREAMS`] points at once through
