@@ -42,9 +42,11 @@ const FLOPS_OPENCV8: (f64, f64) = (68.0, 2.0);
 const FLOPS_KB4: (f64, f64) = (73.0, 3.0);
 /// K⁻¹ 5 and 2 ÷, the start 40, three Newton steps of ≈ 66 and 2 ÷.
 const FLOPS_UNDISTORT_OPENCV5: (f64, f64) = (3.0 * 66.0 + 40.0, 3.0 * 2.0 + 2.0);
-/// The start 40 and 3 ÷, three Newton steps of ≈ 60 and 4 ÷ (the arctangent's one, f/f′,
-/// f′'s, r/|x_d|).
-const FLOPS_UNDISTORT_KB4: (f64, f64) = (3.0 * 60.0 + 40.0, 3.0 * 4.0 + 3.0);
+/// K⁻¹ 5 and 2 ÷, |x_d| 3 and √, the start 36, r 1, one evaluation of the residual (the
+/// arctangent 30 and its ÷, θ_d(θ) and the test 18), x = (r/|x_d|)·x_d 2 and ÷, finiteness 3:
+/// from the fitted start this lens meets 1e-6 px at the first test, so no Newton step (≈ 30 and
+/// one ÷ each) is taken.
+const FLOPS_UNDISTORT_KB4: (f64, f64) = (98.0, 5.0);
 
 /// Points per timed pass (fits in L2 with its outputs: 8192·(24 + 16 + 1) bytes).
 const N: usize = 8192;

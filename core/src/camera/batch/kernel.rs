@@ -506,7 +506,11 @@ impl<S: Real> DistortionKernel<S> for FisheyeKernel<S> {
         self.distort_ray(x, y, S::ONE)
     }
 
-    /// The ray form of [`FisheyeKernel::distort_rays`] for one ray (module docs there).
+    /// θ = atan(ρ/Z) with ρ = √(X² + Y²), x_d = (θ·P(θ²)/ρ)·X: the same x_d as
+    /// (θ_d/r)·(X/Z) with r = ρ/Z, since θ_d/r·X/Z = θ_d·X/ρ. Two divisions
+    /// ([`super::atan_ratio_select`]'s and the one by ρ) where the normalised form takes three
+    /// (1/Z, the arctangent's, θ/r). The one-ray case of the kernel's step-by-step form for
+    /// several rays, which [`DistortionKernel::distort_ray_group`] runs.
     #[inline(always)]
     fn distort_ray(&self, x: S, y: S, z: S) -> (S, S, bool) {
         let (a, b, ok) = self.distort_rays([x], [y], [z]);
