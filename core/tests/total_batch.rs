@@ -19,7 +19,8 @@
 //!   `FisheyeKernel::distort`, `BatchSummary::first_error`, and the per-point forms the
 //!   projection loop calls for every point: `DistortionKernel::distort_ray`,
 //!   `FisheyeKernel::distort_ray`, `DistortionKernel::distort_ray_group`,
-//!   `FisheyeKernel::distort_ray_group`, `DistortionKernel::distort_point`,
+//!   `FisheyeKernel::distort_ray_group`, `OpenCvKernel::distort_ray_group`,
+//!   `DistortionKernel::distort_point`,
 //!   `IdentityKernel::distort_point`, `OpenCvKernel::distort_point`,
 //!   `FisheyeKernel::distort_point`.
 //! - undistortion (`undistortion_is_total_f64`, `undistortion_is_total_f32`):
