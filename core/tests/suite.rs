@@ -4,9 +4,10 @@
 //! runs one suite). One binary instead of one per file: the core's generic code and proptest's
 //! strategies are instantiated, optimised and linked once rather than 43 times, which cut the
 //! compile of the core's tests from 526 to 378 CPU-seconds (dev profile, measured). The files
-//! keep their paths (docs and proptest's `*.proptest-regressions` files name them), and `every_suite_file_is_compiled` fails if a file in `core/tests/` is missing
-//! from the list below, so a new suite cannot be left out silently (`autotests = false` in
-//! core/Cargo.toml turns off cargo's one-binary-per-file discovery).
+//! keep their paths (docs and proptest's `*.proptest-regressions` files name them), and
+//! `every_suite_file_is_compiled` fails if a file in `core/tests/` is missing from the list
+//! below, so a new suite cannot be left out silently (`autotests = false` in core/Cargo.toml
+//! turns off cargo's one-binary-per-file discovery).
 
 // The shared helpers, one copy each (the suites `use crate::support_*`).
 mod support_dist;
