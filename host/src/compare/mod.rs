@@ -14,6 +14,7 @@ pub mod pose_fit;
 mod projection;
 
 pub use grid::{ComparisonGrid, GRID_COLS};
+pub(crate) use parameters::raw_parameters;
 pub use parameters::{ModelMismatch, ParameterComparison, compare_parameters};
 pub use projection::{
     Alignment, FitRegion, MIN_FIT_PIXELS, ProjectionDifference, ProjectionField,

@@ -52,7 +52,7 @@ fn polynomial(model: LensModel) -> bool {
 }
 
 /// fx fy cx cy skew, then the coefficients in the model's order.
-fn raw_parameters(camera: &SceneCamera) -> Vec<f64> {
+pub(crate) fn raw_parameters(camera: &SceneCamera) -> Vec<f64> {
     let mut v = camera.pinhole.params().to_vec();
     v.extend(camera.coefficients());
     v

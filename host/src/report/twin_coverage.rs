@@ -32,7 +32,7 @@ use serde::Serialize;
 
 use crate::calibrate::uncertainty::pixel_covariances;
 use crate::calibrate::{Calibration, CalibrationOptions, Observations, calibrate};
-use crate::compare::ComparisonGrid;
+use crate::compare::{ComparisonGrid, raw_parameters};
 use crate::detect::{BoardSize, Detector, DetectorSettings};
 use crate::formats::camera_json::{CalibrationPoses, CameraFile};
 use crate::formats::corners_json::{CornersFile, ImageEntry};
@@ -227,14 +227,6 @@ fn coverage_scene(calib_data: &Path, name: &str, views: usize) -> Result<Scene, 
     Ok(scene)
 }
 
-/// The scene's true raw intrinsics `[fx, fy, cx, cy, skew, d…]`.
-fn true_intrinsics(s: &Scene) -> Vec<f64> {
-    let p = &s.camera.camera.pinhole;
-    let mut v = vec![p.fx(), p.fy(), p.cx(), p.cy(), p.skew()];
-    v.extend(s.camera.camera.coefficients());
-    v
-}
-
 /// The photos of `scene` with noise `seed` written into `dir`, detected and calibrated.
 fn photos(scene: &Scene, seed: u64, dir: &Path) -> Result<(CornersFile, Calibration), String> {
     let renderer = Renderer::new(scene)
@@ -293,7 +285,7 @@ fn measure_seed(
     let twin = crate::twin::run(&inputs, &options, &dir.join("twin.toml"), &|_| {})
         .map_err(|e| e.to_string())?;
 
-    let truth = true_intrinsics(scene);
+    let truth = raw_parameters(&scene.camera.camera);
     let parameters = twin
         .parameters
         .iter()
