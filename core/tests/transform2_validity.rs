@@ -97,6 +97,61 @@ fn homography_scale_sign_units<S: Real>(u: &[f64; 8], k: i32, j: i32) -> Result<
     Ok(())
 }
 
+/// Regular maps whose zeros defeat a single pass of row-then-column scaling (the first was
+/// found by the proptest above in CI, f32, j = −16): a translation along one axis only, no
+/// perspective row, or a perspective row along one axis. Each in units 2ʲ on either side
+/// and on both, with j over the whole range the proptest draws.
+fn sparse_units_are_regular<S: Real>() {
+    let (c, sn) = (0.75 * (0.1f64).cos(), 0.75 * (0.1f64).sin());
+    let shapes = [
+        // [[0.75R, (0.36, 0)ᵀ], [0, 0, 1]]: the CI case.
+        Matrix3::new(c, -sn, 0.36, sn, c, 0.0, 0.0, 0.0, 1.0),
+        // A perspective row along x and a translation along x.
+        Matrix3::new(c, -sn, 0.36, sn, c, 0.0, 0.04, 0.0, 1.0),
+        // Translation along y, perspective along y.
+        Matrix3::new(c, -sn, 0.0, sn, c, -0.3, 0.0, 0.03, 1.0),
+        // Pure linear part.
+        Matrix3::new(c, -sn, 0.0, sn, c, 0.0, 0.0, 0.0, 1.0),
+    ];
+    for (n, m) in shapes.iter().enumerate() {
+        let m = m.map(s::<S>);
+        for j in -30..30 {
+            let k = s::<S>(2f64.powi(j));
+            let d = Matrix3::new(k, S::ZERO, S::ZERO, S::ZERO, k, S::ZERO, S::ZERO, S::ZERO, S::ONE);
+            let (dl, kd) = (d.map(|v| v.to_f64()), 2f64.powi(-j));
+            let dl_inv = Matrix3::new(kd, 0.0, 0.0, 0.0, kd, 0.0, 0.0, 0.0, 1.0);
+            // (matrix, the scaling on its left)
+            for (side, x, left) in [
+                ("d·m", d * m, true),
+                ("m·d", m * d, false),
+                ("d·m·d", d * m * d, true),
+            ] {
+                let got = Homography2::try_from_matrix(&x);
+                assert!(got.is_ok(), "shape {n}, {side}, j = {j}: {got:?}");
+                // The inverse exists too: D_l⁻¹·H·H⁻¹·D_l ∝ I (D_l undone so that every entry of
+                // the product is on the scale of m's, where rounding is a few ε).
+                let h = got.unwrap();
+                let inv = h.try_inverse();
+                assert!(inv.is_ok(), "shape {n}, {side}, j = {j}: {inv:?}");
+                let p = m64(&h.matrix()) * m64(&inv.unwrap().matrix());
+                let q = if left { dl_inv * p * dl } else { p };
+                let err = (q / q[(0, 0)] - Matrix3::identity()).abs().max();
+                assert!(err <= 64.0 * eps::<S>(), "shape {n}, {side}, j = {j}: {err:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn sparse_homographies_in_any_units_are_regular_f32() {
+    sparse_units_are_regular::<f32>();
+}
+
+#[test]
+fn sparse_homographies_in_any_units_are_regular_f64() {
+    sparse_units_are_regular::<f64>();
+}
+
 fn homography_singular<S: Real>(v: &[f64; 8], w: &[f64; 8]) -> Result<(), TestCaseError> {
     // Rank 2: a sum of two outer products.
     let (a, b) = (

@@ -12,10 +12,16 @@
 //! A homography is singular when det H = 0. The raw determinant scales with λ³ (1e-14·I has
 //! det 1e-42, a subnormal in f32) and, worse, with the units of both planes: a board in mm
 //! imaged in pixels near (3900, 2950) has det(H/max|hᵢⱼ|) ≈ 1e-12 although the map is perfectly
-//! regular. The test here is `normalized_det(D_r·H·D_c) ≤ RCOND_FACTOR·ε`, where D_r and D_c
-//! scale every row and then every column to a largest entry of 1 (equilibration). It is
-//! invariant to λ and to a change of units in either plane (diag(k, k, 1) on either side),
-//! and it is 0 exactly when det H = 0.
+//! regular. The test here is `|det(D_r·H·D_c)| ≤ RCOND_FACTOR·ε` for the diagonal scalings
+//! D_r, D_c that bring every entry to at most 1 and make the determinant largest
+//! (equilibration). By the duality of the assignment problem, that largest determinant is
+//! det H / max_σ |h₀σ₀·h₁σ₁·h₂σ₂|, the determinant over the largest of its six permutation
+//! products, which is what is computed. It is invariant to λ and to any diagonal scaling on
+//! either side — a change of units in either plane, diag(k, k, 1), exactly — and it is 0
+//! exactly when det H = 0. (Scaling every row and then every column once is not enough: for
+//! [[0.75R·2⁻¹⁶, (0.36, 0)ᵀ], [0, 0, 1]] in f32, a regular map in badly scaled units, one
+//! pass leaves a determinant of 3e-5 and calls it singular.) The threshold is well above the
+//! rounding of the six products (≈ 40ε).
 //!
 //! ## Inverse and lines
 //!
@@ -79,33 +85,61 @@ impl<S: Real> Default for Homography2<S> {
     }
 }
 
-/// The determinant of `m` after scaling each row, then each column, to a largest absolute
-/// entry of 1 (see the module docs). 0 for a zero row or column, NaN for non-finite input.
+/// The determinant of `m` after its best diagonal scaling: det(m) / max_σ |∏ᵢ m_{i,σ(i)}|,
+/// the largest of the six products along a permutation (see the module docs). 0 exactly
+/// when det m = 0, NaN for non-finite input; its magnitude is at most 6.
+///
+/// Each product is formed as a mantissa in [1, 8) and a separate power of two, and the six
+/// are summed relative to the largest exponent, so no product under- or overflows however
+/// far the entries spread (f32 entries from 2⁻¹⁴⁹ to 2¹²⁷). Rounding: two per product and
+/// five in the sum, so the absolute error is below ≈ 40ε.
 #[must_use]
 pub(crate) fn equilibrated_det<S: Real>(m: &Matrix3<S>) -> S {
+    use crate::homog::kernels::{exponent, mul_pow2};
     if !max_abs(m).is_finite() {
         return S::NAN;
     }
-    let mut e = *m;
-    for i in 0..3 {
-        let a = e[(i, 0)].abs().max(e[(i, 1)].abs()).max(e[(i, 2)].abs());
-        if a == S::ZERO {
-            return S::ZERO;
+    // The even permutations (sign +1) first, then the odd ones.
+    const PERMUTATIONS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [0, 2, 1],
+        [1, 0, 2],
+        [2, 1, 0],
+    ];
+    let mut mantissa = [S::ZERO; 6];
+    let mut power = [i32::MIN; 6];
+    for (k, sigma) in PERMUTATIONS.iter().enumerate() {
+        let mut product = S::ONE;
+        let mut e = 0i32;
+        for (row, &col) in sigma.iter().enumerate() {
+            let x = m[(row, col)];
+            if x == S::ZERO {
+                product = S::ZERO;
+                break;
+            }
+            let ex = exponent(x);
+            product *= mul_pow2(x, -ex);
+            e += ex;
         }
-        for j in 0..3 {
-            e[(i, j)] /= a;
+        if product != S::ZERO {
+            mantissa[k] = if k < 3 { product } else { -product };
+            power[k] = e;
         }
     }
-    for j in 0..3 {
-        let a = e[(0, j)].abs().max(e[(1, j)].abs()).max(e[(2, j)].abs());
-        if a == S::ZERO {
-            return S::ZERO;
-        }
-        for i in 0..3 {
-            e[(i, j)] /= a;
+    let Some(&top) = power.iter().max().filter(|&&p| p != i32::MIN) else {
+        return S::ZERO;
+    };
+    let (mut det, mut largest) = (S::ZERO, S::ZERO);
+    for (x, &p) in mantissa.iter().zip(&power) {
+        if p != i32::MIN {
+            let scaled = mul_pow2(*x, p - top);
+            det += scaled;
+            largest = largest.max(scaled.abs());
         }
     }
-    normalized_det(&e)
+    det / largest
 }
 
 /// `true` if `m` is singular by the equilibrated test (or not finite).
