@@ -117,7 +117,17 @@ fn sparse_units_are_regular<S: Real>() {
         let m = m.map(s::<S>);
         for j in -30..30 {
             let k = s::<S>(2f64.powi(j));
-            let d = Matrix3::new(k, S::ZERO, S::ZERO, S::ZERO, k, S::ZERO, S::ZERO, S::ZERO, S::ONE);
+            let d = Matrix3::new(
+                k,
+                S::ZERO,
+                S::ZERO,
+                S::ZERO,
+                k,
+                S::ZERO,
+                S::ZERO,
+                S::ZERO,
+                S::ONE,
+            );
             let (dl, kd) = (d.map(|v| v.to_f64()), 2f64.powi(-j));
             let dl_inv = Matrix3::new(kd, 0.0, 0.0, 0.0, kd, 0.0, 0.0, 0.0, 1.0);
             // (matrix, the scaling on its left)
@@ -136,7 +146,10 @@ fn sparse_units_are_regular<S: Real>() {
                 let p = m64(&h.matrix()) * m64(&inv.unwrap().matrix());
                 let q = if left { dl_inv * p * dl } else { p };
                 let err = (q / q[(0, 0)] - Matrix3::identity()).abs().max();
-                assert!(err <= 64.0 * eps::<S>(), "shape {n}, {side}, j = {j}: {err:e}");
+                assert!(
+                    err <= 64.0 * eps::<S>(),
+                    "shape {n}, {side}, j = {j}: {err:e}"
+                );
             }
         }
     }

@@ -32,9 +32,7 @@
 
 use crate::error::{Error, Result};
 use crate::homog::{Homog2, Line2};
-use crate::linalg::{
-    Matrix3, Point2, RCOND_FACTOR, det3, equilibrated_adjugate, max_abs, norm, normalized_det,
-};
+use crate::linalg::{Matrix3, Point2, RCOND_FACTOR, det3, equilibrated_adjugate, max_abs, norm};
 use crate::math::compensated::dot3;
 use crate::math::{Real, c};
 use crate::transform_class::TransformClass;
