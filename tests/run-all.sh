@@ -6,7 +6,8 @@
 # Each configuration is compiled once: clippy checks the plain build and the build with every
 # test gate (GATES below), then ONE `cargo test --workspace` in the dev profile (which
 # optimises at opt-level 2) runs every suite, the QEMU, python3-opencv, mrcal, real-photo and
-# in-process OpenCV ones included; the fuzz targets replay their committed corpora. Every step
+# in-process OpenCV ones included, and the replay of the parsers' fuzz corpora; the core's fuzz
+# targets replay their committed corpora and fuzz on for a few seconds. Every step
 # prints its start time, and the run ends with the duration of each step.
 #
 # Time: the previous layout took 1435 s in CI (2 cores), of which the release build of
@@ -121,17 +122,15 @@ echo "==> firmware tests: ${fw_passed} passed, ${fw_failed} failed (shared check
 [ "$ignored" -eq 0 ] || { echo "$ignored tests were ignored: a test gate is missing from GATES"; exit 1; }
 
 # --- fuzzing (bounded) -------------------------------------------------------------------------
-# Every target first replays its committed corpus (core/fuzz/corpus, host/fuzz/corpus), then
-# fuzzes on from there for FUZZ_SECONDS. Built with the stable toolchain (tests/libfuzzer.sh:
-# SanitizerCoverage without cargo-fuzz, nightly or AddressSanitizer).
+# The core's targets first replay their committed corpus (core/fuzz/corpus), then fuzz on from
+# there for FUZZ_SECONDS. Built with the stable toolchain (tests/libfuzzer.sh: SanitizerCoverage
+# without cargo-fuzz, nightly or AddressSanitizer). The parsers' corpora and seeds are replayed
+# by the test step above (host/tests/fuzz_corpus_replay.rs); fuzzing the parsers on from them
+# needs an instrumented release build of the host's whole dependency tree (≈ 200 s on 2 cores
+# for 35 s of fuzzing), which the 20-minute budget cannot hold: host/fuzz/run-bounded.sh SECONDS.
 FUZZ_SECONDS=${FUZZ_SECONDS:-5}
 step "fuzzing obscura-core (each target: its corpus, then ${FUZZ_SECONDS} s)"
-# One target directory for both fuzz crates: the parsers' build reuses the core's.
-export CARGO_TARGET_DIR="$PWD/target/libfuzzer"
-core/fuzz/run-bounded.sh "$FUZZ_SECONDS"
-step "fuzzing the obscura parsers (each target: its corpus, then ${FUZZ_SECONDS} s)"
-host/fuzz/run-bounded.sh "$FUZZ_SECONDS"
-unset CARGO_TARGET_DIR
+CARGO_TARGET_DIR="$PWD/target/libfuzzer" core/fuzz/run-bounded.sh "$FUZZ_SECONDS"
 
 step "cargo doc (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps

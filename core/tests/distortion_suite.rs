@@ -14,7 +14,7 @@
 //!
 //! Run with `--nocapture` to see the measured figures.
 
-mod support_dist;
+use crate::support_dist;
 
 use obscura_core::Real;
 use obscura_core::camera::distortion::{

@@ -5,7 +5,7 @@
 //! data against independent references (closed forms, normal equations solved in f64 by
 //! nalgebra's LU, perturbation of the optimum).
 
-mod support_xform2;
+use crate::support_xform2;
 
 use nalgebra::{Matrix3, Point2, SMatrix, SVector, Vector2};
 use obscura_core::fit::{self, Residuals};

@@ -5,7 +5,7 @@
 //! crate's libm backend), the f64 instantiation for f32 inputs, the 50-digit sweeps of the
 //! reference JSON, and exact identities (symmetry, power-of-two scale invariance).
 
-mod support_optics;
+use crate::support_optics;
 
 use obscura_core::camera::fov::{
     FieldOfView, angle_between, focal_from_fov, fov_from_focal, one_minus_cos,

@@ -3,7 +3,7 @@
 //! (bitwise, including huge and tiny powers of two), parallel and coincident cases, normal and
 //! polar forms, distances against a naive f64 reference.
 
-mod support_homog;
+use crate::support_homog;
 
 use obscura_core::linalg::Point2;
 use obscura_core::{Error, Homog2, Line2, Real};

@@ -4,7 +4,7 @@
 //! huge and tiny powers of two), parallel / coincident / contained cases, the normal and
 //! spherical forms, distances and closest points against a naive f64 reference.
 
-mod support_homog;
+use crate::support_homog;
 
 use obscura_core::homog::ParametricLine3;
 use obscura_core::linalg::{Point3, Vector3};

@@ -5,7 +5,7 @@
 //! for f32 inputs. A deterministic sweep of 10⁶ random configurations per precision checks
 //! for NaN and range (PHONG-2).
 
-mod support_optics;
+use crate::support_optics;
 
 use obscura_core::Real;
 use obscura_core::linalg::{Point3, Vector3, norm, try_normalize};

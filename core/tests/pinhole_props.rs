@@ -7,7 +7,7 @@
 //! instantiation for f32 (≈ 2⁻²⁹ more precise), closed forms with `std`'s f64 functions, and
 //! central differences in f64.
 
-mod support_optics;
+use crate::support_optics;
 
 use obscura_core::camera::fov::FieldOfView;
 use obscura_core::camera::pinhole::Pinhole;

@@ -3,7 +3,7 @@
 //! overflow- and underflow-safe normalisation, subnormal inputs (F32-5), plus a 1e5-rotation
 //! sweep against f64 references.
 
-mod support_xform2;
+use crate::support_xform2;
 
 use nalgebra::{Matrix2, Vector2};
 use obscura_core::{Error, Real, Rotation2};

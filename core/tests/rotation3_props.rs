@@ -4,7 +4,7 @@
 //! projection onto SO(3), subnormal inputs, and the Jacobians against central finite
 //! differences (f64) and against the f64 implementation (f32).
 
-mod support_rot3;
+use crate::support_rot3;
 
 use obscura_core::linalg::{Matrix3, Vector3};
 use obscura_core::rotation::orthonormality_defect;

@@ -3,7 +3,7 @@
 //! π), ROT-4 (10⁴ random rotations with trace in [−1, −1 + 1e-12]), ROT-8 (10⁶ compositions
 //! with the renormalisation policy, and renormalize() against nalgebra's SVD polar factor).
 
-mod support_rot3;
+use crate::support_rot3;
 
 use obscura_core::linalg::{Matrix3, Vector3};
 use obscura_core::random::SplitMix64;

@@ -8,7 +8,7 @@
 //! in double-double and exact identities (zero blur at the focus distance, monotonicity, the
 //! circle of confusion at the depth-of-field limits, the hyperfocal distance).
 
-mod support_optics;
+use crate::support_optics;
 
 use obscura_core::camera::thin_lens::{FarLimit, ThinLens};
 use obscura_core::{Error, Real};

@@ -65,7 +65,7 @@
 //! - `world_projection` (`camera_all`): `Camera::project_world`,
 //!   `Camera::project_world_with_jacobians`, `world_projection::pose_from_rvec_tvec`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::camera::distortion::{
     DEFAULT_MAX_ITERATIONS, Distortion, LensModel, MAX_DISTORTION_COEFFICIENTS, NoDistortion,

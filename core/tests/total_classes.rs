@@ -15,7 +15,7 @@
 //!   and `MicromathF32` → f32), `MicromathF32::from_f64`, `MicromathF32::to_f64`,
 //!   `MicromathF32::to_bits_u64`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::linalg::{Matrix3, Vector3};
 use obscura_core::math::{FpuF32, MicromathF32};

@@ -18,7 +18,7 @@
 //! `fit::homography2`, `fit::homography2_from_4`, `fit::residuals` (every class of
 //! transform, also transforms that send points to infinity), `thresholds::precision_floor`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::fit::thresholds::{DLT_MIN_INVERSE_CONDITION, precision_floor};
 use obscura_core::fit::{

@@ -40,7 +40,7 @@
 //! - `Conditioned` (with every `*_conditioned` call): `Conditioned::ill_conditioned_below`,
 //!   `Conditioned::is_ill_conditioned`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::homog::{Conditioned, ParametricLine3};
 use obscura_core::linalg::{Point2, Point3, Vector2, Vector3, norm};

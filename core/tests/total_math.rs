@@ -61,7 +61,7 @@
 //!   `GivensQr::rows`: R upper triangular with a non-negative diagonal, finite for finite rows
 //!   that do not overflow, for up to a few hundred adversarial rows.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::linalg::qr::GivensQr;
 use obscura_core::linalg::svd::{Svd, svd_jacobi};

@@ -54,7 +54,7 @@
 //!   `coefficients::sine_defect`, `coefficients::jr_inv_coef`, `coefficients::half_cot_half`,
 //!   `orthonormal::default_orthonormal_tol`, `orthonormal::orthonormality_defect`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::linalg::{Matrix2, Matrix3, Point2, Point3, Vector2, Vector3, Vector4, norm};
 use obscura_core::math::c;

@@ -35,7 +35,7 @@
 //!   `PhongModel::has_diffuse`, `PhongModel::has_specular`, `PhongModel::shade`,
 //!   `ActiveTerms::any_light_term`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::linalg::{Point3, Vector3};
 use obscura_core::shading::lobe::{

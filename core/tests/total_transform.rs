@@ -78,7 +78,7 @@
 //!   `Transform3::compose`, `Transform3::try_inverse`, `Transform3::apply_homog`,
 //!   `Transform3::try_apply_point`, `Transform3::apply_plane`, `Transform3::class`.
 
-mod support_total;
+use crate::support_total;
 
 use obscura_core::linalg::{
     Matrix2, Matrix3, Matrix4, Point2, Point3, RCOND_FACTOR, Vector2, Vector3, norm,

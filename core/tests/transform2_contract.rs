@@ -4,7 +4,7 @@
 //! class constants, and the invariants each class preserves (with a witness for each invariant
 //! it does not).
 
-mod support_xform2;
+use crate::support_xform2;
 
 use nalgebra::{Matrix3, Vector3};
 use obscura_core::homog::{Homog2, Line2};

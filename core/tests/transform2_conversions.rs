@@ -1,7 +1,7 @@
 //! `Mul` for all 25 ordered pairs, the 10 widenings and the 10 narrowings, and `try_compose`,
 //! for f32 and f64.
 
-mod support_xform2;
+use crate::support_xform2;
 
 use nalgebra::{Matrix2, Matrix3, Vector2};
 use obscura_core::transform2::TryNarrow;

@@ -3,7 +3,7 @@
 //! invariance of `Homography2` (XFORM-3), points on the line sent to infinity (HOMOG-3), and
 //! the validation of similarity scales.
 
-mod support_xform2;
+use crate::support_xform2;
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use obscura_core::homog::Line2;

@@ -12,7 +12,7 @@
 //! - `Mul` for all 25 ordered pairs (result class = join, = widened composition, = applying
 //!   both), and `TryNarrow` for the 10 narrowing pairs.
 
-mod support_rot3;
+use crate::support_rot3;
 
 use obscura_core::homog::{Homog3, Plane3};
 use obscura_core::linalg::{Matrix4, Point3, Vector3, Vector4, det4};

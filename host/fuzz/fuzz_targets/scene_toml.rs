@@ -1,7 +1,7 @@
 //! Scene TOML: any bytes give a scene or a `SceneError`, never a panic or a hang.
+//! The property: `props::scene_toml` (shared with the corpus replay of `cargo test`).
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = std::str::from_utf8(data) {
-        let _ = obscura::scene::parse_scene(text, "fuzz.toml".as_ref());
-    }
-});
+#[path = "../props/mod.rs"]
+#[allow(dead_code)]
+mod props;
+libfuzzer_sys::fuzz_target!(|data: &[u8]| props::scene_toml(data));
