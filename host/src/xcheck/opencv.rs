@@ -1,5 +1,5 @@
 //! OpenCV's functions on Obscura's types (cargo feature `opencv`: the `opencv` crate built
-//! against the system OpenCV, modules calib3d, imgproc and imgcodecs).
+//! against the system OpenCV, modules calib3d and imgproc; images are decoded by Obscura, see [`read_grey`]).
 //!
 //! | Obscura | OpenCV |
 //! |---------|--------|
@@ -547,20 +547,23 @@ pub fn grey_mat(img: &GreyImage) -> Result<Mat, XcheckError> {
     m.try_clone().map_err(cv_err("Mat"))
 }
 
-/// An image file read by OpenCV as 8-bit grey (`imread(…, IMREAD_GRAYSCALE)`).
+/// An image file as an 8-bit grey OpenCV matrix, decoded by Obscura
+/// ([`crate::imageio::load_grey`], then [`GreyImage::from_f32`]: exact for 8-bit files), so
+/// that OpenCV's detector sees the very pixels Obscura's detector sees and the comparison is
+/// of detectors, not of JPEG decoders. OpenCV's own `imread` is not linked: its `imgcodecs`
+/// module pulls 117 more shared libraries into every start of the `obscura` binary (0.13 s
+/// instead of 0.01 s). The cv2 suites still read files with `cv2.imread`.
 ///
 /// # Errors
-/// [`XcheckError::OpenCv`] when OpenCV cannot read it.
+/// [`XcheckError::Parse`] when the file cannot be read or decoded; [`XcheckError::OpenCv`]
+/// for the matrix.
 pub fn read_grey(path: &std::path::Path) -> Result<Mat, XcheckError> {
-    let m = opencv::imgcodecs::imread(path, opencv::imgcodecs::IMREAD_GRAYSCALE)
-        .map_err(cv_err("imread"))?;
-    if m.empty() {
-        return Err(XcheckError::OpenCv {
-            call: "imread".into(),
-            message: format!("cannot read {}", path.display()),
-        });
-    }
-    Ok(m)
+    let loaded = crate::imageio::load_grey(path).map_err(|e| XcheckError::Parse {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let grey = GreyImage::from_f32(path.display().to_string(), &loaded.image);
+    grey_mat(&grey)
 }
 
 /// The smallest distance between grid neighbours (px).
