@@ -20,8 +20,9 @@
 //! either side — a change of units in either plane, diag(k, k, 1), exactly — and it is 0
 //! exactly when det H = 0. (Scaling every row and then every column once is not enough: for
 //! [[0.75R·2⁻¹⁶, (0.36, 0)ᵀ], [0, 0, 1]] in f32, a regular map in badly scaled units, one
-//! pass leaves a determinant of 3e-5 and calls it singular.) The threshold is well above the
-//! rounding of the six products (≈ 40ε).
+//! pass leaves a determinant of 3e-5 and calls it singular; that pass is kept, before the
+//! products, only to keep them in range.) The threshold is well above the rounding of the
+//! six products (≈ 40ε).
 //!
 //! ## Inverse and lines
 //!
@@ -85,59 +86,55 @@ impl<S: Real> Default for Homography2<S> {
 
 /// The determinant of `m` after its best diagonal scaling: det(m) / max_σ |∏ᵢ m_{i,σ(i)}|,
 /// the largest of the six products along a permutation (see the module docs). 0 exactly
-/// when det m = 0, NaN for non-finite input; its magnitude is at most 6.
+/// when det m = 0 (or when every permutation product underflows), NaN for non-finite input;
+/// its magnitude is at most 6.
 ///
-/// Each product is formed as a mantissa in [1, 8) and a separate power of two, and the six
-/// are summed relative to the largest exponent, so no product under- or overflows however
-/// far the entries spread (f32 entries from 2⁻¹⁴⁹ to 2¹²⁷). Rounding: two per product and
-/// five in the sum, so the absolute error is below ≈ 40ε.
+/// The ratio does not change under diagonal scaling, so the matrix is first scaled, each
+/// row and then each column to a largest entry of 1, only to keep the products in range:
+/// the largest permutation product underflows only if it needs an entry below ≈ 2⁻⁴⁰ of that
+/// scaled matrix in f32 (2⁻³⁴⁰ in f64), three such entries making a product below the
+/// smallest normal number. Rounding: one per scaled entry, two
+/// per product and five in the sum, so the absolute error is below ≈ 40ε. Constant indices
+/// only (no bounds check, so no panic path in firmware).
 #[must_use]
 pub(crate) fn equilibrated_det<S: Real>(m: &Matrix3<S>) -> S {
-    use crate::homog::kernels::{exponent, mul_pow2};
     if !max_abs(m).is_finite() {
         return S::NAN;
     }
-    // The even permutations (sign +1) first, then the odd ones.
-    const PERMUTATIONS: [[usize; 3]; 6] = [
-        [0, 1, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [0, 2, 1],
-        [1, 0, 2],
-        [2, 1, 0],
+    let mut e = *m;
+    for i in 0..3 {
+        let a = e[(i, 0)].abs().max(e[(i, 1)].abs()).max(e[(i, 2)].abs());
+        if a == S::ZERO {
+            return S::ZERO;
+        }
+        for j in 0..3 {
+            e[(i, j)] /= a;
+        }
+    }
+    for j in 0..3 {
+        let a = e[(0, j)].abs().max(e[(1, j)].abs()).max(e[(2, j)].abs());
+        if a == S::ZERO {
+            return S::ZERO;
+        }
+        for i in 0..3 {
+            e[(i, j)] /= a;
+        }
+    }
+    let x = |i: usize, j: usize| e[(i, j)];
+    // The six permutation products: even (sign +1), then odd.
+    let products = [
+        x(0, 0) * x(1, 1) * x(2, 2),
+        x(0, 1) * x(1, 2) * x(2, 0),
+        x(0, 2) * x(1, 0) * x(2, 1),
+        -(x(0, 0) * x(1, 2) * x(2, 1)),
+        -(x(0, 1) * x(1, 0) * x(2, 2)),
+        -(x(0, 2) * x(1, 1) * x(2, 0)),
     ];
-    let mut mantissa = [S::ZERO; 6];
-    let mut power = [i32::MIN; 6];
-    for (k, sigma) in PERMUTATIONS.iter().enumerate() {
-        let mut product = S::ONE;
-        let mut e = 0i32;
-        for (row, &col) in sigma.iter().enumerate() {
-            let x = m[(row, col)];
-            if x == S::ZERO {
-                product = S::ZERO;
-                break;
-            }
-            let ex = exponent(x);
-            product *= mul_pow2(x, -ex);
-            e += ex;
-        }
-        if product != S::ZERO {
-            mantissa[k] = if k < 3 { product } else { -product };
-            power[k] = e;
-        }
-    }
-    let Some(&top) = power.iter().max().filter(|&&p| p != i32::MIN) else {
+    let largest = products.iter().fold(S::ZERO, |acc, p| acc.max(p.abs()));
+    if largest == S::ZERO {
         return S::ZERO;
-    };
-    let (mut det, mut largest) = (S::ZERO, S::ZERO);
-    for (x, &p) in mantissa.iter().zip(&power) {
-        if p != i32::MIN {
-            let scaled = mul_pow2(*x, p - top);
-            det += scaled;
-            largest = largest.max(scaled.abs());
-        }
     }
-    det / largest
+    products.iter().fold(S::ZERO, |acc, &p| acc + p) / largest
 }
 
 /// `true` if `m` is singular by the equilibrated test (or not finite).
