@@ -9,7 +9,8 @@
 # target/corpus-grown/TARGET, not committed: a run never rewrites the committed corpus). Per
 # target it prints the executions run and whether it found anything. Exits non-zero if any
 # target crashed, hung (> 10 s on one input), ran out of memory (> 2 GB) or failed to build;
-# the reproducer is in artifacts/TARGET/ — turn it into a regression test in
+# the reproducer is in artifacts/TARGET/ — add it to seeds/TARGET, where every `cargo test`
+# replays it (host/tests/fuzz_corpus_replay.rs), and, for a named case, to
 # host/tests/parsers_props.rs.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"

@@ -63,15 +63,14 @@ fn every_committed_fuzz_input_keeps_its_property() {
 fn every_fuzz_target_is_replayed() {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/Cargo.toml");
     let text = std::fs::read_to_string(&manifest).expect("fuzz manifest");
-    let bins: Vec<&str> = text
+    let mut bins: Vec<&str> = text
         .lines()
         .filter_map(|l| l.strip_prefix("name = \""))
         .filter_map(|l| l.strip_suffix('"'))
         .filter(|n| *n != "obscura-fuzz")
         .collect();
     let mut replayed: Vec<&str> = props::TARGETS.iter().map(|(n, _)| *n).collect();
-    let mut bins_sorted = bins.clone();
-    bins_sorted.sort_unstable();
+    bins.sort_unstable();
     replayed.sort_unstable();
-    assert_eq!(bins_sorted, replayed);
+    assert_eq!(bins, replayed);
 }

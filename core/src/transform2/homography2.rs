@@ -89,13 +89,13 @@ impl<S: Real> Default for Homography2<S> {
 /// when det m = 0 (or when every permutation product underflows), NaN for non-finite input;
 /// its magnitude is at most 6.
 ///
-/// The ratio does not change under diagonal scaling, so the matrix is first scaled, each
-/// row and then each column to a largest entry of 1, only to keep the products in range:
-/// the largest permutation product underflows only if it needs an entry below ≈ 2⁻⁴⁰ of that
+/// The ratio does not change under diagonal scaling, so the matrix is first scaled, each row
+/// and then each column to a largest entry of 1, only to keep the products in range: the
+/// largest permutation product underflows only if it needs an entry below ≈ 2⁻⁴⁰ of that
 /// scaled matrix in f32 (2⁻³⁴⁰ in f64), three such entries making a product below the
-/// smallest normal number. Rounding: one per scaled entry, two
-/// per product and five in the sum, so the absolute error is below ≈ 40ε. Constant indices
-/// only (no bounds check, so no panic path in firmware).
+/// smallest normal number. Rounding: one per scaled entry, two per product and five in the
+/// sum, so the absolute error is below ≈ 40ε. Constant indices only (no bounds check, so no
+/// panic path in firmware).
 #[must_use]
 pub(crate) fn equilibrated_det<S: Real>(m: &Matrix3<S>) -> S {
     if !max_abs(m).is_finite() {

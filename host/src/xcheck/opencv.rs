@@ -1,5 +1,6 @@
 //! OpenCV's functions on Obscura's types (cargo feature `opencv`: the `opencv` crate built
-//! against the system OpenCV, modules calib3d and imgproc; images are decoded by Obscura, see [`read_grey`]).
+//! against the system OpenCV, modules calib3d and imgproc; image files are decoded by
+//! Obscura, see [`read_grey`]).
 //!
 //! | Obscura | OpenCV |
 //! |---------|--------|
@@ -551,8 +552,8 @@ pub fn grey_mat(img: &GreyImage) -> Result<Mat, XcheckError> {
 /// ([`crate::imageio::load_grey`], then [`GreyImage::from_f32`]: exact for 8-bit files), so
 /// that OpenCV's detector sees the very pixels Obscura's detector sees and the comparison is
 /// of detectors, not of JPEG decoders. OpenCV's own `imread` is not linked: its `imgcodecs`
-/// module pulls 117 more shared libraries into every start of the `obscura` binary (0.13 s
-/// instead of 0.01 s). The cv2 suites still read files with `cv2.imread`.
+/// module pulls 117 more shared libraries into every start of the `obscura` binary (0.133 s
+/// instead of 0.018 s). The cv2 suites still read files with `cv2.imread`.
 ///
 /// # Errors
 /// [`XcheckError::Parse`] when the file cannot be read or decoded; [`XcheckError::OpenCv`]
